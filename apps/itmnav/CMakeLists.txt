@@ -1,0 +1,11 @@
+add_executable(itmnav
+  main.cpp
+  config.cpp
+  cli_util.cpp
+  cmd_terrain.cpp
+  cmd_scan.cpp
+  cmd_info.cpp
+  cmd_demo.cpp
+)
+target_link_libraries(itmnav PRIVATE itmnav_lib CLI11::CLI11 yaml-cpp fmt::fmt)
+itmnav_target_defaults(itmnav)

@@ -1,0 +1,40 @@
+#include "cli_util.h"
+
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+
+namespace itmnav::cli {
+
+std::vector<double> parseNumberList(const std::string& text, const std::string& flag, std::size_t min_count,
+                                    std::size_t max_count) {
+  std::vector<double> values;
+  std::stringstream in(text);
+  std::string item;
+  while (std::getline(in, item, ',')) {
+    try {
+      std::size_t used = 0;
+      const double v = std::stod(item, &used);
+      if (used != item.size() || !std::isfinite(v)) throw std::invalid_argument(item);
+      values.push_back(v);
+    } catch (const std::exception&) {
+      throw CLI::ValidationError(flag, "expected numbers separated by commas, got '" + text + "'");
+    }
+  }
+  if (values.size() < min_count || values.size() > max_count) {
+    throw CLI::ValidationError(flag, "expected " + std::to_string(min_count) + " to " + std::to_string(max_count) +
+                                         " comma-separated numbers, got '" + text + "'");
+  }
+  return values;
+}
+
+double elapsedMs(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+}
+
+void progress(const std::string& line) {
+  std::fprintf(stderr, "%s\n", line.c_str());
+  std::fflush(stderr);
+}
+
+}  // namespace itmnav::cli

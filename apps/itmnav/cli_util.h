@@ -1,0 +1,27 @@
+// Helpers shared by the subcommands.
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <chrono>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace itmnav::cli {
+
+/// Options every subcommand sees.
+struct GlobalOptions {
+  std::string config_file;
+};
+
+/// "X,Y" or "X,Y,Z" style lists of numbers; throws CLI::ValidationError naming the flag.
+std::vector<double> parseNumberList(const std::string& text, const std::string& flag, std::size_t min_count,
+                                    std::size_t max_count);
+
+/// Milliseconds since `start`.
+double elapsedMs(std::chrono::steady_clock::time_point start);
+
+/// Progress lines go to stderr so stdout stays machine-readable.
+void progress(const std::string& line);
+
+}  // namespace itmnav::cli

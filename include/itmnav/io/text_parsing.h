@@ -1,0 +1,45 @@
+// Line-oriented text reading with precise error locations, shared by the text readers.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "itmnav/core/errors.h"
+
+namespace itmnav::io {
+
+/// The whole file as bytes; throws FileError when it is missing or unreadable.
+std::string readWholeFile(const std::string& path);
+
+/// Iterates over the lines of an in-memory text, tracking the 1-based line number.
+class LineReader {
+ public:
+  LineReader(std::string path, std::string_view text) : path_(std::move(path)), text_(text) {}
+  /// Next line without its terminator ("\n" or "\r\n"); false at the end.
+  bool next(std::string_view& line);
+  std::int64_t lineNumber() const { return line_; }
+  /// Byte offset of the start of the next line.
+  std::size_t offset() const { return pos_; }
+  FileLocation location() const { return {path_, line_, std::nullopt}; }
+  const std::string& path() const { return path_; }
+
+ private:
+  std::string path_;
+  std::string_view text_;
+  std::size_t pos_ = 0;
+  std::int64_t line_ = 0;
+};
+
+/// Splits on `sep`, trimming spaces and tabs around each field.
+std::vector<std::string_view> splitFields(std::string_view line, char sep);
+/// Splits on runs of whitespace.
+std::vector<std::string_view> splitWhitespace(std::string_view line);
+std::string_view trim(std::string_view s);
+
+/// Strict number parsing: the whole token must be a finite number, else ParseError.
+double parseDouble(std::string_view token, const FileLocation& where, const std::string& field);
+std::int64_t parseInt(std::string_view token, const FileLocation& where, const std::string& field);
+
+}  // namespace itmnav::io

@@ -1,0 +1,28 @@
+add_library(itmnav_lib
+  core/errors.cpp
+  core/geometry.cpp
+  core/dem.cpp
+  io/atomic_file.cpp
+  io/text_parsing.cpp
+  io/ply.cpp
+  io/scan_io.cpp
+  io/scan_csv.cpp
+  io/scan_binary.cpp
+  io/dem_io.cpp
+  io/file_info.cpp
+  sim/random.cpp
+  sim/terrain.cpp
+  sim/world_io.cpp
+  sim/ray_caster.cpp
+  sim/lidar.cpp
+)
+add_library(itmnav::itmnav ALIAS itmnav_lib)
+set_target_properties(itmnav_lib PROPERTIES OUTPUT_NAME itmnav)
+target_include_directories(itmnav_lib PUBLIC
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(itmnav_lib
+  PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
+  PRIVATE embree GDAL::GDAL TBB::tbb fmt::fmt)
+target_compile_definitions(itmnav_lib PUBLIC ITMNAV_VERSION="${PROJECT_VERSION}")
+itmnav_target_defaults(itmnav_lib)

@@ -1,0 +1,255 @@
+// CSV scan readers (itmnav, Ouster, Velodyne layouts) and the itmnav CSV writer.
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <sstream>
+
+#include "itmnav/core/errors.h"
+#include "itmnav/core/geometry.h"
+#include "itmnav/io/atomic_file.h"
+#include "itmnav/io/scan_io.h"
+#include "itmnav/io/text_parsing.h"
+#include "scan_format.h"
+
+namespace itmnav::io {
+namespace detail {
+namespace {
+
+constexpr double kDeg = M_PI / 180.0;
+const char* const kItmnavHeader = "azimuth_rad,elevation_rad,range_m,intensity,row,col";
+
+enum class Layout { Itmnav, Ouster, Velodyne };
+
+struct Columns {
+  Layout layout = Layout::Itmnav;
+  int azimuth = -1, elevation = -1, range = -1, intensity = -1, row = -1, col = -1;
+  int packet = -1, block = -1, firing = -1, laser = -1;
+  double angle_scale = 1.0;  // to radians
+  std::size_t count = 0;
+};
+
+int find(const std::vector<std::string_view>& names, std::initializer_list<const char*> wanted) {
+  for (const char* w : wanted) {
+    auto it = std::find(names.begin(), names.end(), w);
+    if (it != names.end()) return static_cast<int>(it - names.begin());
+  }
+  return -1;
+}
+
+bool identify(const std::vector<std::string_view>& names, Columns& c) {
+  c.count = names.size();
+  c.range = find(names, {"range_m"});
+  c.intensity = find(names, {"intensity", "reflectivity"});
+  c.laser = find(names, {"laser_id"});
+  if (find(names, {"azimuth_rad"}) >= 0) {
+    c.layout = Layout::Itmnav;
+    c.azimuth = find(names, {"azimuth_rad"});
+    c.elevation = find(names, {"elevation_rad"});
+    c.row = find(names, {"row"});
+    c.col = find(names, {"col"});
+  } else if (c.laser >= 0) {
+    c.layout = Layout::Velodyne;
+    c.angle_scale = kDeg;
+    c.azimuth = find(names, {"azimuth_deg"});
+    c.elevation = find(names, {"elevation_deg"});
+    c.packet = find(names, {"packet"});
+    c.block = find(names, {"block"});
+    c.firing = find(names, {"firing_seq"});
+  } else if (find(names, {"azimuth_deg"}) >= 0) {
+    c.layout = Layout::Ouster;
+    c.angle_scale = kDeg;
+    c.azimuth = find(names, {"azimuth_deg"});
+    c.elevation = find(names, {"elevation_deg"});
+    c.row = find(names, {"row"});
+    c.col = find(names, {"col"});
+  } else {
+    return false;
+  }
+  return c.azimuth >= 0 && c.elevation >= 0 && c.range >= 0;
+}
+
+const char* layoutName(Layout l) {
+  switch (l) {
+    case Layout::Itmnav: return "itmnav-csv";
+    case Layout::Ouster: return "ouster-csv";
+    default: return "velodyne-csv";
+  }
+}
+
+/// Reads `key=value` and itmnav `# key values` metadata from a comment line.
+void readComment(std::string_view line, PolarScan& scan, LineReader& lines) {
+  std::string text(trim(line.substr(1)));
+  std::istringstream words(text);
+  std::string key;
+  words >> key;
+  if (key == "sensor_pose") {
+    double v[7];
+    for (double& x : v) {
+      std::string token;
+      words >> token;
+      x = parseDouble(token, lines.location(), "sensor_pose");
+    }
+    scan.sensor_pose = poseFromValues(v);
+    return;
+  }
+  if (key == "grid") {
+    std::string r, c;
+    words >> r >> c;
+    scan.rows = static_cast<std::int32_t>(parseInt(r, lines.location(), "grid rows"));
+    scan.cols = static_cast<std::int32_t>(parseInt(c, lines.location(), "grid cols"));
+    return;
+  }
+  if (key == "sensor") {
+    words >> scan.sensor;
+    return;
+  }
+  // Ouster-style "key=value" pairs.
+  std::istringstream pairs(text);
+  std::string pair;
+  while (pairs >> pair) {
+    const auto eq = pair.find('=');
+    if (eq == std::string::npos) continue;
+    const std::string k = pair.substr(0, eq), v = pair.substr(eq + 1);
+    if (k == "rows") scan.rows = static_cast<std::int32_t>(parseInt(v, lines.location(), "rows"));
+    if (k == "cols") scan.cols = static_cast<std::int32_t>(parseInt(v, lines.location(), "cols"));
+    if (k == "prod_line") scan.sensor = v;
+  }
+}
+
+std::string headerLine(const std::string& text, std::int64_t* line_number = nullptr) {
+  LineReader lines("", text);
+  std::string_view line;
+  while (lines.next(line)) {
+    line = trim(line);
+    if (line.empty() || line.front() == '#') continue;
+    if (line_number) *line_number = lines.lineNumber();
+    return std::string(line);
+  }
+  return {};
+}
+
+}  // namespace
+
+std::string csvScanKind(const std::string& text) {
+  Columns c;
+  const std::string header = headerLine(text);
+  if (header.empty() || !identify(splitFields(header, ','), c)) return {};
+  return layoutName(c.layout);
+}
+
+PolarScan readScanCsvText(const std::string& path, const std::string& text) {
+  PolarScan scan;
+  LineReader lines(path, text);
+  std::string_view line;
+  Columns c;
+  bool have_header = false;
+  std::int32_t max_row = -1, max_col = -1;
+  std::vector<int> velodyne_lasers;  // laser id per sample, mapped to rows at the end
+  while (lines.next(line)) {
+    line = trim(line);
+    if (line.empty()) continue;
+    if (line.front() == '#') {
+      if (!have_header) readComment(line, scan, lines);
+      continue;
+    }
+    const auto fields = splitFields(line, ',');
+    if (!have_header) {
+      if (!identify(fields, c)) {
+        throw ParseError(lines.location(), "header",
+                         std::string("a scan CSV header such as '") + kItmnavHeader +
+                             "' (or the Ouster/Velodyne layouts)",
+                         std::string(line.substr(0, 80)));
+      }
+      have_header = true;
+      if (c.layout == Layout::Ouster && scan.sensor.empty()) scan.sensor = "ouster";
+      if (c.layout == Layout::Velodyne && scan.sensor.empty()) scan.sensor = "velodyne";
+      continue;
+    }
+    if (fields.size() != c.count) {
+      throw ParseError(lines.location(), "columns", std::to_string(c.count) + " comma-separated fields",
+                       std::to_string(fields.size()) + " fields");
+    }
+    const auto at = lines.location();
+    const double range = parseDouble(fields[c.range], at, "range_m");
+    if (range < 0) throw ParseError(at, "range_m", "a non-negative range (0 = no return)", std::string(fields[c.range]));
+    const char* az_name = c.layout == Layout::Itmnav ? "azimuth_rad" : "azimuth_deg";
+    const char* el_name = c.layout == Layout::Itmnav ? "elevation_rad" : "elevation_deg";
+    const double az = parseDouble(fields[c.azimuth], at, az_name) * c.angle_scale;
+    const double el = parseDouble(fields[c.elevation], at, el_name) * c.angle_scale;
+    if (std::abs(el) > M_PI / 2 + 1e-9) {
+      throw ParseError(at, el_name, "an elevation within [-90, 90] degrees", std::string(fields[c.elevation]));
+    }
+    PolarSample s;
+    s.range = range;
+    s.elevation = std::clamp(el, -M_PI / 2, M_PI / 2);
+    // Velodyne azimuth runs clockwise from +y; ours counter-clockwise from +x.
+    s.azimuth = wrapTwoPi(c.layout == Layout::Velodyne ? M_PI / 2 - az : az);
+    if (c.intensity >= 0) s.intensity = static_cast<float>(parseDouble(fields[c.intensity], at, "intensity"));
+    if (c.layout == Layout::Velodyne) {
+      const auto packet = parseInt(fields[c.packet], at, "packet");
+      const auto block = parseInt(fields[c.block], at, "block");
+      const auto firing = parseInt(fields[c.firing], at, "firing_seq");
+      s.col = static_cast<std::int32_t>(packet * 24 + block * 2 + firing);
+      const int laser = static_cast<int>(parseInt(fields[c.laser], at, "laser_id"));
+      if (laser < 0 || laser > 255) throw ParseError(at, "laser_id", "an id in [0, 255]", std::string(fields[c.laser]));
+      if (static_cast<int>(velodyne_lasers.size()) <= laser) velodyne_lasers.resize(laser + 1, 0);
+      if (range > 0) s.row = laser;  // remapped below
+    } else if (c.row >= 0 && c.col >= 0) {
+      s.row = static_cast<std::int32_t>(parseInt(fields[c.row], at, "row"));
+      s.col = static_cast<std::int32_t>(parseInt(fields[c.col], at, "col"));
+    }
+    max_row = std::max(max_row, s.row);
+    max_col = std::max(max_col, s.col);
+    if (range == 0) continue;  // no-return
+    scan.samples.push_back(s);
+  }
+  if (!have_header) {
+    throw ParseError(lines.location(), "header", std::string("a CSV header line such as '") + kItmnavHeader + "'", "no header");
+  }
+  if (c.layout == Layout::Velodyne) {
+    // Rows: lasers ordered by elevation, top beam first (as Ouster's row 0).
+    std::map<int, double> laser_elevation;
+    for (const auto& s : scan.samples) laser_elevation[s.row] = s.elevation;
+    std::vector<std::pair<double, int>> order;
+    for (const auto& [laser, el] : laser_elevation) order.emplace_back(-el, laser);
+    std::sort(order.begin(), order.end());
+    std::map<int, int> row_of;
+    for (std::size_t r = 0; r < order.size(); ++r) row_of[order[r].second] = static_cast<int>(r);
+    for (auto& s : scan.samples) s.row = row_of[s.row];
+    scan.rows = static_cast<std::int32_t>(velodyne_lasers.size());
+    scan.cols = max_col + 1;
+  } else if (!scan.organized() && max_row >= 0 && max_col >= 0) {
+    scan.rows = max_row + 1;
+    scan.cols = max_col + 1;
+  }
+  for (const auto& s : scan.samples) {
+    if (scan.organized() && (s.row < 0 || s.row >= scan.rows || s.col < 0 || s.col >= scan.cols)) {
+      throw ParseError({path, std::nullopt, std::nullopt}, "row/col",
+                       "indices inside the " + std::to_string(scan.rows) + "x" + std::to_string(scan.cols) + " grid",
+                       std::to_string(s.row) + "," + std::to_string(s.col));
+    }
+  }
+  requireReturns(path, scan);
+  return scan;
+}
+
+}  // namespace detail
+
+void writeScanCsv(const std::string& path, const PolarScan& scan) {
+  std::ostringstream out;
+  out.precision(10);
+  out << "# itmnav-scan 1\n";
+  if (!scan.sensor.empty()) out << "# sensor " << scan.sensor << "\n";
+  out << "# grid " << scan.rows << " " << scan.cols << "\n";
+  out << "# sensor_pose " << detail::poseToText(scan.sensor_pose) << "\n";
+  out << detail::kItmnavHeader << "\n";
+  for (const auto& s : scan.samples) {
+    out << s.azimuth << ',' << s.elevation << ',' << s.range << ',' << s.intensity << ',' << s.row << ',' << s.col << '\n';
+  }
+  const std::string text = std::move(out).str();
+  AtomicFile file(path, false);
+  file.stream() << text;
+  file.commit();
+}
+
+}  // namespace itmnav::io

@@ -1,0 +1,23 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+add_executable(itmnav_tests
+  test_main.cpp
+  test_util.cpp
+  core_geometry_test.cpp
+  io_ply_test.cpp
+  io_scan_test.cpp
+  io_real_scans_test.cpp
+  io_dem_test.cpp
+  io_info_test.cpp
+  sim_terrain_test.cpp
+  sim_lidar_test.cpp
+  cli_test.cpp
+)
+target_link_libraries(itmnav_tests PRIVATE itmnav_lib GTest::gtest)
+target_compile_definitions(itmnav_tests PRIVATE
+  ITMNAV_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data"
+  ITMNAV_CLI="$<TARGET_FILE:itmnav>")
+add_dependencies(itmnav_tests itmnav)
+itmnav_target_defaults(itmnav_tests)
+gtest_discover_tests(itmnav_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)

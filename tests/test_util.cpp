@@ -1,0 +1,83 @@
+#include "test_util.h"
+
+#include <array>
+#include <cstdio>
+#include <fstream>
+#include <random>
+#include <sstream>
+#include <sys/wait.h>
+
+namespace itmnav::test {
+
+namespace fs = std::filesystem;
+
+TempDir::TempDir() {
+  std::random_device rd;
+  path_ = fs::temp_directory_path() / ("itmnav_test_" + std::to_string(rd()) + std::to_string(rd()));
+  fs::create_directories(path_);
+}
+
+TempDir::~TempDir() {
+  std::error_code ec;
+  fs::remove_all(path_, ec);
+}
+
+std::string sharedData(const std::string& relative) {
+  const fs::path p = fs::path(ITMNAV_SHARED_DATA) / relative;
+  return fs::exists(p) ? p.string() : std::string();
+}
+
+void writeText(const std::string& path, const std::string& text) {
+  std::ofstream out(path, std::ios::binary);
+  out << text;
+}
+
+std::string readText(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+TriangleMesh makePlane(double half, int n, double z) {
+  TriangleMesh m;
+  const double step = 2 * half / n;
+  for (int j = 0; j <= n; ++j) {
+    for (int i = 0; i <= n; ++i) m.vertices.emplace_back(-half + i * step, -half + j * step, z);
+  }
+  for (int j = 0; j < n; ++j) {
+    for (int i = 0; i < n; ++i) {
+      const int a = j * (n + 1) + i, b = a + 1, c = a + n + 2, d = a + n + 1;
+      m.triangles.emplace_back(a, b, c);
+      m.triangles.emplace_back(a, c, d);
+    }
+  }
+  return m;
+}
+
+void appendBox(TriangleMesh& m, const Point& lo, const Point& hi) {
+  const int base = static_cast<int>(m.vertices.size());
+  for (int k = 0; k < 8; ++k) {
+    m.vertices.emplace_back(k & 1 ? hi.x() : lo.x(), k & 2 ? hi.y() : lo.y(), k & 4 ? hi.z() : lo.z());
+  }
+  const int quads[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4}, {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
+  for (const auto& q : quads) {
+    m.triangles.emplace_back(base + q[0], base + q[1], base + q[2]);
+    m.triangles.emplace_back(base + q[0], base + q[2], base + q[3]);
+  }
+}
+
+int runCli(const std::string& args, std::string* output) {
+  const std::string command = std::string(ITMNAV_CLI) + " " + args + " 2>&1";
+  FILE* pipe = popen(command.c_str(), "r");
+  if (!pipe) return -1;
+  std::array<char, 4096> buffer{};
+  std::string out;
+  std::size_t n;
+  while ((n = fread(buffer.data(), 1, buffer.size(), pipe)) > 0) out.append(buffer.data(), n);
+  const int status = pclose(pipe);
+  if (output) *output = out;
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+}  // namespace itmnav::test

@@ -1,0 +1,37 @@
+// Shared helpers for the tests: temporary directories, the real-data folder, small meshes.
+#pragma once
+
+#include <filesystem>
+#include <string>
+
+#include "itmnav/core/types.h"
+
+namespace itmnav::test {
+
+/// A fresh directory under the system temp dir, removed on destruction.
+class TempDir {
+ public:
+  TempDir();
+  ~TempDir();
+  std::filesystem::path path() const { return path_; }
+  std::string file(const std::string& name) const { return (path_ / name).string(); }
+
+ private:
+  std::filesystem::path path_;
+};
+
+/// `../shared/data/<relative>` if it exists, else empty (callers GTEST_SKIP with a message).
+std::string sharedData(const std::string& relative);
+
+void writeText(const std::string& path, const std::string& text);
+std::string readText(const std::string& path);
+
+/// A flat square plane at height z spanning [-half, half]^2, split into n x n quads.
+TriangleMesh makePlane(double half, int n, double z);
+/// Appends an axis-aligned closed box.
+void appendBox(TriangleMesh& mesh, const Point& lo, const Point& hi);
+
+/// Runs the CLI with `args`, returns its exit code; stdout+stderr go to `output`.
+int runCli(const std::string& args, std::string* output = nullptr);
+
+}  // namespace itmnav::test
