@@ -1,1 +1,70 @@
+// The CLI end to end: subcommands, errors as one clear line and a non-zero exit.
 #include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include "test_util.h"
+
+namespace itmnav {
+namespace {
+
+using test::runCli;
+
+TEST(Cli, VersionAndHelp) {
+  std::string out;
+  EXPECT_EQ(runCli("--version", &out), 0);
+  EXPECT_NE(out.find("itmnav"), std::string::npos);
+  for (const char* sub : {"demo", "terrain", "scan", "info"}) {
+    EXPECT_EQ(runCli(std::string(sub) + " --help", &out), 0) << sub;
+    EXPECT_NE(out.find("--"), std::string::npos) << sub;
+  }
+}
+
+TEST(Cli, TerrainScanInfo) {
+  test::TempDir dir;
+  test::writeText(dir.file("cfg.yaml"), "terrain:\n  cell_m: 0.1\nlidar:\n  azimuth_step_deg: 1.0\n");
+  std::string out;
+  ASSERT_EQ(runCli("--config " + dir.file("cfg.yaml") + " terrain --preset met --seed 4 --out " + dir.file("w"), &out), 0) << out;
+  ASSERT_EQ(runCli("--config " + dir.file("cfg.yaml") + " scan --world " + dir.file("w") +
+                       " --sensor sick360 --at 20,15,90 --out " + dir.file("s.pscan"), &out), 0) << out;
+  ASSERT_EQ(runCli("info " + dir.file("s.pscan") + " 2>/dev/null", &out), 0) << out;
+  const auto j = nlohmann::json::parse(out.substr(out.find('{')));
+  EXPECT_EQ(j["kind"], "scan");
+  EXPECT_EQ(j["cols"], 360);  // azimuth_step_deg from the config
+  EXPECT_GT(j["returns"].get<int>(), 10000);
+  ASSERT_EQ(runCli("scan --world " + dir.file("w") + " --sensor ilris3d --at 5,15 --out " + dir.file("s.ply"), &out), 0) << out;
+  ASSERT_EQ(runCli("info " + dir.file("w/global_dem.tif"), &out), 0) << out;
+  EXPECT_NE(out.find("\"dem\""), std::string::npos);
+}
+
+TEST(Cli, BadInputIsOneLineAndNonZero) {
+  test::TempDir dir;
+  test::writeText(dir.file("bad.csv"), "azimuth_rad,elevation_rad,range_m,intensity,row,col\n0,0,-3,0,-1,-1\n");
+  std::string out;
+  EXPECT_EQ(runCli("info " + dir.file("bad.csv"), &out), 1);
+  EXPECT_EQ(std::count(out.begin(), out.end(), '\n'), 1) << out;
+  EXPECT_NE(out.find("bad.csv:2"), std::string::npos) << out;
+  EXPECT_NE(out.find("range_m"), std::string::npos) << out;
+
+  test::writeText(dir.file("cfg.yaml"), "terrain:\n  cell_size: 0.1\n");
+  EXPECT_EQ(runCli("--config " + dir.file("cfg.yaml") + " terrain --out " + dir.file("w"), &out), 1);
+  EXPECT_NE(out.find("terrain.cell_size"), std::string::npos) << out;
+
+  EXPECT_NE(runCli("scan --world " + dir.file("nowhere") + " --at 1,2 --out " + dir.file("s.csv"), &out), 0);
+  EXPECT_NE(runCli("scan --world " + dir.file("nowhere") + " --at 1,x --out " + dir.file("s.csv"), &out), 0);
+  EXPECT_NE(out.find("--at"), std::string::npos) << out;
+}
+
+TEST(Cli, ScanOutsideWorldKeepsExistingOutput) {
+  test::TempDir dir;
+  test::writeText(dir.file("cfg.yaml"), "terrain:\n  cell_m: 0.2\n");
+  std::string out;
+  ASSERT_EQ(runCli("--config " + dir.file("cfg.yaml") + " terrain --out " + dir.file("w"), &out), 0) << out;
+  test::writeText(dir.file("s.csv"), "precious");
+  EXPECT_EQ(runCli("scan --world " + dir.file("w") + " --at 500,500 --out " + dir.file("s.csv"), &out), 1);
+  EXPECT_NE(out.find("outside the world"), std::string::npos) << out;
+  EXPECT_EQ(test::readText(dir.file("s.csv")), "precious");
+}
+
+}  // namespace
+}  // namespace itmnav

@@ -1,1 +1,205 @@
 #include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "itmnav/core/errors.h"
+#include "itmnav/core/geometry.h"
+#include "itmnav/io/ply.h"
+#include "itmnav/io/scan_io.h"
+#include "test_util.h"
+
+namespace itmnav {
+namespace {
+
+using test::TempDir;
+
+PolarScan sampleScan(bool organized) {
+  PolarScan s;
+  s.sensor = "unit";
+  s.sensor_pose = makePose(Point(1.5, -2.0, 0.8), 0.3, 0.02, -0.01);
+  if (organized) {
+    s.rows = 3;
+    s.cols = 4;
+  }
+  for (int r = 0; r < 3; ++r) {
+    for (int c = 0; c < 4; ++c) {
+      if (r == 1 && c == 2) continue;  // a hole
+      PolarSample p;
+      p.azimuth = c * 0.5f;
+      p.elevation = -0.2f - r * 0.1f;
+      p.range = 2.0f + r + 0.25f * c;
+      p.intensity = 0.5f * c;
+      if (organized) {
+        p.row = r;
+        p.col = c;
+      }
+      s.samples.push_back(p);
+    }
+  }
+  return s;
+}
+
+void expectSameScan(const PolarScan& a, const PolarScan& b) {
+  EXPECT_EQ(a.rows, b.rows);
+  EXPECT_EQ(a.cols, b.cols);
+  EXPECT_EQ(a.sensor, b.sensor);
+  EXPECT_TRUE(a.sensor_pose.isApprox(b.sensor_pose, 1e-9));
+  ASSERT_EQ(a.samples.size(), b.samples.size());
+  for (std::size_t i = 0; i < a.samples.size(); ++i) {
+    EXPECT_NEAR(a.samples[i].azimuth, b.samples[i].azimuth, 1e-6);
+    EXPECT_NEAR(a.samples[i].elevation, b.samples[i].elevation, 1e-6);
+    EXPECT_NEAR(a.samples[i].range, b.samples[i].range, 1e-6);
+    EXPECT_NEAR(a.samples[i].intensity, b.samples[i].intensity, 1e-6);
+    EXPECT_EQ(a.samples[i].row, b.samples[i].row);
+    EXPECT_EQ(a.samples[i].col, b.samples[i].col);
+  }
+}
+
+class ScanRoundTrip : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(ScanRoundTrip, KeepsEverything) {
+  TempDir dir;
+  for (bool organized : {true, false}) {
+    const PolarScan scan = sampleScan(organized);
+    const std::string path = dir.file(std::string("s") + GetParam());
+    io::writeScan(path, scan);
+    expectSameScan(scan, io::readScan(path));
+  }
+}
+INSTANTIATE_TEST_SUITE_P(Formats, ScanRoundTrip, ::testing::Values(".csv", ".pscan", ".ply"));
+
+TEST(ScanIo, DetectsFormatFromContentNotName) {
+  TempDir dir;
+  io::writeScanBinary(dir.file("looks.csv"), sampleScan(true));
+  EXPECT_EQ(io::detectScanFormat(dir.file("looks.csv")), "itmnav-binary");
+  expectSameScan(sampleScan(true), io::readScan(dir.file("looks.csv")));
+}
+
+TEST(ScanIo, PointCloudPlyToPolarAboutOrigin) {
+  TempDir dir;
+  TriangleMesh cloud;
+  cloud.vertices = {Point(3, 2, 1), Point(1, 4, 1), Point(1, 2, 1)};  // the last one is the origin
+  io::writePly(dir.file("cloud.ply"), cloud);
+  io::ScanReadOptions o;
+  o.ply_origin = Point(1, 2, 1);
+  const PolarScan s = io::readScan(dir.file("cloud.ply"), o);
+  ASSERT_EQ(s.samples.size(), 2u);
+  EXPECT_NEAR(s.samples[0].range, 2.0, 1e-6);
+  EXPECT_NEAR(s.samples[0].azimuth, 0.0, 1e-6);
+  EXPECT_NEAR(s.samples[1].azimuth, M_PI / 2, 1e-6);
+  EXPECT_TRUE(s.sensor_pose.translation().isApprox(Point(1, 2, 1)));
+  EXPECT_FALSE(s.organized());
+}
+
+const char* kHeader = "azimuth_rad,elevation_rad,range_m,intensity,row,col\n";
+
+ParseError expectParseError(const std::string& path) {
+  try {
+    io::readScan(path);
+  } catch (const ParseError& e) {
+    return e;
+  }
+  ADD_FAILURE() << "no ParseError for " << path;
+  return ParseError({path, 0, std::nullopt}, "", "", "");
+}
+
+TEST(ScanIo, MalformedNumberNamesLineAndField) {
+  TempDir dir;
+  test::writeText(dir.file("m.csv"), std::string("# c\n") + kHeader + "0.1,-0.2,3.0,0,-1,-1\n0.2,-0.2,3.x,0,-1,-1\n");
+  const ParseError e = expectParseError(dir.file("m.csv"));
+  EXPECT_EQ(e.where().line, 4);
+  EXPECT_EQ(e.field(), "range_m");
+  EXPECT_EQ(e.found(), "3.x");
+}
+
+TEST(ScanIo, NanRangeRejected) {
+  TempDir dir;
+  test::writeText(dir.file("n.csv"), std::string(kHeader) + "0.1,-0.2,nan,0,-1,-1\n");
+  const ParseError e = expectParseError(dir.file("n.csv"));
+  EXPECT_EQ(e.where().line, 2);
+  EXPECT_EQ(e.field(), "range_m");
+}
+
+TEST(ScanIo, NegativeRangeRejected) {
+  TempDir dir;
+  test::writeText(dir.file("neg.csv"), std::string(kHeader) + "0.1,-0.2,2,0,-1,-1\n0.1,-0.3,-1.5,0,-1,-1\n");
+  const ParseError e = expectParseError(dir.file("neg.csv"));
+  EXPECT_EQ(e.where().line, 3);
+  EXPECT_NE(e.expected().find("non-negative"), std::string::npos);
+}
+
+TEST(ScanIo, EmptyScanRejected) {
+  TempDir dir;
+  test::writeText(dir.file("e.csv"), std::string(kHeader) + "0.1,-0.2,0,0,-1,-1\n");  // only a no-return
+  const ParseError e = expectParseError(dir.file("e.csv"));
+  EXPECT_NE(std::string(e.what()).find("at least one return"), std::string::npos);
+  test::writeText(dir.file("h.csv"), "# nothing here\n");
+  EXPECT_THROW(io::readScan(dir.file("h.csv")), ParseError);
+}
+
+TEST(ScanIo, WrongColumnCountRejected) {
+  TempDir dir;
+  test::writeText(dir.file("c.csv"), std::string(kHeader) + "0.1,-0.2,2,0,-1\n");
+  EXPECT_EQ(expectParseError(dir.file("c.csv")).field(), "columns");
+}
+
+TEST(ScanIo, UnknownHeaderRejected) {
+  TempDir dir;
+  test::writeText(dir.file("u.csv"), "a,b,c\n1,2,3\n");
+  const ParseError e = expectParseError(dir.file("u.csv"));
+  EXPECT_EQ(e.field(), "header");
+  EXPECT_EQ(e.where().line, 1);
+}
+
+TEST(ScanIo, TruncatedBinaryNamesByteOffset) {
+  TempDir dir;
+  io::writeScanBinary(dir.file("s.pscan"), sampleScan(true));
+  std::string bytes = test::readText(dir.file("s.pscan"));
+  for (std::size_t cut : {bytes.size() - 5, std::size_t{30}}) {
+    test::writeText(dir.file("cut.pscan"), bytes.substr(0, cut));
+    const ParseError e = expectParseError(dir.file("cut.pscan"));
+    ASSERT_TRUE(e.where().byte_offset.has_value()) << e.what();
+    EXPECT_LE(*e.where().byte_offset, static_cast<std::int64_t>(cut));
+    EXPECT_NE(std::string(e.what()).find("truncated"), std::string::npos) << e.what();
+  }
+}
+
+TEST(ScanIo, BinaryNegativeRangeRejected) {
+  TempDir dir;
+  PolarScan s = sampleScan(false);
+  s.samples[2].range = -1;
+  io::writeScanBinary(dir.file("b.pscan"), s);
+  const ParseError e = expectParseError(dir.file("b.pscan"));
+  EXPECT_EQ(e.field(), "range");
+  ASSERT_TRUE(e.where().byte_offset.has_value());
+}
+
+TEST(ScanIo, MissingFileIsFileError) { EXPECT_THROW(io::readScan("/nonexistent/scan.csv"), FileError); }
+
+TEST(ScanIo, FuzzedInputsNeverCrash) {
+  // Flip and truncate bytes of valid files: every outcome is a scan or an itmnav::Error.
+  TempDir dir;
+  io::writeScanBinary(dir.file("s.pscan"), sampleScan(true));
+  io::writeScanCsv(dir.file("s.csv"), sampleScan(true));
+  std::uint64_t state = 12345;  // fixed seed, printed on failure
+  for (const char* name : {"s.pscan", "s.csv"}) {
+    const std::string original = test::readText(dir.file(name));
+    for (int trial = 0; trial < 300; ++trial) {
+      std::string bytes = original;
+      state = state * 6364136223846793005ULL + 1442695040888963407ULL;
+      const std::size_t at = (state >> 33) % bytes.size();
+      bytes[at] = static_cast<char>(state >> 13);
+      if (trial % 3 == 0) bytes.resize(at + 1);
+      test::writeText(dir.file("fuzz"), bytes);
+      try {
+        const PolarScan s = io::readScan(dir.file("fuzz"));
+        EXPECT_FALSE(s.samples.empty());
+        for (const auto& p : s.samples) EXPECT_TRUE(p.range > 0) << "seed 12345 trial " << trial;
+      } catch (const Error&) {
+      }
+    }
+  }
+}
+
+}  // namespace
+}  // namespace itmnav

@@ -54,8 +54,12 @@ Dem readDem(const std::string& path) {
                      "a DEM GDAL can read (ESRI ASCII grid, GeoTIFF, PDS)", why.empty() ? "unrecognized content" : why);
   }
   if (ds->GetRasterCount() < 1) throw ParseError({path, std::nullopt, std::nullopt}, "bands", "at least one raster band", "none");
-  double gt[6] = {0, 1, 0, 0, 0, -1};
+  double gt[6];
   const bool has_transform = ds->GetGeoTransform(gt) == CE_None;
+  if (!has_transform) {  // pixel grid: 1 m cells, row 0 on top, lower-left corner at (0, 0)
+    const double fallback[6] = {0, 1, 0, static_cast<double>(ds->GetRasterYSize()), 0, -1};
+    std::copy(fallback, fallback + 6, gt);
+  }
   if (has_transform && (gt[2] != 0 || gt[4] != 0)) {
     throw ParseError({path, std::nullopt, std::nullopt}, "geotransform", "a north-up grid (no rotation terms)",
                      std::to_string(gt[2]) + ", " + std::to_string(gt[4]));
