@@ -26,3 +26,9 @@ target_link_libraries(itmnav_lib
   PRIVATE embree GDAL::GDAL TBB::tbb fmt::fmt)
 target_compile_definitions(itmnav_lib PUBLIC ITMNAV_VERSION="${PROJECT_VERSION}")
 itmnav_target_defaults(itmnav_lib)
+
+target_sources(itmnav_lib PRIVATE
+  terrain/delaunay_2d.cpp
+  terrain/polar_mesh.cpp
+  terrain/polar_triangulation.cpp
+)

@@ -13,6 +13,8 @@ add_executable(itmnav_tests
   sim_terrain_test.cpp
   sim_lidar_test.cpp
   cli_test.cpp
+  mesh_checks.cpp
+  terrain_triangulation_test.cpp
 )
 target_link_libraries(itmnav_tests PRIVATE itmnav_lib GTest::gtest)
 target_compile_definitions(itmnav_tests PRIVATE

@@ -1,0 +1,34 @@
+// Paper §4: a 2D Delaunay triangulation of (azimuth, elevation), each vertex then placed in 3D
+// by its range. Shadows stay open because nothing is interpolated across missing returns.
+#pragma once
+
+#include <string>
+
+#include "itmnav/core/types.h"
+#include "itmnav/terrain/polar_mesh.h"
+
+namespace itmnav::terrain {
+
+struct TriangulationOptions {
+  /// Directions closer than this (radians, on both axes) are the same direction. Of several
+  /// returns in one direction (vegetation, multi-echo) the nearest is kept: an obstacle in
+  /// front is never hidden by the ground behind it.
+  double direction_quantum_rad = 1e-6;
+  /// "auto": the O(n) grid path when the scan is organized with constant angular steps
+  /// (after de-staggering rows), else the general Delaunay. "grid" or "delaunay" force one.
+  std::string method = "auto";
+};
+
+struct TriangulationStats {
+  std::string method;              ///< "grid" or "delaunay"
+  std::size_t duplicates_merged = 0;
+  bool full_turn = false;
+  std::string grid_rejected;       ///< why "auto" did not take the grid path, if it did not
+};
+
+/// Triangles are oriented so their normals face the sensor. Throws InvalidArgument on an
+/// empty scan or unknown method.
+PolarMesh triangulatePolar(const PolarScan& scan, const TriangulationOptions& options = {},
+                           TriangulationStats* stats = nullptr);
+
+}  // namespace itmnav::terrain

@@ -1,0 +1,377 @@
+#include "itmnav/terrain/delaunay_2d.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <numeric>
+#include <unordered_map>
+
+#include "itmnav/core/errors.h"
+
+namespace itmnav::terrain {
+namespace {
+
+using i64 = std::int64_t;
+__extension__ typedef __int128 i128;  // GCC/Clang extension, exact in-circle tests
+
+struct P {
+  i64 x, y;
+};
+
+/// > 0 when a, b, c turn counter-clockwise.
+i64 orient(const P& a, const P& b, const P& c) { return (b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x); }
+
+/// True when d lies inside the circle through the counter-clockwise triangle a, b, c. Exact ties
+/// (co-circular points) are broken by simulation of simplicity: each point's lift x^2 + y^2 is
+/// raised by an infinitesimal that is larger for a smaller rank, so the lowest-ranked point with
+/// a non-zero coefficient decides. Only the lift is perturbed, so collinear points stay
+/// collinear (no slivers on straight boundaries) and a point and its translate with the same
+/// rank are treated alike.
+bool inCircle(const P& a, const P& b, const P& c, const P& d, int ra, int rb, int rc, int rd) {
+  const i64 adx = a.x - d.x, ady = a.y - d.y, bdx = b.x - d.x, bdy = b.y - d.y, cdx = c.x - d.x, cdy = c.y - d.y;
+  const i128 al = i128(adx) * adx + i128(ady) * ady;
+  const i128 bl = i128(bdx) * bdx + i128(bdy) * bdy;
+  const i128 cl = i128(cdx) * cdx + i128(cdy) * cdy;
+  const i128 ka = i128(bdx) * cdy - i128(bdy) * cdx;
+  const i128 kb = -(i128(adx) * cdy - i128(ady) * cdx);
+  const i128 kc = i128(adx) * bdy - i128(ady) * bdx;
+  const i128 det = al * ka + bl * kb + cl * kc;
+  if (det != 0) return det > 0;
+  std::pair<int, i128> terms[4] = {{ra, ka}, {rb, kb}, {rc, kc}, {rd, -(ka + kb + kc)}};
+  std::sort(std::begin(terms), std::end(terms), [](const auto& x, const auto& y) { return x.first < y.first; });
+  for (const auto& [rank, k] : terms) {
+    if (k != 0) return k > 0;
+  }
+  return false;
+}
+
+constexpr int kNone = -1;
+int nextHalf(int h) { return h % 3 == 2 ? h - 2 : h + 1; }
+int prevHalf(int h) { return h % 3 == 0 ? h + 2 : h - 1; }
+
+class Triangulator {
+ public:
+  Triangulator(std::vector<P> pts, std::vector<int> rank) : p_(std::move(pts)), rank_(std::move(rank)) {}
+
+  std::vector<Triangle> run(const std::vector<int>& ids) {
+    if (ids.size() < 3) return {};
+    if (!seed(ids)) return {};
+    std::vector<int> late;  // points that fell inside the hull (can only happen near the seed)
+    for (int id : order_) {
+      if (id == s0_ || id == s1_ || id == s2_) continue;
+      if (!addOutside(id)) late.push_back(id);
+    }
+    for (int id : late) addInside(id);
+    std::vector<Triangle> out;
+    out.reserve(v_.size() / 3);
+    for (std::size_t t = 0; t < v_.size(); t += 3) out.emplace_back(v_[t], v_[t + 1], v_[t + 2]);
+    return out;
+  }
+
+ private:
+  bool seed(const std::vector<int>& ids) {
+    i64 minx = std::numeric_limits<i64>::max(), miny = minx, maxx = std::numeric_limits<i64>::min(), maxy = maxx;
+    for (int i : ids) {
+      minx = std::min(minx, p_[i].x);
+      maxx = std::max(maxx, p_[i].x);
+      miny = std::min(miny, p_[i].y);
+      maxy = std::max(maxy, p_[i].y);
+    }
+    const double cx = 0.5 * (double(minx) + double(maxx)), cy = 0.5 * (double(miny) + double(maxy));
+    auto d2 = [](double ax, double ay, double bx, double by) { return (ax - bx) * (ax - bx) + (ay - by) * (ay - by); };
+    double best = std::numeric_limits<double>::infinity();
+    for (int i : ids) {
+      const double d = d2(double(p_[i].x), double(p_[i].y), cx, cy);
+      if (d < best) best = d, s0_ = i;
+    }
+    best = std::numeric_limits<double>::infinity();
+    for (int i : ids) {
+      if (i == s0_) continue;
+      const double d = d2(double(p_[i].x), double(p_[i].y), double(p_[s0_].x), double(p_[s0_].y));
+      if (d < best) best = d, s1_ = i;
+    }
+    best = std::numeric_limits<double>::infinity();
+    double ccx = 0, ccy = 0;
+    for (int i : ids) {
+      if (i == s0_ || i == s1_ || orient(p_[s0_], p_[s1_], p_[i]) == 0) continue;
+      double ux, uy;
+      const double r = circumradius2(s0_, s1_, i, ux, uy);
+      if (r < best) best = r, s2_ = i, ccx = ux, ccy = uy;
+    }
+    if (s2_ < 0) return false;  // all collinear
+    if (orient(p_[s0_], p_[s1_], p_[s2_]) < 0) std::swap(s1_, s2_);
+    // Exact squared distances from an integer centre: every later point is then outside the
+    // hull of the points before it, except possibly points inside the seed's circumcircle.
+    centre_ = {static_cast<i64>(std::llround(ccx)), static_cast<i64>(std::llround(ccy))};
+    std::vector<std::pair<i128, int>> keyed;
+    keyed.reserve(ids.size());
+    for (int i : ids) {
+      const i128 dx = p_[i].x - centre_.x, dy = p_[i].y - centre_.y;
+      keyed.emplace_back(dx * dx + dy * dy, i);
+    }
+    std::sort(keyed.begin(), keyed.end());
+    order_.reserve(keyed.size());
+    for (const auto& k : keyed) order_.push_back(k.second);
+
+    const std::size_t n = p_.size();
+    hull_next_.assign(n, kNone);
+    hull_prev_.assign(n, kNone);
+    hull_tri_.assign(n, kNone);
+    hash_size_ = static_cast<int>(std::ceil(std::sqrt(double(ids.size())))) + 1;
+    hash_.assign(hash_size_, kNone);
+    hull_start_ = s0_;
+    hull_next_[s0_] = s1_, hull_next_[s1_] = s2_, hull_next_[s2_] = s0_;
+    hull_prev_[s2_] = s1_, hull_prev_[s0_] = s2_, hull_prev_[s1_] = s0_;
+    hull_tri_[s0_] = 0, hull_tri_[s1_] = 1, hull_tri_[s2_] = 2;
+    hashInsert(s0_);
+    hashInsert(s1_);
+    hashInsert(s2_);
+    v_.reserve(6 * ids.size());
+    opp_.reserve(6 * ids.size());
+    addTriangle(s0_, s1_, s2_, kNone, kNone, kNone);
+    return true;
+  }
+
+  double circumradius2(int a, int b, int c, double& ux, double& uy) const {
+    const double ax = double(p_[a].x), ay = double(p_[a].y);
+    const double bx = double(p_[b].x) - ax, by = double(p_[b].y) - ay;
+    const double cx = double(p_[c].x) - ax, cy = double(p_[c].y) - ay;
+    const double bl = bx * bx + by * by, cl = cx * cx + cy * cy, d = 0.5 / (bx * cy - by * cx);
+    const double x = (cy * bl - by * cl) * d, y = (bx * cl - cx * bl) * d;
+    ux = ax + x;
+    uy = ay + y;
+    return x * x + y * y;
+  }
+
+  int hashKey(int i) const {
+    const double dx = double(p_[i].x - centre_.x), dy = double(p_[i].y - centre_.y);
+    const double s = std::abs(dx) + std::abs(dy);
+    const double pa = s == 0 ? 0 : (dy > 0 ? 3 - dx / s : 1 + dx / s) / 4;  // pseudo-angle in [0, 1]
+    return static_cast<int>(std::floor(pa * hash_size_)) % hash_size_;
+  }
+  void hashInsert(int i) { hash_[hashKey(i)] = i; }
+
+  int addTriangle(int a, int b, int c, int oa, int ob, int oc) {
+    const int t = static_cast<int>(v_.size());
+    v_.push_back(a);
+    v_.push_back(b);
+    v_.push_back(c);
+    opp_.push_back(kNone);
+    opp_.push_back(kNone);
+    opp_.push_back(kNone);
+    link(t, oa);
+    link(t + 1, ob);
+    link(t + 2, oc);
+    return t;
+  }
+
+  void link(int a, int b) {
+    opp_[a] = b;
+    if (b != kNone) opp_[b] = a;
+  }
+
+  bool visible(int e, int p) const { return orient(p_[e], p_[hull_next_[e]], p_[p]) < 0; }
+
+  /// Sweep step: `id` outside the current hull. Hull half-edges are kept in hull_tri_ before
+  /// every legalize(), so flips can move them (see flip()).
+  bool addOutside(int id) {
+    int start = kNone;
+    const int key = hashKey(id);
+    for (int j = 0; j < hash_size_; ++j) {
+      start = hash_[(key + j) % hash_size_];
+      if (start != kNone && hull_next_[start] != kNone) break;
+      start = kNone;
+    }
+    if (start == kNone) start = hull_start_;
+    start = hull_prev_[start];
+    int e = start;
+    while (!visible(e, id)) {
+      e = hull_next_[e];
+      if (e == start) return false;  // inside the hull
+    }
+    int t = addTriangle(e, id, hull_next_[e], kNone, kNone, hull_tri_[e]);
+    hull_tri_[id] = t + 1;
+    hull_tri_[e] = t;
+    legalize(t + 2);
+    int n = hull_next_[e];
+    while (visible(n, id)) {  // walk forward over visible edges
+      const int q = hull_next_[n];
+      t = addTriangle(n, id, q, hull_tri_[id], kNone, hull_tri_[n]);
+      hull_tri_[id] = t + 1;
+      legalize(t + 2);
+      hull_next_[n] = kNone;  // n leaves the hull
+      n = q;
+    }
+    if (e == start) {  // walk backward
+      while (true) {
+        const int q = hull_prev_[e];
+        if (!visible(q, id)) break;
+        t = addTriangle(q, id, e, kNone, hull_tri_[e], hull_tri_[q]);
+        hull_tri_[q] = t;
+        legalize(t + 2);
+        hull_next_[e] = kNone;
+        e = q;
+      }
+    }
+    hull_start_ = e;
+    hull_prev_[id] = e;
+    hull_next_[e] = id;
+    hull_prev_[n] = id;
+    hull_next_[id] = n;
+    hashInsert(id);
+    hashInsert(e);
+    return true;
+  }
+
+  /// Records h as its start vertex's hull half-edge when it lies on the boundary.
+  void noteBoundary(int h) {
+    if (opp_[h] == kNone) hull_tri_[v_[h]] = h;
+  }
+
+  void setTriangle(int t, int a, int b, int c) {
+    v_[t] = a;
+    v_[t + 1] = b;
+    v_[t + 2] = c;
+  }
+
+  /// Fallback for a point inside the triangulation (only near the seed, where the distance
+  /// order does not guarantee it is outside): split its triangle or edge, then legalize.
+  void addInside(int id) {
+    const P& q = p_[id];
+    for (std::size_t t0 = 0; t0 < v_.size(); t0 += 3) {
+      const int t = static_cast<int>(t0);
+      const int a = v_[t], b = v_[t + 1], c = v_[t + 2];
+      const i64 o0 = orient(p_[a], p_[b], q), o1 = orient(p_[b], p_[c], q), o2 = orient(p_[c], p_[a], q);
+      if (o0 < 0 || o1 < 0 || o2 < 0) continue;
+      if (o0 == 0) return splitEdge(t, id);
+      if (o1 == 0) return splitEdge(t + 1, id);
+      if (o2 == 0) return splitEdge(t + 2, id);
+      const int ob = opp_[t + 1], oc = opp_[t + 2];
+      v_[t + 2] = id;  // (a, b, c) -> (a, b, id), (b, c, id), (c, a, id)
+      const int t1 = addTriangle(b, c, id, ob, kNone, t + 1);
+      const int t2 = addTriangle(c, a, id, oc, t + 2, t1 + 1);
+      noteBoundary(t1);
+      noteBoundary(t2);
+      legalize(t);
+      legalize(t1);
+      legalize(t2);
+      return;
+    }
+  }
+
+  /// Splits the edge of half-edge h (a -> b, in triangle (a, b, c)) at point id.
+  void splitEdge(int h, int id) {
+    const int t = h - h % 3;
+    const int a = v_[h], b = v_[nextHalf(h)], c = v_[prevHalf(h)];
+    const int oh = opp_[h], obc = opp_[nextHalf(h)], oca = opp_[prevHalf(h)];
+    setTriangle(t, c, a, id);  // (c, a, id) and (b, c, id)
+    link(t, oca);
+    opp_[t + 1] = kNone;
+    opp_[t + 2] = kNone;
+    const int tb = addTriangle(b, c, id, obc, t + 2, kNone);
+    noteBoundary(t);
+    noteBoundary(tb);
+    if (oh == kNone) {  // a hull edge: the hull gains id between a and b
+      hull_next_[a] = id, hull_prev_[id] = a, hull_next_[id] = b, hull_prev_[b] = id;
+      hull_tri_[a] = t + 1;
+      hull_tri_[id] = tb + 2;
+      legalize(t);
+      legalize(tb);
+      return;
+    }
+    const int u = oh - oh % 3;  // the other side (b, a, d) -> (a, d, id) and (d, b, id)
+    const int d = v_[prevHalf(oh)];
+    const int oad = opp_[nextHalf(oh)], odb = opp_[prevHalf(oh)];
+    setTriangle(u, a, d, id);
+    link(u, oad);
+    link(u + 2, t + 1);  // id -> a  with  a -> id
+    opp_[u + 1] = kNone;
+    const int ud = addTriangle(d, b, id, odb, kNone, u + 1);
+    link(ud + 1, tb + 2);  // b -> id  with  id -> b
+    noteBoundary(u);
+    noteBoundary(ud);
+    legalize(t);
+    legalize(tb);
+    legalize(u);
+    legalize(ud);
+  }
+
+  /// Restores the Delaunay property across half-edge a (whose triangle holds the new point
+  /// opposite a), flipping recursively.
+  void legalize(int a) {
+    stack_.clear();
+    stack_.push_back(a);
+    while (!stack_.empty()) {
+      a = stack_.back();
+      stack_.pop_back();
+      const int b = opp_[a];
+      if (b == kNone) continue;
+      const int an = nextHalf(a), ap = prevHalf(a), bn = nextHalf(b), bp = prevHalf(b);
+      const int p0 = v_[a], p1 = v_[an], pl = v_[ap], pr = v_[bp];
+      if (!inCircle(p_[p0], p_[p1], p_[pl], p_[pr], rank_[p0], rank_[p1], rank_[pl], rank_[pr])) continue;
+      // (p0, p1, pl) + (p1, p0, pr) -> (pr, p1, pl) + (pl, p0, pr)
+      v_[a] = pr;
+      v_[b] = pl;
+      const int hal = opp_[ap], har = opp_[bp];
+      link(a, har);
+      link(b, hal);
+      link(ap, bp);
+      if (har == kNone) hull_tri_[pr] = a;  // edge pr -> p1 moved from bp to a
+      if (hal == kNone) hull_tri_[pl] = b;  // edge pl -> p0 moved from ap to b
+      stack_.push_back(a);
+      stack_.push_back(bn);
+    }
+  }
+
+  std::vector<P> p_;
+  std::vector<int> rank_;
+  std::vector<int> order_, v_, opp_, hull_next_, hull_prev_, hull_tri_, hash_, stack_;
+  int s0_ = kNone, s1_ = kNone, s2_ = kNone, hull_start_ = kNone, hash_size_ = 1;
+  P centre_{0, 0};
+};
+
+}  // namespace
+
+Delaunay2dResult delaunay2d(const std::vector<Eigen::Vector2d>& points, double quantum,
+                            const std::vector<int>& tie_rank) {
+  if (!(quantum > 0)) throw InvalidArgument("delaunay2d: quantum must be > 0");
+  Delaunay2dResult result;
+  result.duplicate_of.assign(points.size(), -1);
+  if (points.empty()) return result;
+  Eigen::Vector2d lo = points[0], hi = points[0];
+  for (const auto& p : points) {
+    if (!p.allFinite()) throw InvalidArgument("delaunay2d: non-finite coordinate");
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
+  }
+  if ((hi - lo).maxCoeff() / quantum > double(1 << 29)) {  // keeps orient() within 64 bits
+    throw InvalidArgument("delaunay2d: coordinate span / quantum exceeds 2^29; use a larger quantum");
+  }
+  std::vector<P> q(points.size());
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    q[i] = {static_cast<i64>(std::llround((points[i].x() - lo.x()) / quantum)),
+            static_cast<i64>(std::llround((points[i].y() - lo.y()) / quantum))};
+  }
+  std::unordered_map<i64, int> seen;
+  seen.reserve(points.size() * 2);
+  std::vector<int> ids;
+  ids.reserve(points.size());
+  for (std::size_t i = 0; i < q.size(); ++i) {
+    const auto [it, inserted] = seen.emplace((q[i].x << 31) ^ q[i].y, static_cast<int>(i));
+    if (inserted) ids.push_back(static_cast<int>(i));
+    else result.duplicate_of[i] = it->second;
+  }
+  std::vector<int> rank = tie_rank;
+  if (rank.empty()) {
+    rank.resize(points.size());
+    std::iota(rank.begin(), rank.end(), 0);
+  } else if (rank.size() != points.size()) {
+    throw InvalidArgument("delaunay2d: tie_rank must be empty or have one entry per point");
+  }
+  Triangulator t(std::move(q), std::move(rank));
+  result.triangles = t.run(ids);
+  return result;
+}
+
+}  // namespace itmnav::terrain

@@ -1,0 +1,387 @@
+#include "itmnav/terrain/polar_triangulation.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <unordered_map>
+
+#include "itmnav/core/errors.h"
+#include "itmnav/core/geometry.h"
+#include "itmnav/terrain/delaunay_2d.h"
+
+namespace itmnav::terrain {
+namespace {
+
+struct Direction {
+  double az, el, range;
+  int sample;
+};
+
+/// One return per direction: the nearest (see TriangulationOptions).
+std::vector<Direction> uniqueDirections(const PolarScan& scan, double quantum, std::size_t& merged) {
+  std::unordered_map<std::uint64_t, int> index;
+  index.reserve(scan.samples.size() * 2);
+  std::vector<Direction> out;
+  out.reserve(scan.samples.size());
+  for (std::size_t i = 0; i < scan.samples.size(); ++i) {
+    const auto& s = scan.samples[i];
+    if (!(s.range > 0) || !std::isfinite(s.range)) continue;
+    const double az = wrapTwoPi(s.azimuth);
+    const auto qa = static_cast<std::uint64_t>(std::llround(az / quantum));
+    const auto qe = static_cast<std::uint64_t>(std::llround((s.elevation + M_PI) / quantum));
+    const auto [it, fresh] = index.emplace((qa << 32) ^ qe, static_cast<int>(out.size()));
+    if (fresh) {
+      out.push_back({az, s.elevation, s.range, static_cast<int>(i)});
+    } else {
+      ++merged;
+      Direction& d = out[it->second];
+      if (s.range < d.range) d = {az, s.elevation, s.range, static_cast<int>(i)};
+    }
+  }
+  return out;
+}
+
+PolarMesh makeVertices(const PolarScan& scan, const std::vector<Direction>& dirs) {
+  PolarMesh m;
+  m.sensor_pose = scan.sensor_pose;
+  const std::size_t n = dirs.size();
+  m.mesh.vertices.reserve(n);
+  m.azimuth.reserve(n);
+  m.elevation.reserve(n);
+  m.range.reserve(n);
+  m.sample.reserve(n);
+  for (const auto& d : dirs) {
+    m.mesh.vertices.push_back(d.range * polarDirection(d.az, d.el));
+    m.azimuth.push_back(d.az);
+    m.elevation.push_back(d.el);
+    m.range.push_back(d.range);
+    m.sample.push_back(d.sample);
+  }
+  return m;
+}
+
+/// Twice the signed area of (a, b, c) in (azimuth, elevation), azimuths unwrapped about a's.
+double paramOrient(const PolarMesh& m, int a, int b, int c) {
+  const double ab = wrapPi(m.azimuth[b] - m.azimuth[a]), ac = wrapPi(m.azimuth[c] - m.azimuth[a]);
+  const double eb = m.elevation[b] - m.elevation[a], ec = m.elevation[c] - m.elevation[a];
+  return ab * ec - eb * ac;
+}
+
+/// Appends (a, b, c) clockwise in (azimuth, elevation), i.e. with its normal facing the sensor.
+void addFacingSensor(PolarMesh& m, int a, int b, int c) {
+  if (paramOrient(m, a, b, c) > 0) std::swap(b, c);
+  m.mesh.triangles.emplace_back(a, b, c);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Grid path: rows of constant elevation, columns of constant azimuth step (rows may be shifted
+// by whole columns, as Ouster's staggered beams are). O(n).
+
+struct GridLayout {
+  int rows = 0, cols = 0;      // cols after de-staggering (wider than the scan's when not a full turn)
+  bool full_turn = false;
+  std::vector<int> cell;       // rows*cols -> direction index or -1
+};
+
+bool buildGrid(const PolarScan& scan, const std::vector<Direction>& dirs, GridLayout& g, std::string& why) {
+  if (!scan.organized()) return why = "the scan is not organized (no rows/cols)", false;
+  const int R = scan.rows, C = scan.cols;
+  std::vector<int> raw(static_cast<std::size_t>(R) * C, -1);
+  for (std::size_t i = 0; i < dirs.size(); ++i) {
+    const auto& s = scan.samples[dirs[i].sample];
+    if (s.row < 0 || s.row >= R || s.col < 0 || s.col >= C) return why = "a sample has no valid row/col", false;
+    int& slot = raw[static_cast<std::size_t>(s.row) * C + s.col];
+    if (slot < 0 || dirs[i].range < dirs[slot].range) slot = static_cast<int>(i);
+  }
+  // Azimuth step from adjacent cells of a row.
+  std::vector<double> steps;
+  for (int r = 0; r < R; ++r) {
+    for (int c = 0; c + 1 < C; ++c) {
+      const int a = raw[static_cast<std::size_t>(r) * C + c], b = raw[static_cast<std::size_t>(r) * C + c + 1];
+      if (a >= 0 && b >= 0) steps.push_back(wrapPi(dirs[b].az - dirs[a].az));
+    }
+  }
+  if (steps.size() < 2) return why = "too few adjacent returns to find the azimuth step", false;
+  std::nth_element(steps.begin(), steps.begin() + steps.size() / 2, steps.end());
+  const double step = steps[steps.size() / 2];
+  if (std::abs(step) < 1e-9) return why = "zero azimuth step", false;
+  g.full_turn = std::abs(C * std::abs(step) - 2 * M_PI) < 0.5 * std::abs(step);
+  // Rows: constant elevation, strictly ordered.
+  std::vector<double> row_el(R, std::nan(""));
+  for (int r = 0; r < R; ++r) {
+    double lo = 1e9, hi = -1e9;
+    for (int c = 0; c < C; ++c) {
+      const int i = raw[static_cast<std::size_t>(r) * C + c];
+      if (i < 0) continue;
+      lo = std::min(lo, dirs[i].el);
+      hi = std::max(hi, dirs[i].el);
+    }
+    if (hi < lo) continue;
+    row_el[r] = 0.5 * (lo + hi);
+    if (hi - lo > 1e-4 + 0.01 * std::abs(step)) return why = "elevation varies along row " + std::to_string(r), false;
+  }
+  double el_step = 0;
+  int prev = -1;
+  for (int r = 0; r < R; ++r) {
+    if (std::isnan(row_el[r])) continue;
+    if (prev >= 0) {
+      const double d = row_el[r] - row_el[prev];
+      if (d == 0 || (el_step != 0 && (d > 0) != (el_step > 0))) return why = "row elevations are not monotonic", false;
+      el_step = d;
+    }
+    prev = r;
+  }
+  // Rows: azimuth strictly monotonic along the columns, about one step per column.
+  for (int r = 0; r < R; ++r) {
+    int last = -1;
+    for (int c = 0; c < C; ++c) {
+      const int i = raw[static_cast<std::size_t>(r) * C + c];
+      if (i < 0) continue;
+      if (last >= 0) {
+        const int k = raw[static_cast<std::size_t>(r) * C + last];
+        const double d = wrapPi(dirs[i].az - dirs[k].az) / step;  // in steps, > 0 when monotonic
+        const int gap = c - last;
+        if (gap * std::abs(step) < M_PI && !(d > 0.5 * gap && d < 1.5 * gap)) {
+          return why = "row " + std::to_string(r) + " does not advance one azimuth step per column", false;
+        }
+      }
+      last = c;
+    }
+  }
+  // De-stagger: shift each row by whole columns so columns line up (Ouster beams sit at
+  // different azimuth offsets). Each row's shift is found against the previous row.
+  std::vector<int> shift(R, 0);
+  int min_shift = 0, max_shift = 0, prev_row = -1;
+  for (int r = 0; r < R; ++r) {
+    if (std::isnan(row_el[r])) continue;
+    if (prev_row >= 0) {
+      std::vector<double> offsets;
+      for (int c = 0; c < C; ++c) {
+        const int a = raw[static_cast<std::size_t>(r) * C + c], b = raw[static_cast<std::size_t>(prev_row) * C + c];
+        if (a >= 0 && b >= 0) offsets.push_back(wrapPi(dirs[a].az - dirs[b].az));
+      }
+      if (offsets.empty()) return why = "rows " + std::to_string(prev_row) + " and " + std::to_string(r) + " share no column", false;
+      std::nth_element(offsets.begin(), offsets.begin() + offsets.size() / 2, offsets.end());
+      // Whole steps only (towards zero): a VLP-16's firing order staggers lasers by about half a
+      // step, which is no reason to shift.
+      shift[r] = shift[prev_row] + static_cast<int>(std::trunc(offsets[offsets.size() / 2] / step));
+    }
+    min_shift = std::min(min_shift, shift[r]);
+    max_shift = std::max(max_shift, shift[r]);
+    prev_row = r;
+  }
+  g.rows = R;
+  g.cols = g.full_turn ? C : C + max_shift - min_shift;
+  g.cell.assign(static_cast<std::size_t>(g.rows) * g.cols, -1);
+  for (int r = 0; r < R; ++r) {
+    for (int c = 0; c < C; ++c) {
+      const int i = raw[static_cast<std::size_t>(r) * C + c];
+      if (i < 0) continue;
+      const int cc = g.full_turn ? ((c + shift[r]) % C + C) % C : c + shift[r] - min_shift;
+      g.cell[static_cast<std::size_t>(r) * g.cols + cc] = i;
+    }
+  }
+  // Adjacent rows: after de-staggering, cells of a column within one step of each other (quads
+  // stay simple whatever the skew, since rows are monotonic; this keeps them well shaped).
+  prev_row = -1;
+  for (int r = 0; r < g.rows; ++r) {
+    if (std::isnan(row_el[r])) continue;
+    if (prev_row >= 0) {
+      for (int c = 0; c < g.cols; ++c) {
+        const int a = g.cell[static_cast<std::size_t>(r) * g.cols + c], b = g.cell[static_cast<std::size_t>(prev_row) * g.cols + c];
+        if (a >= 0 && b >= 0 && std::abs(wrapPi(dirs[a].az - dirs[b].az)) > std::abs(step)) {
+          return why = "rows " + std::to_string(prev_row) + " and " + std::to_string(r) + " are not aligned in azimuth at column " + std::to_string(c), false;
+        }
+      }
+    }
+    prev_row = r;
+  }
+  return true;
+}
+
+void triangulateGrid(PolarMesh& m, const GridLayout& g) {
+  const int col_quads = g.full_turn ? g.cols : g.cols - 1;
+  m.mesh.triangles.reserve(2 * m.vertexCount());
+  auto at = [&](int r, int c) { return g.cell[static_cast<std::size_t>(r) * g.cols + (c % g.cols)]; };
+  for (int r = 0; r + 1 < g.rows; ++r) {
+    for (int c = 0; c < col_quads; ++c) {
+      const int a = at(r, c), b = at(r, c + 1), cc = at(r + 1, c + 1), d = at(r + 1, c);
+      const int valid = (a >= 0) + (b >= 0) + (cc >= 0) + (d >= 0);
+      if (valid < 3) continue;
+      if (valid == 3) {
+        int t[3], k = 0;
+        for (int v : {a, b, cc, d}) if (v >= 0) t[k++] = v;
+        addFacingSensor(m, t[0], t[1], t[2]);
+        continue;
+      }
+      // Both diagonals: keep the valid one; of two valid ones the Delaunay one in (az, el),
+      // and on a tie (a regular grid is co-circular) the shorter in 3D.
+      const double s1 = paramOrient(m, a, b, cc), s2 = paramOrient(m, a, cc, d);
+      const double s3 = paramOrient(m, a, b, d), s4 = paramOrient(m, b, cc, d);
+      const bool ac_ok = s1 * s2 > 0, bd_ok = s3 * s4 > 0;
+      bool use_ac = ac_ok;
+      if (ac_ok && bd_ok) {
+        const double len_ac = (m.mesh.vertices[a] - m.mesh.vertices[cc]).squaredNorm();
+        const double len_bd = (m.mesh.vertices[b] - m.mesh.vertices[d]).squaredNorm();
+        // In-circle of d against (a, b, c) in the parameter plane, oriented.
+        const double ax = 0, ay = 0;
+        const double bx = wrapPi(m.azimuth[b] - m.azimuth[a]), by = m.elevation[b] - m.elevation[a];
+        const double cx = wrapPi(m.azimuth[cc] - m.azimuth[a]), cy = m.elevation[cc] - m.elevation[a];
+        const double dx = wrapPi(m.azimuth[d] - m.azimuth[a]), dy = m.elevation[d] - m.elevation[a];
+        auto lift = [](double x, double y) { return x * x + y * y; };
+        const double adx = ax - dx, ady = ay - dy, bdx = bx - dx, bdy = by - dy, cdx = cx - dx, cdy = cy - dy;
+        double det = lift(adx, ady) * (bdx * cdy - bdy * cdx) - lift(bdx, bdy) * (adx * cdy - ady * cdx) +
+                     lift(cdx, cdy) * (adx * bdy - ady * bdx);
+        if (s1 < 0) det = -det;
+        const double scale = std::pow(lift(bx, by) + lift(cx, cy) + lift(dx, dy), 2);
+        if (std::abs(det) <= 1e-9 * scale) use_ac = len_ac <= len_bd;
+        else use_ac = det < 0;  // d outside circle(a, b, c): diagonal a-c is Delaunay
+      }
+      if (use_ac) {
+        addFacingSensor(m, a, b, cc);
+        addFacingSensor(m, a, cc, d);
+      } else if (bd_ok) {
+        addFacingSensor(m, a, b, d);
+        addFacingSensor(m, b, cc, d);
+      }
+    }
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// General path: Delaunay of (azimuth, elevation). A 360 degree scan gets ghost copies of the
+// first azimuth band appended past 2*pi; of the duplicated triangles only those whose centroid
+// lies in [band/2, 2*pi + band/2) are kept, so the seam is closed exactly once.
+
+bool coversFullTurn(const std::vector<Direction>& dirs) {
+  if (dirs.size() < 3) return false;
+  std::vector<double> az;
+  az.reserve(dirs.size());
+  for (const auto& d : dirs) az.push_back(d.az);
+  std::sort(az.begin(), az.end());
+  double gap = az.front() + 2 * M_PI - az.back();
+  for (std::size_t i = 1; i < az.size(); ++i) gap = std::max(gap, az[i] - az[i - 1]);
+  // Any azimuth gap narrower than this is bridged by triangles that the filters judge.
+  return gap < 15.0 * M_PI / 180;
+}
+
+/// Interiors of two parameter-space triangles overlap (shared edges/vertices only touch).
+bool overlaps(const std::array<Eigen::Vector2d, 3>& a, const std::array<Eigen::Vector2d, 3>& b) {
+  for (const auto* t : {&a, &b}) {
+    for (int k = 0; k < 3; ++k) {
+      const Eigen::Vector2d e = (*t)[(k + 1) % 3] - (*t)[k];
+      const Eigen::Vector2d n(-e.y(), e.x());
+      double amin = 1e300, amax = -1e300, bmin = 1e300, bmax = -1e300;
+      for (const auto& p : a) amin = std::min(amin, n.dot(p)), amax = std::max(amax, n.dot(p));
+      for (const auto& p : b) bmin = std::min(bmin, n.dot(p)), bmax = std::max(bmax, n.dot(p));
+      const double eps = 1e-9 * n.squaredNorm();
+      if (amax <= bmin + eps || bmax <= amin + eps) return false;
+    }
+  }
+  return true;
+}
+
+void triangulateGeneral(PolarMesh& m, double quantum) {
+  const std::size_t n = m.vertexCount();
+  // Exact integer lattice, the ghost copy exactly one turn further, ties broken by the owning
+  // vertex: both sides of the seam triangulate alike.
+  const auto turn = std::llround(2 * M_PI / quantum);
+  std::vector<Eigen::Vector2d> pts;
+  std::vector<int> owner;
+  pts.reserve(n + n / 8);
+  owner.reserve(n + n / 8);
+  auto lattice = [&](std::size_t i) {
+    return Eigen::Vector2d(double(std::llround(m.azimuth[i] / quantum)),
+                           double(std::llround((m.elevation[i] + M_PI / 2) / quantum)));
+  };
+  for (std::size_t i = 0; i < n; ++i) {
+    pts.push_back(lattice(i));
+    owner.push_back(static_cast<int>(i));
+  }
+  const double band = 10.0 * M_PI / 180;
+  if (m.full_turn) {
+    for (std::size_t i = 0; i < n; ++i) {
+      if (m.azimuth[i] < band) {
+        pts.push_back(lattice(i) + Eigen::Vector2d(double(turn), 0));
+        owner.push_back(static_cast<int>(i));
+      }
+    }
+  }
+  const Delaunay2dResult dt = delaunay2d(pts, 1.0, owner);
+  const double to_rad = quantum;
+  std::vector<int> near_seam;
+  m.mesh.triangles.reserve(dt.triangles.size());
+  for (const auto& t : dt.triangles) {
+    if (m.full_turn) {
+      const double x0 = pts[t[0]].x() * to_rad, x1 = pts[t[1]].x() * to_rad, x2 = pts[t[2]].x() * to_rad;
+      const double centroid = (x0 + x1 + x2) / 3;
+      if (centroid < 0.5 * band || centroid >= 2 * M_PI + 0.5 * band) continue;
+      // Triangles wider than half the ghost band depend on points outside it: not seamless.
+      if (std::max({x0, x1, x2}) - std::min({x0, x1, x2}) > 0.5 * band) continue;
+    }
+    const int a = owner[t[0]], b = owner[t[1]], c = owner[t[2]];
+    if (a == b || b == c || a == c) continue;
+    // Delaunay gives counter-clockwise; reverse so the normal faces the sensor.
+    if (m.full_turn && std::abs(wrapPi(m.azimuth[a] - 0.5 * band)) < 0.3 * band) near_seam.push_back(static_cast<int>(m.mesh.triangles.size()));
+    m.mesh.triangles.emplace_back(a, c, b);
+  }
+  if (near_seam.empty()) return;
+  // Where both sides still disagree (big empty circles at the data's edge), drop the larger
+  // of two overlapping triangles: a small hole, never an overlap.
+  auto param = [&](int t) {
+    std::array<Eigen::Vector2d, 3> p;
+    const auto& tri = m.mesh.triangles[t];
+    for (int k = 0; k < 3; ++k) p[k] = Eigen::Vector2d(wrapPi(m.azimuth[tri[k]] - 0.5 * band), m.elevation[tri[k]]);
+    return p;
+  };
+  auto area = [](const std::array<Eigen::Vector2d, 3>& p) {
+    return std::abs((p[1] - p[0]).x() * (p[2] - p[0]).y() - (p[1] - p[0]).y() * (p[2] - p[0]).x());
+  };
+  std::vector<char> drop(m.triangleCount(), 0);
+  for (std::size_t i = 0; i < near_seam.size(); ++i) {
+    const auto pi = param(near_seam[i]);
+    for (std::size_t j = i + 1; j < near_seam.size(); ++j) {
+      if (drop[near_seam[i]] || drop[near_seam[j]]) continue;
+      const auto pj = param(near_seam[j]);
+      if (overlaps(pi, pj)) drop[area(pi) >= area(pj) ? near_seam[i] : near_seam[j]] = 1;
+    }
+  }
+  std::size_t w = 0;
+  for (std::size_t t = 0; t < m.triangleCount(); ++t) {
+    if (!drop[t]) m.mesh.triangles[w++] = m.mesh.triangles[t];
+  }
+  m.mesh.triangles.resize(w);
+}
+
+}  // namespace
+
+PolarMesh triangulatePolar(const PolarScan& scan, const TriangulationOptions& options, TriangulationStats* stats) {
+  if (options.method != "auto" && options.method != "grid" && options.method != "delaunay") {
+    throw InvalidArgument("triangulation method must be auto, grid or delaunay, got '" + options.method + "'");
+  }
+  if (!(options.direction_quantum_rad > 0)) throw InvalidArgument("direction_quantum_rad must be > 0");
+  TriangulationStats local;
+  TriangulationStats& st = stats ? *stats : local;
+  st = {};
+  const std::vector<Direction> dirs = uniqueDirections(scan, options.direction_quantum_rad, st.duplicates_merged);
+  if (dirs.empty()) throw InvalidArgument("triangulatePolar: the scan has no returns");
+  PolarMesh m = makeVertices(scan, dirs);
+  GridLayout grid;
+  std::string why;
+  const bool grid_ok = options.method != "delaunay" && buildGrid(scan, dirs, grid, why);
+  if (options.method == "grid" && !grid_ok) throw InvalidArgument("grid triangulation impossible: " + why);
+  if (grid_ok) {
+    st.method = "grid";
+    m.full_turn = grid.full_turn;
+    triangulateGrid(m, grid);
+  } else {
+    st.method = "delaunay";
+    st.grid_rejected = why;
+    m.full_turn = coversFullTurn(dirs);
+    triangulateGeneral(m, options.direction_quantum_rad);
+  }
+  st.full_turn = m.full_turn;
+  return m;
+}
+
+}  // namespace itmnav::terrain

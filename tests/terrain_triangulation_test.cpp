@@ -1,0 +1,199 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "itmnav/core/geometry.h"
+#include "itmnav/io/scan_io.h"
+#include "itmnav/sim/random.h"
+#include "itmnav/terrain/delaunay_2d.h"
+#include "itmnav/terrain/polar_triangulation.h"
+#include "mesh_checks.h"
+#include "test_util.h"
+
+namespace itmnav {
+namespace {
+
+using terrain::delaunay2d;
+
+double orient2(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const Eigen::Vector2d& c) {
+  return (b - a).x() * (c - a).y() - (b - a).y() * (c - a).x();
+}
+
+bool strictlyInCircle(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const Eigen::Vector2d& c, const Eigen::Vector2d& d) {
+  const Eigen::Vector2d ad = a - d, bd = b - d, cd = c - d;
+  const double det = ad.squaredNorm() * (bd.x() * cd.y() - bd.y() * cd.x()) -
+                     bd.squaredNorm() * (ad.x() * cd.y() - ad.y() * cd.x()) +
+                     cd.squaredNorm() * (ad.x() * bd.y() - ad.y() * bd.x());
+  return det > 1e-9;
+}
+
+void expectDelaunay(const std::vector<Eigen::Vector2d>& pts, const terrain::Delaunay2dResult& r, std::size_t hull_vertices) {
+  std::size_t distinct = 0;
+  for (int d : r.duplicate_of) distinct += d < 0;
+  // Euler: a triangulation of n points with h on the hull has 2n - 2 - h triangles.
+  EXPECT_EQ(r.triangles.size(), 2 * distinct - 2 - hull_vertices);
+  for (const auto& t : r.triangles) {
+    ASSERT_GT(orient2(pts[t[0]], pts[t[1]], pts[t[2]]), 0);
+    for (std::size_t i = 0; i < pts.size(); ++i) {
+      if (r.duplicate_of[i] >= 0 || int(i) == t[0] || int(i) == t[1] || int(i) == t[2]) continue;
+      ASSERT_FALSE(strictlyInCircle(pts[t[0]], pts[t[1]], pts[t[2]], pts[i])) << "point " << i;
+    }
+  }
+}
+
+TEST(Delaunay2d, RandomPointsAreDelaunayOracle) {
+  for (std::uint64_t seed : {1u, 2u, 3u, 4u, 5u}) {
+    SCOPED_TRACE("seed " + std::to_string(seed));
+    sim::Rng rng(seed);
+    std::vector<Eigen::Vector2d> pts;
+    for (int i = 0; i < 300; ++i) pts.emplace_back(rng.uniform(-1, 1), rng.uniform(-1, 1));
+    // Corners make the hull known: 4 vertices.
+    for (const auto& c : {Eigen::Vector2d(-2, -2), Eigen::Vector2d(2, -2), Eigen::Vector2d(2, 2), Eigen::Vector2d(-2, 2)}) pts.push_back(c);
+    expectDelaunay(pts, delaunay2d(pts, 1e-8), 4);
+  }
+}
+
+TEST(Delaunay2d, RegularGridWithDuplicatesAndCollinearHull) {
+  std::vector<Eigen::Vector2d> pts;
+  const int n = 25;
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i) pts.emplace_back(0.01 * i, 0.02 * j);
+  pts.push_back(pts[37]);  // an exact duplicate
+  pts.emplace_back(0.01 * 3 + 1e-12, 0.02 * 4);  // a duplicate after snapping
+  const auto r = delaunay2d(pts, 1e-9);
+  EXPECT_EQ(r.duplicate_of[pts.size() - 2], 37);
+  EXPECT_GE(r.duplicate_of.back(), 0);
+  expectDelaunay(pts, r, 4 * (n - 1));
+}
+
+TEST(Delaunay2d, DegenerateInputs) {
+  EXPECT_TRUE(delaunay2d({}, 1e-6).triangles.empty());
+  EXPECT_TRUE(delaunay2d({{0, 0}, {1, 1}}, 1e-6).triangles.empty());
+  EXPECT_TRUE(delaunay2d({{0, 0}, {1, 1}, {2, 2}, {3, 3}}, 1e-6).triangles.empty());
+  EXPECT_EQ(delaunay2d({{0, 0}, {1, 0}, {0, 1}}, 1e-6).triangles.size(), 1u);
+}
+
+/// A synthetic organized 360 degree scan of a plane 1 m below the sensor.
+PolarScan planeScan(int rows, int cols, double el_top_deg, double el_step_deg, double hole_fraction, std::uint64_t seed) {
+  PolarScan s;
+  s.rows = rows;
+  s.cols = cols;
+  sim::Rng rng(seed);
+  for (int r = 0; r < rows; ++r) {
+    for (int c = 0; c < cols; ++c) {
+      if (rng.uniform() < hole_fraction) continue;
+      const double el = (el_top_deg - r * el_step_deg) * M_PI / 180;
+      const double az = 2 * M_PI * c / cols;
+      s.samples.push_back({az, el, 1.0 / std::sin(-el), 0.f, r, c});
+    }
+  }
+  return s;
+}
+
+TEST(PolarTriangulation, GridAndDelaunayAgreeAndNeverOverlap) {
+  for (double holes : {0.0, 0.15}) {
+    SCOPED_TRACE("holes " + std::to_string(holes));
+    const PolarScan scan = planeScan(12, 90, -10, 3, holes, 9);
+    terrain::TriangulationStats gs, ds;
+    terrain::TriangulationOptions go, dopt;
+    go.method = "grid";
+    dopt.method = "delaunay";
+    const auto grid = terrain::triangulatePolar(scan, go, &gs);
+    const auto del = terrain::triangulatePolar(scan, dopt, &ds);
+    EXPECT_EQ(gs.method, "grid");
+    EXPECT_EQ(ds.method, "delaunay");
+    EXPECT_TRUE(gs.full_turn);
+    EXPECT_TRUE(ds.full_turn);
+    for (const auto* m : {&grid, &del}) {
+      EXPECT_EQ(test::countParamOverlapsBrute(*m), 0u);
+      EXPECT_EQ(test::checkEmbedding(*m).total(), 0u);
+      EXPECT_EQ(test::countNonManifoldEdges(m->mesh), 0u);
+    }
+    if (holes == 0.0) {
+      // Complete grid: both are the full lattice, closed across the seam.
+      EXPECT_EQ(grid.triangleCount(), 2u * 11 * 90);
+      EXPECT_EQ(del.triangleCount(), 2u * 11 * 90);
+      EXPECT_EQ(test::countBoundaryEdges(grid.mesh), 2u * 90);  // top and bottom rows only
+      EXPECT_EQ(test::countBoundaryEdges(del.mesh), 2u * 90);
+    }
+  }
+}
+
+TEST(PolarTriangulation, SeamIsClosedOnA360Scan) {
+  const PolarScan scan = planeScan(8, 120, -20, 4, 0.0, 1);
+  for (const char* method : {"grid", "delaunay"}) {
+    terrain::TriangulationOptions o;
+    o.method = method;
+    const auto m = terrain::triangulatePolar(scan, o);
+    // Every vertex of an inner row has triangles on both sides of the 0/360 seam.
+    std::size_t across = 0;
+    for (const auto& t : m.mesh.triangles) {
+      double lo = 10, hi = -10;
+      for (int k = 0; k < 3; ++k) lo = std::min(lo, m.azimuth[t[k]]), hi = std::max(hi, m.azimuth[t[k]]);
+      across += hi - lo > M_PI;
+    }
+    EXPECT_EQ(across, 2u * 7) << method;
+    EXPECT_EQ(test::countBoundaryEdges(m.mesh), 2u * 120) << method;
+  }
+}
+
+TEST(PolarTriangulation, DuplicateDirectionsKeepTheNearest) {
+  PolarScan scan = planeScan(5, 40, -20, 5, 0.0, 2);
+  PolarSample echo = scan.samples[50];
+  echo.range *= 0.5;  // a nearer echo (vegetation) in the same direction
+  scan.samples.push_back(echo);
+  scan.samples.push_back(scan.samples[10]);
+  terrain::TriangulationStats st;
+  const auto m = terrain::triangulatePolar(scan, {}, &st);
+  EXPECT_EQ(st.duplicates_merged, 2u);
+  EXPECT_EQ(m.vertexCount(), 200u);
+  bool found = false;
+  for (std::size_t i = 0; i < m.vertexCount(); ++i) found |= std::abs(m.range[i] - echo.range) < 1e-12;
+  EXPECT_TRUE(found);
+  EXPECT_EQ(test::countParamOverlapsBrute(m), 0u);
+}
+
+TEST(PolarTriangulation, UnorganizedScanUsesDelaunay) {
+  PolarScan scan = planeScan(10, 60, -15, 3, 0.1, 3);
+  sim::Rng rng(4);
+  for (auto& s : scan.samples) {
+    s.row = s.col = -1;
+    s.azimuth = wrapTwoPi(s.azimuth + rng.uniform(-0.01, 0.01));
+  }
+  scan.rows = scan.cols = 0;
+  terrain::TriangulationStats st;
+  const auto m = terrain::triangulatePolar(scan, {}, &st);
+  EXPECT_EQ(st.method, "delaunay");
+  EXPECT_EQ(test::countParamOverlapsBrute(m), 0u);
+  EXPECT_EQ(test::checkEmbedding(m).total(), 0u);
+}
+
+TEST(PolarTriangulation, RealScansTriangulateWithoutOverlaps) {
+  const char* files[] = {"ouster-sdk-range-images/OS-1-32-G_v2.1.1_1024x10.polar.csv",
+                         "ouster-sdk-range-images/OS-0-128-U1_v2.3.0_1024x10.polar.csv",
+                         "mrpt-vlp16-single-rotation/vlp16_scan.polar.csv"};
+  int seen = 0;
+  for (const char* rel : files) {
+    const std::string path = test::sharedData(rel);
+    if (path.empty()) continue;
+    ++seen;
+    SCOPED_TRACE(rel);
+    const PolarScan scan = io::readScan(path);
+    terrain::TriangulationStats st;
+    const auto m = terrain::triangulatePolar(scan, {}, &st);
+    EXPECT_EQ(st.method, "grid") << st.grid_rejected;
+    EXPECT_TRUE(st.full_turn);
+    EXPECT_GT(m.triangleCount(), m.vertexCount());
+    const auto defects = test::checkEmbedding(m);
+    EXPECT_EQ(defects.total(), 0u) << defects.misoriented << " " << defects.bad_edges << " " << defects.bad_vertex_turns << " " << defects.boundary_crossings;
+    terrain::TriangulationOptions o;
+    o.method = "delaunay";
+    const auto d = terrain::triangulatePolar(scan, o);
+    const auto dd = test::checkEmbedding(d);
+    EXPECT_EQ(dd.total(), 0u) << dd.misoriented << " " << dd.bad_edges << " " << dd.bad_vertex_turns << " " << dd.boundary_crossings;
+  }
+  if (seen == 0) GTEST_SKIP() << "../shared/data scans are absent";
+}
+
+}  // namespace
+}  // namespace itmnav
