@@ -32,3 +32,14 @@ target_sources(itmnav_lib PRIVATE
   terrain/polar_mesh.cpp
   terrain/polar_triangulation.cpp
 )
+target_sources(itmnav_lib PRIVATE
+  core/distance.cpp
+  terrain/artifact_filters.cpp
+  terrain/decimation.cpp
+)
+target_sources(itmnav_lib PRIVATE
+  common/embree_scene.cpp
+  terrain/mesh_distance.cpp
+  terrain/itm.cpp
+  terrain/scan_to_itm.cpp
+)

@@ -14,7 +14,7 @@ TEST(Cli, VersionAndHelp) {
   std::string out;
   EXPECT_EQ(runCli("--version", &out), 0);
   EXPECT_NE(out.find("itmnav"), std::string::npos);
-  for (const char* sub : {"demo", "terrain", "scan", "info"}) {
+  for (const char* sub : {"demo", "terrain", "scan", "info", "mesh"}) {
     EXPECT_EQ(runCli(std::string(sub) + " --help", &out), 0) << sub;
     EXPECT_NE(out.find("--"), std::string::npos) << sub;
   }
@@ -64,6 +64,34 @@ TEST(Cli, ScanOutsideWorldKeepsExistingOutput) {
   EXPECT_EQ(runCli("scan --world " + dir.file("w") + " --at 500,500 --out " + dir.file("s.csv"), &out), 1);
   EXPECT_NE(out.find("outside the world"), std::string::npos) << out;
   EXPECT_EQ(test::readText(dir.file("s.csv")), "precious");
+}
+
+}  // namespace
+}  // namespace itmnav
+
+namespace itmnav {
+namespace {
+
+TEST(Cli, MeshWritesItmAndReport) {
+  const std::string scan = test::sharedData("mrpt-vlp16-single-rotation/vlp16_scan.polar.csv");
+  if (scan.empty()) GTEST_SKIP() << "../shared/data/mrpt-vlp16-single-rotation is absent";
+  test::TempDir dir;
+  std::string out;
+  ASSERT_EQ(test::runCli("mesh " + scan + " --out " + dir.file("itm.ply") + " --report " + dir.file("r.json") +
+                             " --filtered-out " + dir.file("f.ply") + " --target-ratio 0.9 --max-error 0.02 --frame world", &out), 0) << out;
+  const auto r = nlohmann::json::parse(test::readText(dir.file("r.json")));
+  for (const char* key : {"input_points", "triangles_delaunay", "removed_by_filter", "triangles_filtered", "vertices_out",
+                          "triangles_out", "decimation_ratio_points", "decimation_ratio_triangles", "max_error_m",
+                          "max_error_reverse_m", "timings_ms"}) {
+    EXPECT_TRUE(r.contains(key)) << key;
+  }
+  for (const char* key : {"range_ratio", "perimeter", "incidence"}) EXPECT_TRUE(r["removed_by_filter"].contains(key)) << key;
+  for (const char* key : {"triangulate", "filter", "decimate", "total"}) EXPECT_TRUE(r["timings_ms"].contains(key)) << key;
+  EXPECT_EQ(r["input_points"], 22591);
+  EXPECT_LE(r["max_error_m"].get<double>(), 0.02 + 1e-6);
+  ASSERT_EQ(test::runCli("info " + dir.file("itm.ply"), &out), 0) << out;
+  EXPECT_NE(out.find("slope_deg"), std::string::npos);
+  EXPECT_EQ(test::runCli("mesh " + dir.file("missing.csv") + " --out " + dir.file("x.ply"), &out), 1);
 }
 
 }  // namespace

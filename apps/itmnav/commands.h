@@ -11,5 +11,6 @@ void addTerrainCommand(CLI::App& app, const GlobalOptions& global);
 void addScanCommand(CLI::App& app, const GlobalOptions& global);
 void addInfoCommand(CLI::App& app, const GlobalOptions& global);
 void addDemoCommand(CLI::App& app, const GlobalOptions& global);
+void addMeshCommand(CLI::App& app, const GlobalOptions& global);
 
 }  // namespace itmnav::cli

@@ -79,6 +79,25 @@ void bind(SectionBinder& b, sim::LidarOptions& o) {
   b.finish();
 }
 
+void bind(SectionBinder& b, terrain::TriangulationOptions& o) {
+  b.field("direction_quantum_rad", o.direction_quantum_rad);
+  b.field("method", o.method);
+  b.finish();
+}
+
+void bind(SectionBinder& b, terrain::FilterOptions& o) {
+  b.field("min_range_ratio", o.min_range_ratio);
+  b.field("max_perimeter_m", o.max_perimeter_m);
+  b.field("max_incidence_deg", o.max_incidence_deg);
+  b.finish();
+}
+
+void bind(SectionBinder& b, terrain::DecimationOptions& o) {
+  b.field("max_error_m", o.max_error_m);
+  b.field("target_ratio", o.target_ratio);
+  b.finish();
+}
+
 }  // namespace
 
 PipelineConfig loadConfig(const std::string& path) {
@@ -97,7 +116,10 @@ PipelineConfig loadConfig(const std::string& path) {
   if (!root.IsMap()) throw ConfigError(path + ": expected a mapping of sections (terrain, lidar)");
   for (const auto& kv : root) {
     const auto key = kv.first.as<std::string>();
-    if (key != "terrain" && key != "lidar") throw ConfigError(path + ": unknown section '" + key + "': expected terrain or lidar");
+    static const std::set<std::string> sections = {"terrain", "lidar", "triangulation", "filters", "decimation"};
+    if (!sections.count(key)) {
+      throw ConfigError(path + ": unknown section '" + key + "': expected terrain, lidar, triangulation, filters or decimation");
+    }
   }
   SectionBinder terrain(root["terrain"], "terrain", path);
   bind(terrain, config.terrain);
@@ -105,6 +127,12 @@ PipelineConfig loadConfig(const std::string& path) {
   sim::LidarOptions probe;  // reject bad lidar keys now, not at scan time
   SectionBinder lidar(config.lidar, "lidar", path);
   bind(lidar, probe);
+  SectionBinder triangulation(root["triangulation"], "triangulation", path);
+  bind(triangulation, config.itm.triangulation);
+  SectionBinder filters(root["filters"], "filters", path);
+  bind(filters, config.itm.filters);
+  SectionBinder decimation(root["decimation"], "decimation", path);
+  bind(decimation, config.itm.decimation);
   return config;
 }
 

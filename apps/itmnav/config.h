@@ -2,6 +2,9 @@
 //
 //   terrain: { width_m: 60, cell_m: 0.05, rock_density_scale: 1.5 }   # sim::TerrainOptions
 //   lidar:   { mast_height_m: 1.0, range_noise_m: 0.02 }              # sim::LidarOptions
+//   triangulation: { method: auto }                                   # terrain::TriangulationOptions
+//   filters: { min_range_ratio: 0.8 }                                 # terrain::FilterOptions
+//   decimation: { max_error_m: 0.015, target_ratio: 0.95 }            # terrain::DecimationOptions
 //
 // Unknown sections or keys, and values of the wrong type, are ConfigErrors naming the file and key.
 #pragma once
@@ -13,6 +16,7 @@
 
 #include "itmnav/sim/lidar.h"
 #include "itmnav/sim/terrain.h"
+#include "itmnav/terrain/scan_to_itm.h"
 
 namespace itmnav::cli {
 
@@ -20,6 +24,7 @@ struct PipelineConfig {
   std::string file;  ///< where it came from, for messages; empty for defaults
   sim::TerrainOptions terrain;
   YAML::Node lidar;  ///< applied over the sensor preset chosen at run time
+  terrain::ItmPipelineOptions itm;  ///< sections triangulation, filters, decimation
 };
 
 /// Defaults when `path` is empty.

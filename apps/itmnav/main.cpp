@@ -18,6 +18,7 @@ int main(int argc, char** argv) {
   addTerrainCommand(app, global);
   addScanCommand(app, global);
   addInfoCommand(app, global);
+  addMeshCommand(app, global);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

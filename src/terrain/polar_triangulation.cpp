@@ -160,11 +160,13 @@ bool buildGrid(const PolarScan& scan, const std::vector<Direction>& dirs, GridLa
         const int a = raw[static_cast<std::size_t>(r) * C + c], b = raw[static_cast<std::size_t>(prev_row) * C + c];
         if (a >= 0 && b >= 0) offsets.push_back(wrapPi(dirs[a].az - dirs[b].az));
       }
-      if (offsets.empty()) return why = "rows " + std::to_string(prev_row) + " and " + std::to_string(r) + " share no column", false;
-      std::nth_element(offsets.begin(), offsets.begin() + offsets.size() / 2, offsets.end());
-      // Whole steps only (towards zero): a VLP-16's firing order staggers lasers by about half a
-      // step, which is no reason to shift.
-      shift[r] = shift[prev_row] + static_cast<int>(std::trunc(offsets[offsets.size() / 2] / step));
+      shift[r] = shift[prev_row];
+      if (!offsets.empty()) {  // rows with no column in common are not connected anyway
+        std::nth_element(offsets.begin(), offsets.begin() + offsets.size() / 2, offsets.end());
+        // Whole steps only (towards zero): a VLP-16's firing order staggers lasers by about
+        // half a step, which is no reason to shift.
+        shift[r] += static_cast<int>(std::trunc(offsets[offsets.size() / 2] / step));
+      }
     }
     min_shift = std::min(min_shift, shift[r]);
     max_shift = std::max(max_shift, shift[r]);

@@ -1,0 +1,75 @@
+// itmnav mesh SCAN --out ITM.ply --report REPORT.json [--max-error M] [--target-ratio R]
+//                  [--filtered-out FILE.ply] [--frame sensor|world]
+#include <fmt/core.h>
+
+#include "commands.h"
+#include "config.h"
+#include "itmnav/io/atomic_file.h"
+#include "itmnav/io/ply.h"
+#include "itmnav/io/scan_io.h"
+#include "itmnav/terrain/itm.h"
+#include "itmnav/terrain/scan_to_itm.h"
+
+namespace itmnav::cli {
+namespace {
+
+/// The ITM as written: sensor or world frame, with per-face slope/area/normal and per-vertex
+/// polar coordinates. Slopes are against gravity whatever the frame.
+TriangleMesh meshForOutput(const terrain::PolarMesh& m, bool world) {
+  const Vector up_sensor = m.sensor_pose.rotation().transpose() * Vector::UnitZ();
+  TriangleMesh mesh = world ? terrain::worldFrameMesh(m) : m.mesh;
+  const terrain::Itm itm = terrain::buildItm(std::move(mesh), world ? Vector::UnitZ() : up_sensor);
+  TriangleMesh out = terrain::itmWithAttributes(itm);
+  out.vertex_attributes["azimuth"].values = m.azimuth;
+  out.vertex_attributes["elevation"].values = m.elevation;
+  out.vertex_attributes["range"].values = m.range;
+  return out;
+}
+
+}  // namespace
+
+void addMeshCommand(CLI::App& app, const GlobalOptions& global) {
+  struct Args {
+    std::string scan, out, report, filtered_out, frame = "sensor";
+    std::optional<double> max_error, target_ratio;
+  };
+  auto args = std::make_shared<Args>();
+  auto* cmd = app.add_subcommand("mesh", "Scan -> ITM: polar Delaunay, shadow/frontier filters, bounded decimation (paper §4)");
+  cmd->add_option("SCAN", args->scan, "Polar scan (any format itmnav reads)")->required();
+  cmd->add_option("--out", args->out, "Output ITM (PLY, with slope_deg/area/normal per face)")->required();
+  cmd->add_option("--report", args->report, "JSON report: counts per stage, measured errors, timings");
+  cmd->add_option("--max-error", args->max_error, "Decimation bound in metres (default 0.015)");
+  cmd->add_option("--target-ratio", args->target_ratio, "Fraction of triangles to remove (default 0.95)");
+  cmd->add_option("--filtered-out", args->filtered_out, "Also write the mesh after the filters, before decimation");
+  cmd->add_option("--frame", args->frame, "Frame of the written meshes")->check(CLI::IsMember({"sensor", "world"}));
+  cmd->callback([args, &global] {
+    PipelineConfig config = loadConfig(global.config_file);
+    terrain::ItmPipelineOptions options = config.itm;
+    if (args->max_error) options.decimation.max_error_m = *args->max_error;
+    if (args->target_ratio) options.decimation.target_ratio = *args->target_ratio;
+    const PolarScan scan = io::readScan(args->scan);
+    const terrain::ItmPipelineResult result = terrain::buildItmFromScan(scan, options);
+    const bool world = args->frame == "world";
+    if (!args->filtered_out.empty()) io::writePly(args->filtered_out, meshForOutput(result.filtered, world));
+    io::writePly(args->out, meshForOutput(result.decimated, world));
+    nlohmann::json report = result.report;
+    report["scan"] = args->scan;
+    report["frame"] = args->frame;
+    if (!args->report.empty()) {
+      io::AtomicFile file(args->report, false);
+      file.stream() << report.dump(2) << "\n";
+      file.commit();
+    }
+    const auto& r = report;
+    fmt::print("{} points -> {} triangles ({}) -> {} after filters -> {} vertices, {} triangles ({:.1f}% removed); "
+               "max error {:.4f} m / reverse {:.4f} m (bound {:.4f}); {:.0f} ms -> {}\n",
+               r["input_points"].get<std::size_t>(), r["triangles_delaunay"].get<std::size_t>(),
+               r["triangulation"]["method"].get<std::string>(), r["triangles_filtered"].get<std::size_t>(),
+               r["vertices_out"].get<std::size_t>(), r["triangles_out"].get<std::size_t>(),
+               100 * r["decimation_ratio_triangles"].get<double>(), r["max_error_m"].is_null() ? 0.0 : r["max_error_m"].get<double>(),
+               r["max_error_reverse_m"].is_null() ? 0.0 : r["max_error_reverse_m"].get<double>(),
+               options.decimation.max_error_m, r["timings_ms"]["total"].get<double>(), args->out);
+  });
+}
+
+}  // namespace itmnav::cli

@@ -1,0 +1,36 @@
+// Exact point-to-mesh distances (Embree BVH point queries), used to measure error bounds.
+#pragma once
+
+#include <memory>
+
+#include "itmnav/core/types.h"
+
+namespace itmnav::terrain {
+
+class MeshDistance {
+ public:
+  explicit MeshDistance(const TriangleMesh& mesh);
+  ~MeshDistance();
+  MeshDistance(const MeshDistance&) = delete;
+  MeshDistance& operator=(const MeshDistance&) = delete;
+  /// Distance from p to the nearest point of the mesh, searched within `max_radius`
+  /// (returns infinity when nothing is that close).
+  double distance(const Point& p, double max_radius = std::numeric_limits<double>::infinity()) const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+struct BoundCheck {
+  double forward_max_m = 0;  ///< max over the points of `reference` of the distance to `mesh`
+  double reverse_max_m = 0;  ///< max over dense samples of `mesh` of the distance to `reference`
+  std::size_t reverse_samples = 0;
+};
+
+/// Measures both directions of the decimation bound: every vertex of `reference` against
+/// `mesh`, and samples of every triangle of `mesh` (edges split so samples are at most
+/// `spacing_m` apart, 24 pieces per edge at most) against `reference`. Parallel.
+BoundCheck measureBound(const TriangleMesh& reference, const TriangleMesh& mesh, double spacing_m = 0.05);
+
+}  // namespace itmnav::terrain

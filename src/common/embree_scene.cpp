@@ -1,0 +1,46 @@
+#include "embree_scene.h"
+
+#include <string>
+
+#include "itmnav/core/errors.h"
+
+namespace itmnav::detail {
+
+EmbreeScene::EmbreeScene(const TriangleMesh& mesh) {
+  if (mesh.triangles.empty()) throw InvalidArgument("Embree scene: the mesh has no triangles");
+  for (std::size_t i = 0; i < mesh.triangles.size(); ++i) {
+    for (int c = 0; c < 3; ++c) {
+      const int idx = mesh.triangles[i][c];
+      if (idx < 0 || static_cast<std::size_t>(idx) >= mesh.vertices.size()) {
+        throw InvalidArgument("Embree scene: triangle " + std::to_string(i) + " has vertex index " + std::to_string(idx) + " out of range");
+      }
+    }
+  }
+  device_ = rtcNewDevice(nullptr);
+  if (!device_) throw Error("Embree: cannot create a device (error " + std::to_string(rtcGetDeviceError(nullptr)) + ")");
+  scene_ = rtcNewScene(device_);
+  rtcSetSceneBuildQuality(scene_, RTC_BUILD_QUALITY_HIGH);
+  RTCGeometry geom = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_TRIANGLE);
+  auto* v = static_cast<float*>(rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
+                                                        3 * sizeof(float), mesh.vertices.size()));
+  for (std::size_t i = 0; i < mesh.vertices.size(); ++i) {
+    for (int c = 0; c < 3; ++c) v[3 * i + c] = static_cast<float>(mesh.vertices[i][c]);
+  }
+  auto* t = static_cast<unsigned*>(rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
+                                                           3 * sizeof(unsigned), mesh.triangles.size()));
+  for (std::size_t i = 0; i < mesh.triangles.size(); ++i) {
+    for (int c = 0; c < 3; ++c) t[3 * i + c] = static_cast<unsigned>(mesh.triangles[i][c]);
+  }
+  rtcSetGeometryMask(geom, 0xFFFFFFFFu);
+  rtcCommitGeometry(geom);
+  rtcAttachGeometry(scene_, geom);
+  rtcReleaseGeometry(geom);
+  rtcCommitScene(scene_);
+}
+
+EmbreeScene::~EmbreeScene() {
+  if (scene_) rtcReleaseScene(scene_);
+  if (device_) rtcReleaseDevice(device_);
+}
+
+}  // namespace itmnav::detail

@@ -1,0 +1,152 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "itmnav/core/distance.h"
+#include "itmnav/core/geometry.h"
+#include "itmnav/io/scan_io.h"
+#include "itmnav/sim/lidar.h"
+#include "itmnav/terrain/artifact_filters.h"
+#include "itmnav/terrain/decimation.h"
+#include "itmnav/terrain/itm.h"
+#include "itmnav/terrain/mesh_distance.h"
+#include "itmnav/terrain/polar_triangulation.h"
+#include "mesh_checks.h"
+#include "test_util.h"
+
+namespace itmnav {
+namespace {
+
+/// A polar mesh of the given sensor-frame triangles (each its own three vertices).
+terrain::PolarMesh handMade(const std::vector<std::array<Point, 3>>& tris) {
+  terrain::PolarMesh m;
+  for (const auto& t : tris) {
+    const int base = static_cast<int>(m.vertexCount());
+    for (const auto& p : t) {
+      const PolarSample s = cartesianToPolar(p);
+      m.mesh.vertices.push_back(p);
+      m.azimuth.push_back(s.azimuth);
+      m.elevation.push_back(s.elevation);
+      m.range.push_back(s.range);
+      m.sample.push_back(base);
+    }
+    m.mesh.triangles.emplace_back(base, base + 1, base + 2);
+  }
+  return m;
+}
+
+TEST(ArtifactFilters, EachFilterRemovesItsArtifactAndKeepsGoodGround) {
+  const double h = -0.8;  // ground 0.8 m below the sensor
+  const std::vector<std::array<Point, 3>> tris = {
+      {Point(4.0, 0.0, h), Point(4.3, 0.0, h), Point(4.0, 0.1, h)},        // good ground
+      {Point(4.0, 0.0, -0.5), Point(6.5, 0.0, h), Point(4.0, 0.05, -0.5)},  // shadow: rock top to far ground
+      {Point(8.0, 0.0, h), Point(9.5, 0.0, h), Point(8.0, 0.9, h)},        // frontier: 4 m perimeter, ratio ok
+      {Point(5.0, 0.0, h), Point(5.0, 0.1, h), Point(5.3, 0.05, h + 0.3 * 0.0)}};
+  // The fourth: a wall seen edge-on, its plane containing the line of sight.
+  auto m = handMade(tris);
+  const Point a(5.0, 0.0, h), dir = a.normalized();
+  m.mesh.vertices[9] = a;
+  m.mesh.vertices[10] = a + 0.2 * dir;
+  m.mesh.vertices[11] = a + 0.1 * dir + Point(0, 0, 0.05);
+  for (int v = 9; v < 12; ++v) m.range[v] = m.mesh.vertices[v].norm();
+  terrain::FilterStats st;
+  const auto kept = terrain::filterArtifacts(m, {}, &st);
+  EXPECT_EQ(st.range_ratio, 1u);
+  EXPECT_EQ(st.perimeter, 1u);
+  EXPECT_EQ(st.incidence, 1u);
+  ASSERT_EQ(kept.triangleCount(), 1u);
+  EXPECT_NEAR(kept.mesh.vertices[0].x(), 4.0, 1e-12);
+}
+
+/// A sick360-like scan of a plane with a box on it, seen from 0.8 m (the box leaves a shadow).
+PolarScan boxScan(double noise) {
+  TriangleMesh world = test::makePlane(30, 6, 0.0);
+  test::appendBox(world, Point(4.0, -0.6, -0.1), Point(4.5, 0.6, 0.4));
+  const sim::RayCaster caster(world);
+  sim::LidarOptions o = sim::sensorPreset("sick360");
+  o.range_noise_m = noise;
+  o.azimuth_step_deg = 2.0;
+  o.elevation_step_deg = 0.5;
+  o.max_range_m = 12;
+  return sim::simulateScan(caster, sim::sensorPoseAt(caster, 0, 0, 0, 0.8), o);
+}
+
+/// Brute force: distance from p to the nearest triangle of m.
+double bruteDistance(const Point& p, const TriangleMesh& m) {
+  double best = std::numeric_limits<double>::infinity();
+  for (const auto& t : m.triangles) best = std::min(best, pointTriangleDistance(p, m.vertices[t[0]], m.vertices[t[1]], m.vertices[t[2]]));
+  return best;
+}
+
+TEST(Decimation, BoundHoldsOnEveryOriginalPointAndShadowStaysOpen) {
+  const PolarScan scan = boxScan(0.005);
+  const auto full = terrain::triangulatePolar(scan);
+  const auto filtered = terrain::filterArtifacts(full);
+  for (double target : {0.8, 0.9, 0.95}) {
+    SCOPED_TRACE("target " + std::to_string(target));
+    terrain::DecimationOptions o;
+    o.target_ratio = target;
+    terrain::DecimationStats st;
+    const auto dec = terrain::decimate(filtered, o, &st);
+    EXPECT_LT(dec.triangleCount(), filtered.triangleCount() / 3);
+    EXPECT_EQ(test::checkEmbedding(dec).total(), 0u);
+    // Exhaustive oracle: every vertex of the filtered mesh within the bound of the result.
+    double worst = 0;
+    for (const auto& p : filtered.mesh.vertices) worst = std::max(worst, bruteDistance(p, dec.mesh));
+    EXPECT_LE(worst, o.max_error_m + 1e-9);
+    EXPECT_LE(st.max_assigned_error_m, o.max_error_m);
+    // The shadow behind the box (ground from x = 4.5 to 9 m) stays a hole: nothing of either
+    // mesh lies over it, while the ground beside it is still there.
+    const sim::RayCaster dec_caster(dec.mesh), filt_caster(filtered.mesh);
+    for (double x : {5.5, 6.5, 7.5, 8.5}) {
+      EXPECT_FALSE(filt_caster.heightAt(x, 0.0).has_value()) << x;
+      EXPECT_FALSE(dec_caster.heightAt(x, 0.0).has_value()) << x;
+      EXPECT_TRUE(dec_caster.heightAt(x, 3.5).has_value()) << x;
+    }
+  }
+}
+
+TEST(Decimation, ForwardBoundOnRealScan) {
+  const std::string path = test::sharedData("mrpt-vlp16-single-rotation/vlp16_scan.polar.csv");
+  if (path.empty()) GTEST_SKIP() << "../shared/data/mrpt-vlp16-single-rotation is absent";
+  const auto filtered = terrain::filterArtifacts(terrain::triangulatePolar(io::readScan(path)));
+  terrain::DecimationOptions o;
+  const auto dec = terrain::decimate(filtered, o);
+  EXPECT_LT(dec.triangleCount(), filtered.triangleCount());
+  const terrain::MeshDistance distance(dec.mesh);
+  double worst = 0;
+  for (const auto& p : filtered.mesh.vertices) worst = std::max(worst, distance.distance(p));
+  EXPECT_LE(worst, o.max_error_m + 1e-6);
+  EXPECT_EQ(test::checkEmbedding(dec).total(), 0u);
+}
+
+TEST(MeshDistance, MatchesBruteForce) {
+  const PolarScan scan = boxScan(0.0);
+  const auto m = terrain::filterArtifacts(terrain::triangulatePolar(scan));
+  const terrain::MeshDistance d(m.mesh);
+  std::uint64_t state = 77;
+  for (int i = 0; i < 200; ++i) {
+    state = state * 6364136223846793005ULL + 1442695040888963407ULL;
+    const Point p((state >> 40) % 1000 / 100.0 - 5, (state >> 20) % 1000 / 100.0 - 5, (state >> 10) % 100 / 100.0 - 1);
+    EXPECT_NEAR(d.distance(p), bruteDistance(p, m.mesh), 2e-5) << "seed 77, sample " << i;
+  }
+}
+
+TEST(Itm, AdjacencyAndSlopes) {
+  TriangleMesh m;
+  // Two triangles sharing an edge on a 45 degree ramp, one flat triangle beside.
+  m.vertices = {Point(0, 0, 0), Point(1, 0, 1), Point(0, 1, 0), Point(1, 1, 1), Point(5, 5, 0), Point(6, 5, 0), Point(5, 6, 0)};
+  m.triangles = {Triangle(0, 1, 2), Triangle(2, 1, 3), Triangle(4, 5, 6)};
+  const terrain::Itm itm = terrain::buildItm(m);
+  EXPECT_EQ(itm.neighbours[0][1], 1);  // edge 1 -> 2 of triangle 0
+  EXPECT_EQ(itm.neighbours[1][0], 0);
+  EXPECT_EQ(itm.neighbours[2][0], -1);
+  EXPECT_NEAR(itm.slope[0], M_PI / 4, 1e-12);
+  EXPECT_NEAR(itm.slope[2], 0, 1e-12);
+  EXPECT_NEAR(itm.area[2], 0.5, 1e-12);
+  EXPECT_GT(itm.normal[0].z(), 0);
+  EXPECT_TRUE(itm.centroid[2].isApprox(Point(16.0 / 3, 16.0 / 3, 0)));
+}
+
+}  // namespace
+}  // namespace itmnav
