@@ -185,7 +185,11 @@ int main(int argc, char** argv) {
   terrain::PolarMesh ours;
   terrain::DecimationOptions o;
   o.target_ratio = target;
-  report("ours (bounded)", medianMs(runs, [&] { ours = terrain::decimate(filtered, o); }), ours.mesh);
+  report("ours (bound both ways)", medianMs(runs, [&] { ours = terrain::decimate(filtered, o); }), ours.mesh);
+  terrain::PolarMesh ours_points;
+  terrain::DecimationOptions op = o;
+  op.along_line_of_sight = false;
+  report("ours (points-to-mesh bound)", medianMs(runs, [&] { ours_points = terrain::decimate(filtered, op); }), ours_points.mesh);
   TriangleMesh vtk_out;
   report("vtkDecimatePro", medianMs(runs, [&] {
            auto poly = toVtk(ref);

@@ -95,6 +95,9 @@ TEST(Decimation, BoundHoldsOnEveryOriginalPointAndShadowStaysOpen) {
     for (const auto& p : filtered.mesh.vertices) worst = std::max(worst, bruteDistance(p, dec.mesh));
     EXPECT_LE(worst, o.max_error_m + 1e-9);
     EXPECT_LE(st.max_assigned_error_m, o.max_error_m);
+    // And the other way: dense samples of the result (2 cm apart) near the filtered mesh.
+    const terrain::BoundCheck both = terrain::measureBound(filtered.mesh, dec.mesh, 0.02);
+    EXPECT_LE(both.reverse_max_m, o.max_error_m + 1e-6) << both.reverse_samples << " samples";
     // The shadow behind the box (ground from x = 4.5 to 9 m) stays a hole: nothing of either
     // mesh lies over it, while the ground beside it is still there.
     const sim::RayCaster dec_caster(dec.mesh), filt_caster(filtered.mesh);
@@ -106,7 +109,7 @@ TEST(Decimation, BoundHoldsOnEveryOriginalPointAndShadowStaysOpen) {
   }
 }
 
-TEST(Decimation, ForwardBoundOnRealScan) {
+TEST(Decimation, BoundBothWaysOnRealScan) {
   const std::string path = test::sharedData("mrpt-vlp16-single-rotation/vlp16_scan.polar.csv");
   if (path.empty()) GTEST_SKIP() << "../shared/data/mrpt-vlp16-single-rotation is absent";
   const auto filtered = terrain::filterArtifacts(terrain::triangulatePolar(io::readScan(path)));
@@ -117,6 +120,8 @@ TEST(Decimation, ForwardBoundOnRealScan) {
   double worst = 0;
   for (const auto& p : filtered.mesh.vertices) worst = std::max(worst, distance.distance(p));
   EXPECT_LE(worst, o.max_error_m + 1e-6);
+  const terrain::BoundCheck both = terrain::measureBound(filtered.mesh, dec.mesh, 0.05);
+  EXPECT_LE(both.reverse_max_m, o.max_error_m + 1e-6) << both.reverse_samples << " samples";
   EXPECT_EQ(test::checkEmbedding(dec).total(), 0u);
 }
 

@@ -30,7 +30,7 @@ TriangleMesh meshForOutput(const terrain::PolarMesh& m, bool world) {
 
 void addMeshCommand(CLI::App& app, const GlobalOptions& global) {
   struct Args {
-    std::string scan, out, report, filtered_out, frame = "sensor";
+    std::string scan, out, report, filtered_out, frame = "sensor", bound;
     std::optional<double> max_error, target_ratio;
   };
   auto args = std::make_shared<Args>();
@@ -42,11 +42,16 @@ void addMeshCommand(CLI::App& app, const GlobalOptions& global) {
   cmd->add_option("--target-ratio", args->target_ratio, "Fraction of triangles to remove (default 0.95)");
   cmd->add_option("--filtered-out", args->filtered_out, "Also write the mesh after the filters, before decimation");
   cmd->add_option("--frame", args->frame, "Frame of the written meshes")->check(CLI::IsMember({"sensor", "world"}));
+  cmd->add_option("--bound", args->bound,
+                  "both (default): every point of the ITM within --max-error of a measured point on its own line of sight, "
+                  "and every measured point within it of the ITM; points: only the latter (the paper's sense, decimates grazing terrain further)")
+      ->check(CLI::IsMember({"both", "points"}));
   cmd->callback([args, &global] {
     PipelineConfig config = loadConfig(global.config_file);
     terrain::ItmPipelineOptions options = config.itm;
     if (args->max_error) options.decimation.max_error_m = *args->max_error;
     if (args->target_ratio) options.decimation.target_ratio = *args->target_ratio;
+    if (!args->bound.empty()) options.decimation.along_line_of_sight = args->bound == "both";
     const PolarScan scan = io::readScan(args->scan);
     const terrain::ItmPipelineResult result = terrain::buildItmFromScan(scan, options);
     const bool world = args->frame == "world";

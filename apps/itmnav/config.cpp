@@ -95,6 +95,7 @@ void bind(SectionBinder& b, terrain::FilterOptions& o) {
 void bind(SectionBinder& b, terrain::DecimationOptions& o) {
   b.field("max_error_m", o.max_error_m);
   b.field("target_ratio", o.target_ratio);
+  b.field("along_line_of_sight", o.along_line_of_sight);
   b.finish();
 }
 

@@ -1,6 +1,7 @@
 #include "itmnav/terrain/decimation.h"
 
 #include <algorithm>
+#include <memory>
 #include <cmath>
 #include <array>
 #include <limits>
@@ -16,6 +17,14 @@ namespace itmnav::terrain {
 namespace {
 
 constexpr int kNone = -1;
+
+/// Azimuth difference wrapped to (-pi, pi] for inputs already in [0, 2*pi) (no fmod).
+double azimuthDelta(double to, double from) {
+  double d = to - from;
+  if (d > M_PI) d -= 2 * M_PI;
+  else if (d <= -M_PI) d += 2 * M_PI;
+  return d;
+}
 int nextHalf(int h) { return h % 3 == 2 ? h - 2 : h + 1; }
 int prevHalf(int h) { return h % 3 == 0 ? h + 2 : h - 1; }
 
@@ -23,6 +32,113 @@ int prevHalf(int h) { return h % 3 == 0 ? h + 2 : h - 1; }
 struct Candidate {
   int w = kNone;
   double error = std::numeric_limits<double>::infinity();
+};
+
+/// A new edge and the triangles on either side (right: a fan or an unchanged outer triangle).
+struct CrossEdge {
+  int a, b;
+  std::array<int, 3> left, right;
+  bool has_right;
+};
+
+/// The original mesh's edges binned in the (azimuth, elevation) plane, so the original edges
+/// crossing a new edge can be listed exactly (grid traversal along the new edge).
+class EdgeIndex {
+ public:
+  EdgeIndex(const PolarMesh& m, const std::vector<std::pair<int, int>>& edges) : m_(m), edges_(edges) {
+    std::vector<double> lengths;
+    el_min_ = 1e9;
+    double el_max = -1e9;
+    for (std::size_t v = 0; v < m.vertexCount(); ++v) el_min_ = std::min(el_min_, m.elevation[v]), el_max = std::max(el_max, m.elevation[v]);
+    for (const auto& [a, b] : edges) {
+      const Eigen::Vector2d d(wrapPi(m.azimuth[b] - m.azimuth[a]), m.elevation[b] - m.elevation[a]);
+      lengths.push_back(d.norm());
+    }
+    std::nth_element(lengths.begin(), lengths.begin() + lengths.size() / 2, lengths.end());
+    cell_ = std::max(2 * lengths[lengths.size() / 2], 1e-5);
+    nx_ = std::max(1, static_cast<int>(std::ceil(2 * M_PI / cell_)));
+    cell_x_ = 2 * M_PI / nx_;
+    ny_ = std::max(1, static_cast<int>(std::ceil((el_max - el_min_) / cell_)) + 1);
+    start_.assign(static_cast<std::size_t>(nx_) * ny_ + 1, 0);
+    for (int pass = 0; pass < 2; ++pass) {
+      std::vector<int> fill;
+      if (pass == 1) {
+        for (std::size_t i = 1; i < start_.size(); ++i) start_[i] += start_[i - 1];
+        ids_.resize(start_.back());
+        fill.assign(start_.begin(), start_.end() - 1);
+      }
+      for (std::size_t e = 0; e < edges.size(); ++e) {
+        const auto [a, b] = edges[e];
+        const double ax = m.azimuth[a], bx = ax + wrapPi(m.azimuth[b] - ax);
+        const int x0 = ix(std::min(ax, bx)), x1 = ix(std::max(ax, bx));
+        const int y0 = iy(std::min(m.elevation[a], m.elevation[b])), y1 = iy(std::max(m.elevation[a], m.elevation[b]));
+        for (int x = x0; x <= x1; ++x) {
+          for (int y = y0; y <= y1; ++y) {
+            const std::size_t bin = bin_of(x, y);
+            if (pass == 0) ++start_[bin + 1];
+            else ids_[fill[bin]++] = static_cast<int>(e);
+          }
+        }
+      }
+    }
+    stamp_.assign(edges.size(), 0);
+  }
+
+  /// Calls f(edge id) once for every original edge binned along the segment p -> q
+  /// (parameter coordinates, q's azimuth unwrapped relative to p's).
+  template <class F>
+  void alongSegment(const Eigen::Vector2d& p, const Eigen::Vector2d& q, F&& f) {
+    ++generation_;
+    // Amanatides-Woo traversal of the bins the segment passes through.
+    const Eigen::Vector2d d = q - p;
+    int x = ix(p.x()), y = iy(p.y());
+    const int x_end = ix(q.x()), y_end = iy(q.y());
+    const int sx = d.x() > 0 ? 1 : -1, sy = d.y() > 0 ? 1 : -1;
+    const double inf = std::numeric_limits<double>::infinity();
+    auto boundary = [&](double origin, double dir, int i, int step, double size, double offset) {
+      if (dir == 0) return inf;
+      const double edge = offset + (step > 0 ? i + 1 : i) * size;
+      return (edge - origin) / dir;
+    };
+    double tx = boundary(p.x(), d.x(), x, sx, cell_x_, 0.0), ty = boundary(p.y(), d.y(), y, sy, cell_, el_min_);
+    const double dtx = d.x() == 0 ? inf : cell_x_ / std::abs(d.x()), dty = d.y() == 0 ? inf : cell_ / std::abs(d.y());
+    for (int guard = 0; guard < 1000000; ++guard) {
+      if (y >= 0 && y < ny_) {
+        const std::size_t bin = bin_of(x, y);
+        for (int k = start_[bin]; k < start_[bin + 1]; ++k) {
+          const int e = ids_[k];
+          if (stamp_[e] == generation_) continue;
+          stamp_[e] = generation_;
+          f(e);
+        }
+      }
+      if (x == x_end && y == y_end) break;
+      if (tx < ty) {
+        if (tx > 1) break;
+        tx += dtx;
+        x += sx;
+      } else {
+        if (ty > 1) break;
+        ty += dty;
+        y += sy;
+      }
+    }
+  }
+
+ private:
+  int ix(double az) const { return static_cast<int>(std::floor(az / cell_x_)); }
+  int iy(double el) const { return static_cast<int>(std::floor((el - el_min_) / cell_)); }
+  std::size_t bin_of(int x, int y) const {
+    const int xm = ((x % nx_) + nx_) % nx_;
+    return static_cast<std::size_t>(std::clamp(y, 0, ny_ - 1)) * nx_ + xm;
+  }
+  const PolarMesh& m_;
+  const std::vector<std::pair<int, int>>& edges_;
+  double cell_ = 1, cell_x_ = 1, el_min_ = 0;
+  int nx_ = 1, ny_ = 1;
+  std::vector<int> start_, ids_;
+  std::vector<unsigned> stamp_;
+  unsigned generation_ = 0;
 };
 
 class Decimator {
@@ -43,6 +159,15 @@ class Decimator {
     }
     linkOpposites();
     live_triangles_ = nt;
+    on_boundary_.assign(nv, 0);
+    outside_.assign(nv, 0);
+    failures_.assign(nv, 0);
+    for (std::size_t h = 0; h < v_.size(); ++h) {
+      const int a = v_[h], b = v_[nextHalf(static_cast<int>(h))];
+      if (opp_[h] == kNone) on_boundary_[a] = on_boundary_[b] = 1;
+      if (a < b || opp_[h] == kNone) original_edges_.emplace_back(a, b);
+    }
+    edge_index_ = std::make_unique<EdgeIndex>(m_, original_edges_);
   }
 
   PolarMesh run(DecimationStats& st) {
@@ -62,7 +187,11 @@ class Decimator {
       queue.pop();
       if (removed_[v] || version != version_[v] || key > o_.max_error_m) continue;
       const Candidate c = evaluate(v);
-      if (c.error > o_.max_error_m) continue;
+      if (c.error > o_.max_error_m) {
+        // A vertex refused this often rarely succeeds later: stop trying (bounds the work).
+        if (++failures_[v] >= kMaxFailures) locked_[v] = 1;
+        continue;
+      }
       collapse(v, c.w);
       for (int x : touched_) {
         if (removed_[x] || locked_[x]) continue;
@@ -147,7 +276,7 @@ class Decimator {
     return n > 0 ? std::abs(normal.dot(pv - centre)) / n : 0.0;
   }
 
-  Eigen::Vector2d param(int v, double az_ref) const { return {az_ref + wrapPi(m_.azimuth[v] - az_ref), m_.elevation[v]}; }
+  Eigen::Vector2d param(int v, double az_ref) const { return {az_ref + azimuthDelta(m_.azimuth[v], az_ref), m_.elevation[v]}; }
 
   static double orient(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const Eigen::Vector2d& c) {
     return (b - a).x() * (c - a).y() - (b - a).y() * (c - a).x();
@@ -198,10 +327,13 @@ class Decimator {
   /// New fan triangles of collapse v -> w (corner order kept), or false if invalid.
   bool fan(int v, int w, const std::vector<int>& hs, bool boundary, double sign, std::vector<std::array<int, 3>>& out) {
     out.clear();
+    fan_outer_.clear();
     for (int h : hs) {
       const int t = h / 3;
       const int a = v_[nextHalf(h)], b = v_[prevHalf(h)];
       if (a == w || b == w) continue;
+      const int across = opp_[nextHalf(h)];  // the triangle beyond the edge a -> b
+      fan_outer_.push_back(across == kNone ? kNone : across / 3);
       std::array<int, 3> tri = {v_[3 * t], v_[3 * t + 1], v_[3 * t + 2]};
       for (int& x : tri) x = x == v ? w : x;
       const double az = m_.azimuth[w];
@@ -224,15 +356,15 @@ class Decimator {
 
   /// Link condition: v and w share exactly the vertices of the triangles on edge v-w.
   bool linkOk(int w, bool boundary) {
-    const std::vector<int> ring_v = ring_;
+    ring_v_.assign(ring_.begin(), ring_.end());
     star(w);
     const bool w_boundary = boundary_;
-    std::vector<int> ring_w;
-    for (int h : star_) ring_w.push_back(v_[nextHalf(h)]);
-    if (w_boundary && !star_.empty()) ring_w.push_back(v_[prevHalf(star_.back())]);
+    ring_w_.clear();
+    for (int h : star_) ring_w_.push_back(v_[nextHalf(h)]);
+    if (w_boundary && !star_.empty()) ring_w_.push_back(v_[prevHalf(star_.back())]);
     int shared = 0;
-    for (int a : ring_v) {
-      if (a != w && std::find(ring_w.begin(), ring_w.end(), a) != ring_w.end()) ++shared;
+    for (int a : ring_v_) {
+      if (a != w && std::find(ring_w_.begin(), ring_w_.end(), a) != ring_w_.end()) ++shared;
     }
     return shared == (boundary ? 1 : 2);
   }
@@ -245,15 +377,87 @@ class Decimator {
     const bool ok = linkOk(w, boundary);
     ring_ = ring_copy;
     if (!ok) return std::numeric_limits<double>::infinity();
+    const std::vector<int> outer_copy = fan_outer_;
     const double bound = std::min(limit, o_.max_error_m);
     double worst = 0;
     const double az = m_.azimuth[w];
     for (int p : points_) {
-      const double e = pointError(p, fan_copy, az, nullptr);
+      int which = -1;
+      const double e = pointError(p, fan_copy, az, &which);
+      // Only points cut off by a boundary collapse may lie outside every new triangle.
+      if (which < 0 && !boundary && !outside_[p]) return std::numeric_limits<double>::infinity();
       worst = std::max(worst, e);
       if (worst > bound) return worst;
     }
+    return std::max(worst, crossingError(fan_copy, outer_copy, az, bound));
+  }
+
+  /// The reverse direction. Between original vertices the original surface is linear, so it
+  /// stays within the bound of a new triangle if its original vertices inside do (the forward
+  /// check) and so do the points where original edges cross the new triangles' edges. Those
+  /// crossings are listed exactly through the edge index and measured against both triangles
+  /// sharing the crossed new edge.
+  double crossingError(const std::vector<std::array<int, 3>>& tris, const std::vector<int>& outer, double az, double bound) {
+    edges_.clear();
+    for (std::size_t i = 0; i < tris.size(); ++i) {
+      for (int k = 0; k < 3; ++k) {
+        const int a = tris[i][k], b = tris[i][(k + 1) % 3];
+        bool seen = false;
+        for (auto& e : edges_) {
+          if ((e.a == b && e.b == a) || (e.a == a && e.b == b)) {
+            e.right = tris[i];
+            e.has_right = seen = true;
+          }
+        }
+        if (seen) continue;
+        CrossEdge e{a, b, tris[i], {}, false};
+        const int o = outer[i];
+        if (o != kNone && alive_[o]) {
+          const int* u = &v_[3 * o];
+          const bool has_a = u[0] == a || u[1] == a || u[2] == a, has_b = u[0] == b || u[1] == b || u[2] == b;
+          if (has_a && has_b) e.right = {u[0], u[1], u[2]}, e.has_right = true;
+        }
+        edges_.push_back(e);
+      }
+    }
+    auto cross2 = [](const Eigen::Vector2d& a, const Eigen::Vector2d& b) { return a.x() * b.y() - a.y() * b.x(); };
+    double worst = 0;
+    for (const auto& e : edges_) {
+      const Eigen::Vector2d A = param(e.a, az), B = param(e.b, az), ab = B - A;
+      edge_index_->alongSegment(A, B, [&](int id) {
+        if (worst > bound) return;
+        const auto [p, q] = original_edges_[static_cast<std::size_t>(id)];
+        if (p == e.a || p == e.b || q == e.a || q == e.b) return;
+        const Eigen::Vector2d P = param(p, az), d = param(q, az) - P;
+        const double denom = cross2(d, ab);
+        if (std::abs(denom) < 1e-18) return;
+        const double t = cross2(A - P, ab) / denom, u = cross2(A - P, d) / denom;
+        if (t <= 0 || t >= 1 || u <= 0 || u >= 1) return;
+        const Point x = m_.mesh.vertices[p] + t * (m_.mesh.vertices[q] - m_.mesh.vertices[p]);
+        // The original surface at x bounds both triangles on the new edge: each one's region
+        // ends there, and linearity only holds with every corner of the overlay checked.
+        double dist = errorAgainst(x, e.left);
+        if (e.has_right) dist = std::max(dist, errorAgainst(x, e.right));
+        worst = std::max(worst, dist);
+      });
+      if (worst > bound) return worst;
+    }
     return worst;
+  }
+
+  /// Error of point x against triangle t. Next to the mesh boundary a triangle must also match
+  /// along the line of sight: there the surface ends, and on grazing terrain a small offset
+  /// normal to the surface is a large one along it, which would leave the new triangle
+  /// overhanging the measured surface (the reverse bound).
+  double errorAgainst(const Point& x, const std::array<int, 3>& t) const {
+    const Point &a = m_.mesh.vertices[t[0]], &b = m_.mesh.vertices[t[1]], &c = m_.mesh.vertices[t[2]];
+    const double d = pointTriangleDistance(x, a, b, c);
+    if (!o_.along_line_of_sight && !(on_boundary_[t[0]] || on_boundary_[t[1]] || on_boundary_[t[2]])) return d;
+    const Vector n = (b - a).cross(c - a);
+    const double range = x.norm();
+    const double along = n.dot(x) / range;  // n . line-of-sight direction
+    if (std::abs(along) < 1e-12 * n.norm()) return std::numeric_limits<double>::infinity();
+    return std::max(d, std::abs(n.dot(a) / along - range));
   }
 
   /// Distance from point p to the fan triangle covering it in the parameter plane (the
@@ -270,15 +474,14 @@ class Decimator {
       const double l0 = orient(b, c, q) / area, l1 = orient(c, a, q) / area, l2 = 1 - l0 - l1;
       if (l0 >= -1e-9 && l1 >= -1e-9 && l2 >= -1e-9) {
         if (which) *which = static_cast<int>(i);
-        return pointTriangleDistance(x, m_.mesh.vertices[t[0]], m_.mesh.vertices[t[1]], m_.mesh.vertices[t[2]]);
+        return errorAgainst(x, t);
       }
     }
     for (std::size_t i = 0; i < tris.size(); ++i) {
-      const auto& t = tris[i];
-      const double d = pointTriangleDistance(x, m_.mesh.vertices[t[0]], m_.mesh.vertices[t[1]], m_.mesh.vertices[t[2]]);
+      const double d = errorAgainst(x, tris[i]);
       if (d < best_d) best_d = d, best = static_cast<int>(i);
     }
-    if (which) *which = best;
+    if (which) *which = -1 - best;  // covered by none: the nearest, encoded negative
     return best_d;
   }
 
@@ -339,6 +542,10 @@ class Decimator {
       int which = -1;
       const double e = pointError(p, fan_, az, &which);
       max_assigned_ = std::max(max_assigned_, e);
+      if (which < 0) {
+        which = -1 - which;
+        outside_[p] = 1;  // in the sliver a boundary collapse gave up
+      }
       const int t = live[static_cast<std::size_t>(which)];
       next_point_[p] = head_[t];
       head_[t] = p;
@@ -362,7 +569,13 @@ class Decimator {
   const PolarMesh& m_;
   const DecimationOptions& o_;
   std::vector<int> v_, opp_, head_, next_point_, vhe_;
-  std::vector<char> alive_, removed_, locked_;
+  std::vector<char> alive_, removed_, locked_, on_boundary_, outside_;
+  std::vector<std::pair<int, int>> original_edges_;
+  std::unique_ptr<EdgeIndex> edge_index_;
+  std::vector<CrossEdge> edges_;
+  std::vector<int> fan_outer_, point_fan_, ring_v_, ring_w_;
+  static constexpr unsigned char kMaxFailures = 4;
+  std::vector<unsigned char> failures_;
   std::vector<unsigned> version_;
   std::size_t live_triangles_ = 0;
   double max_assigned_ = 0;

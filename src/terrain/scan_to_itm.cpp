@@ -41,6 +41,7 @@ ItmPipelineResult buildItmFromScan(const PolarScan& scan, const ItmPipelineOptio
   j["target_ratio"] = o.decimation.target_ratio;
   j["reached_target"] = ds.reached_target;
   j["max_error_bound_m"] = o.decimation.max_error_m;
+  j["bound"] = o.decimation.along_line_of_sight ? "both" : "points";
   j["timings_ms"] = {{"triangulate", t_tri}, {"filter", t_filter}, {"decimate", t_dec}, {"total", total}};
   if (o.verify && r.decimated.triangleCount() > 0) {
     const auto t3 = Clock::now();
