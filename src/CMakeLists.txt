@@ -43,3 +43,6 @@ target_sources(itmnav_lib PRIVATE
   terrain/itm.cpp
   terrain/scan_to_itm.cpp
 )
+target_sources(itmnav_lib PRIVATE
+  experiments/decimation_table.cpp
+)

@@ -7,6 +7,7 @@ add_executable(itmnav
   cmd_info.cpp
   cmd_demo.cpp
   cmd_mesh.cpp
+  cmd_experiment.cpp
 )
 target_link_libraries(itmnav PRIVATE itmnav_lib CLI11::CLI11 yaml-cpp fmt::fmt)
 itmnav_target_defaults(itmnav)

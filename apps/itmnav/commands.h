@@ -12,5 +12,6 @@ void addScanCommand(CLI::App& app, const GlobalOptions& global);
 void addInfoCommand(CLI::App& app, const GlobalOptions& global);
 void addDemoCommand(CLI::App& app, const GlobalOptions& global);
 void addMeshCommand(CLI::App& app, const GlobalOptions& global);
+void addExperimentCommand(CLI::App& app, const GlobalOptions& global);
 
 }  // namespace itmnav::cli

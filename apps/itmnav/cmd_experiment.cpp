@@ -1,0 +1,51 @@
+// itmnav experiment decimation [--sick N] [--ilris N] [--seed S] [--bound both|points] [--out FILE.json]
+#include <fmt/core.h>
+
+#include <cstdio>
+
+#include "commands.h"
+#include "config.h"
+#include "itmnav/experiments/decimation_table.h"
+#include "itmnav/io/atomic_file.h"
+
+namespace itmnav::cli {
+
+void addExperimentCommand(CLI::App& app, const GlobalOptions& global) {
+  auto* cmd = app.add_subcommand("experiment", "Re-run the paper's experiments on the emulated terrain");
+  cmd->require_subcommand(1);
+  struct Args {
+    int sick = 100, ilris = 90;
+    std::uint64_t seed = 1;
+    std::string bound, out;
+  };
+  auto args = std::make_shared<Args>();
+  auto* dec = cmd->add_subcommand("decimation", "Table 1: sick360 and ilris3d scans decimated to 80/90/95 % at 1.5 cm");
+  dec->add_option("--sick", args->sick, "Number of sick360 scans (default 100)");
+  dec->add_option("--ilris", args->ilris, "Number of ilris3d scans (default 90)");
+  dec->add_option("--seed", args->seed, "World seed; positions, headings and noise derive from it");
+  dec->add_option("--bound", args->bound, "both (default) or points (the paper's sense)")->check(CLI::IsMember({"both", "points"}));
+  dec->add_option("--out", args->out, "Write the results as JSON");
+  dec->callback([args, &global] {
+    const PipelineConfig config = loadConfig(global.config_file);
+    experiments::DecimationExperimentOptions o;
+    o.sick_scans = args->sick;
+    o.ilris_scans = args->ilris;
+    o.seed = args->seed;
+    o.terrain = config.terrain;
+    o.pipeline = config.itm;
+    if (!args->bound.empty()) o.pipeline.decimation.along_line_of_sight = args->bound == "both";
+    const auto start = std::chrono::steady_clock::now();
+    const nlohmann::json r = experiments::runDecimationExperiment(o, [](int done, int total) {
+      if (done % 10 == 0 || done == total) progress(fmt::format("  {} / {} scans", done, total));
+    });
+    std::printf("%s", experiments::formatDecimationTable(r).c_str());
+    std::printf("wall time %.0f s\n", elapsedMs(start) / 1000);
+    if (!args->out.empty()) {
+      io::AtomicFile f(args->out, false);
+      f.stream() << r.dump(2) << "\n";
+      f.commit();
+    }
+  });
+}
+
+}  // namespace itmnav::cli

@@ -1,0 +1,175 @@
+#include "itmnav/experiments/decimation_table.h"
+
+#include <tbb/parallel_for.h>
+
+#include <atomic>
+#include <cmath>
+#include <mutex>
+#include <sstream>
+
+#include "itmnav/core/errors.h"
+#include "itmnav/sim/lidar.h"
+#include "itmnav/sim/random.h"
+#include "itmnav/sim/ray_caster.h"
+
+namespace itmnav::experiments {
+namespace {
+
+struct ScanResult {
+  double points_in = 0, triangles_in = 0;
+  std::vector<double> points_out, triangles_out;
+};
+
+struct Stats {
+  double mean = 0, std = 0;
+};
+
+Stats stats(const std::vector<double>& v) {
+  Stats s;
+  if (v.empty()) return s;
+  for (double x : v) s.mean += x;
+  s.mean /= double(v.size());
+  for (double x : v) s.std += (x - s.mean) * (x - s.mean);
+  s.std = v.size() > 1 ? std::sqrt(s.std / double(v.size() - 1)) : 0.0;
+  return s;
+}
+
+// Paper Table 1 (acceptable error 1.5 cm): {points mean, points std, triangles mean, triangles std}
+// and per target {points kept, points %, points % std, triangles kept, triangles %, triangles % std}.
+const nlohmann::json kPaper = {
+    {"ilris3d",
+     {{"points_mean", 31200}, {"points_std", 7840}, {"triangles_mean", 61700}, {"triangles_std", 15800},
+      {"targets",
+       {{{"points", 6530}, {"points_pct", 79.00}, {"points_pct_std", 0.74}, {"triangles", 12300}, {"triangles_pct", 80.00}, {"triangles_pct_std", 0.00}},
+        {{"points", 3440}, {"points_pct", 88.86}, {"points_pct_std", 1.16}, {"triangles", 6190}, {"triangles_pct", 89.91}, {"triangles_pct_std", 0.75}},
+        {{"points", 2090}, {"points_pct", 93.09}, {"points_pct_std", 2.31}, {"triangles", 3590}, {"triangles_pct", 94.01}, {"triangles_pct_std", 1.90}}}}}},
+    {"sick360",
+     {{"points_mean", 111000}, {"points_std", 10300}, {"triangles_mean", 216000}, {"triangles_std", 20100},
+      {"targets",
+       {{{"points", 23400}, {"points_pct", 78.91}, {"points_pct_std", 0.23}, {"triangles", 43300}, {"triangles_pct", 80.00}, {"triangles_pct_std", 0.00}},
+        {{"points", 12500}, {"points_pct", 88.72}, {"points_pct_std", 0.27}, {"triangles", 21600}, {"triangles_pct", 90.00}, {"triangles_pct_std", 0.00}},
+        {{"points", 6700}, {"points_pct", 93.69}, {"points_pct_std", 0.28}, {"triangles", 10900}, {"triangles_pct", 94.98}, {"triangles_pct_std", 0.14}}}}}}};
+
+}  // namespace
+
+nlohmann::json runDecimationExperiment(const DecimationExperimentOptions& o,
+                                       const std::function<void(int, int)>& progress) {
+  if (o.sick_scans < 0 || o.ilris_scans < 0 || o.targets.empty()) throw InvalidArgument("decimation experiment: need scans and targets");
+  const sim::World world = sim::makeMetWorld(o.seed, o.terrain);
+  const sim::RayCaster caster(world.mesh);
+  struct Job {
+    std::string sensor;
+    double x, y, yaw;
+    std::uint64_t noise;
+  };
+  std::vector<Job> jobs;
+  sim::Rng rng(sim::hashCombine(o.seed, 0x7AB1E1));
+  for (int i = 0; i < o.sick_scans + o.ilris_scans; ++i) {
+    const bool sick = i < o.sick_scans;
+    jobs.push_back({sick ? "sick360" : "ilris3d", rng.uniform(2, world.width_m - 2), rng.uniform(2, world.depth_m - 2),
+                    rng.uniform(0, 2 * M_PI), rng.next()});
+  }
+  std::vector<ScanResult> results(jobs.size());
+  std::atomic<int> done{0};
+  std::mutex progress_mutex;
+  tbb::parallel_for(std::size_t{0}, jobs.size(), [&](std::size_t i) {
+    const Job& j = jobs[i];
+    sim::LidarOptions lidar = sim::sensorPreset(j.sensor);
+    lidar.seed = j.noise;
+    const PolarScan scan = sim::simulateScan(caster, sim::sensorPoseAt(caster, j.x, j.y, j.yaw, lidar.mast_height_m), lidar);
+    const terrain::PolarMesh full = terrain::triangulatePolar(scan, o.pipeline.triangulation);
+    const terrain::PolarMesh filtered = terrain::filterArtifacts(full, o.pipeline.filters);
+    ScanResult& r = results[i];
+    r.points_in = double(scan.samples.size());
+    r.triangles_in = double(filtered.triangleCount());
+    for (double target : o.targets) {
+      terrain::DecimationOptions d = o.pipeline.decimation;
+      d.target_ratio = target;
+      const terrain::PolarMesh out = terrain::decimate(filtered, d);
+      r.points_out.push_back(double(out.vertexCount()));
+      r.triangles_out.push_back(double(out.triangleCount()));
+    }
+    const int n = ++done;
+    if (progress) {
+      std::lock_guard<std::mutex> lock(progress_mutex);
+      progress(n, static_cast<int>(jobs.size()));
+    }
+  });
+  nlohmann::json out = {{"seed", o.seed}, {"max_error_m", o.pipeline.decimation.max_error_m},
+                        {"bound", o.pipeline.decimation.along_line_of_sight ? "both" : "points"},
+                        {"targets", o.targets}, {"paper", kPaper}};
+  for (const std::string sensor : {"sick360", "ilris3d"}) {
+    std::vector<double> pin, tin;
+    std::vector<ScanResult> mine;
+    for (std::size_t i = 0; i < jobs.size(); ++i) {
+      if (jobs[i].sensor != sensor) continue;
+      mine.push_back(results[i]);
+      pin.push_back(results[i].points_in);
+      tin.push_back(results[i].triangles_in);
+    }
+    if (mine.empty()) continue;
+    nlohmann::json s = {{"scans", mine.size()}, {"points_mean", stats(pin).mean}, {"points_std", stats(pin).std},
+                        {"triangles_mean", stats(tin).mean}, {"triangles_std", stats(tin).std}, {"targets", nlohmann::json::array()}};
+    for (std::size_t k = 0; k < o.targets.size(); ++k) {
+      std::vector<double> pk, ppct, tk, tpct;
+      for (const auto& r : mine) {
+        pk.push_back(r.points_out[k]);
+        ppct.push_back(100.0 * (1 - r.points_out[k] / r.points_in));
+        tk.push_back(r.triangles_out[k]);
+        tpct.push_back(100.0 * (1 - r.triangles_out[k] / std::max(1.0, r.triangles_in)));
+      }
+      s["targets"].push_back({{"target", o.targets[k]}, {"points", stats(pk).mean}, {"points_pct", stats(ppct).mean},
+                              {"points_pct_std", stats(ppct).std}, {"triangles", stats(tk).mean},
+                              {"triangles_pct", stats(tpct).mean}, {"triangles_pct_std", stats(tpct).std}});
+    }
+    out[sensor] = s;
+  }
+  return out;
+}
+
+std::string formatDecimationTable(const nlohmann::json& r) {
+  std::ostringstream s;
+  char line[512];
+  s << "Table 1 re-run: acceptable error " << r["max_error_m"].get<double>() * 100 << " cm, bound " << r["bound"].get<std::string>()
+    << ", world seed " << r["seed"] << "   (ours | paper)\n";
+  std::snprintf(line, sizeof line, "%-22s %17s", "", "original");
+  s << line;
+  for (const auto& t : r["targets"]) {
+    std::snprintf(line, sizeof line, " | %13.0f%% kept %15s", t.get<double>() * 100, "real %");
+    s << line;
+  }
+  s << "\n";
+  for (const std::string sensor : {"ilris3d", "sick360"}) {
+    if (!r.contains(sensor)) continue;
+    const auto& m = r[sensor];
+    const auto& p = r["paper"][sensor];
+    const bool paper_targets = r["targets"].size() == 3;
+    for (const std::string what : {"points", "triangles"}) {
+      std::snprintf(line, sizeof line, "%-22s %8.0f | %6.0f", (sensor + " " + what + " (mean)").c_str(),
+                    m[what + "_mean"].get<double>(), p[what + "_mean"].get<double>());
+      s << line;
+      for (std::size_t k = 0; k < m["targets"].size(); ++k) {
+        const auto& t = m["targets"][k];
+        const double pc = paper_targets ? p["targets"][k][what].get<double>() : NAN;
+        const double pp = paper_targets ? p["targets"][k][what + "_pct"].get<double>() : NAN;
+        std::snprintf(line, sizeof line, " | %7.0f | %6.0f  %6.2f%% | %6.2f%%", t[what].get<double>(), pc, t[what + "_pct"].get<double>(), pp);
+        s << line;
+      }
+      s << "\n";
+      std::snprintf(line, sizeof line, "%-22s %8.0f | %6.0f", (sensor + " " + what + " (std)").c_str(),
+                    m[what + "_std"].get<double>(), p[what + "_std"].get<double>());
+      s << line;
+      for (std::size_t k = 0; k < m["targets"].size(); ++k) {
+        const auto& t = m["targets"][k];
+        const double pp = paper_targets ? p["targets"][k][what + "_pct_std"].get<double>() : NAN;
+        std::snprintf(line, sizeof line, " | %7s   %6s  %6.2f%% | %6.2f%%", "", "", t[what + "_pct_std"].get<double>(), pp);
+        s << line;
+      }
+      s << "\n";
+    }
+    s << "  (" << m["scans"] << " " << sensor << " scans)\n";
+  }
+  return s.str();
+}
+
+}  // namespace itmnav::experiments

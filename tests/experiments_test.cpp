@@ -1,0 +1,28 @@
+#include <gtest/gtest.h>
+
+#include "itmnav/experiments/decimation_table.h"
+
+namespace itmnav {
+namespace {
+
+TEST(Experiments, DecimationTableRunsAndIsConsistent) {
+  experiments::DecimationExperimentOptions o;
+  o.sick_scans = 1;
+  o.ilris_scans = 1;
+  o.terrain.cell_m = 0.2;  // a coarse world keeps the test quick
+  o.pipeline.decimation.along_line_of_sight = false;
+  const auto r = experiments::runDecimationExperiment(o);
+  ASSERT_TRUE(r.contains("sick360"));
+  ASSERT_TRUE(r.contains("ilris3d"));
+  EXPECT_EQ(r["sick360"]["scans"], 1);
+  const auto& t = r["sick360"]["targets"];
+  ASSERT_EQ(t.size(), 3u);
+  // More decimation never keeps more triangles; the 80 % target is reached on a sick360 scan.
+  EXPECT_GE(t[0]["triangles"].get<double>(), t[1]["triangles"].get<double>());
+  EXPECT_GE(t[1]["triangles"].get<double>(), t[2]["triangles"].get<double>());
+  EXPECT_NEAR(t[0]["triangles_pct"].get<double>(), 80.0, 0.5);
+  EXPECT_NE(experiments::formatDecimationTable(r).find("sick360 points (mean)"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace itmnav
