@@ -45,4 +45,5 @@ target_sources(itmnav_lib PRIVATE
 )
 target_sources(itmnav_lib PRIVATE
   experiments/decimation_table.cpp
+  experiments/filter_quality.cpp
 )

@@ -26,3 +26,25 @@ TEST(Experiments, DecimationTableRunsAndIsConsistent) {
 
 }  // namespace
 }  // namespace itmnav
+
+#include "itmnav/experiments/filter_quality.h"
+
+namespace itmnav {
+namespace {
+
+TEST(Experiments, FiltersRaisePrecisionAgainstTheTrueSurface) {
+  experiments::FilterQualityOptions o;
+  o.scans = 2;
+  o.terrain.cell_m = 0.1;
+  const auto r = experiments::runFilterQuality(o);
+  const auto& s = r["settings"];
+  ASSERT_GE(s.size(), 2u);
+  const auto& defaults = s.front();
+  const auto& none = s.back();  // the last setting switches every filter off
+  EXPECT_DOUBLE_EQ(none["coverage"].get<double>(), 1.0);
+  EXPECT_GT(defaults["precision"].get<double>(), none["precision"].get<double>() + 0.05);
+  EXPECT_GT(defaults["coverage"].get<double>(), 0.8);
+}
+
+}  // namespace
+}  // namespace itmnav

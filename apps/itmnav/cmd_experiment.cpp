@@ -6,6 +6,7 @@
 #include "commands.h"
 #include "config.h"
 #include "itmnav/experiments/decimation_table.h"
+#include "itmnav/experiments/filter_quality.h"
 #include "itmnav/io/atomic_file.h"
 
 namespace itmnav::cli {
@@ -42,6 +43,36 @@ void addExperimentCommand(CLI::App& app, const GlobalOptions& global) {
     std::printf("wall time %.0f s\n", elapsedMs(start) / 1000);
     if (!args->out.empty()) {
       io::AtomicFile f(args->out, false);
+      f.stream() << r.dump(2) << "\n";
+      f.commit();
+    }
+  });
+
+  struct FilterArgs {
+    int scans = 20;
+    std::uint64_t seed = 1;
+    double range = 15;
+    std::string out;
+  };
+  auto fargs = std::make_shared<FilterArgs>();
+  auto* fil = cmd->add_subcommand("filters", "Precision and coverage of the shadow/frontier filters against the true surface");
+  fil->add_option("--scans", fargs->scans, "Number of sick360 scans (default 20)");
+  fil->add_option("--seed", fargs->seed, "World seed");
+  fil->add_option("--range", fargs->range, "Effective range in metres (default 15)");
+  fil->add_option("--out", fargs->out, "Write the results as JSON");
+  fil->callback([fargs, &global] {
+    const PipelineConfig config = loadConfig(global.config_file);
+    experiments::FilterQualityOptions o;
+    o.scans = fargs->scans;
+    o.seed = fargs->seed;
+    o.effective_range_m = fargs->range;
+    o.terrain = config.terrain;
+    const auto start = std::chrono::steady_clock::now();
+    const nlohmann::json r = experiments::runFilterQuality(o);
+    std::printf("%s", experiments::formatFilterQuality(r).c_str());
+    std::printf("wall time %.0f s\n", elapsedMs(start) / 1000);
+    if (!fargs->out.empty()) {
+      io::AtomicFile f(fargs->out, false);
       f.stream() << r.dump(2) << "\n";
       f.commit();
     }
