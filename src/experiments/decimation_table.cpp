@@ -59,15 +59,11 @@ nlohmann::json runDecimationExperiment(const DecimationExperimentOptions& o,
   const sim::RayCaster caster(world.mesh);
   struct Job {
     std::string sensor;
-    double x, y, yaw;
-    std::uint64_t noise;
+    std::uint64_t seed;
   };
   std::vector<Job> jobs;
-  sim::Rng rng(sim::hashCombine(o.seed, 0x7AB1E1));
   for (int i = 0; i < o.sick_scans + o.ilris_scans; ++i) {
-    const bool sick = i < o.sick_scans;
-    jobs.push_back({sick ? "sick360" : "ilris3d", rng.uniform(2, world.width_m - 2), rng.uniform(2, world.depth_m - 2),
-                    rng.uniform(0, 2 * M_PI), rng.next()});
+    jobs.push_back({i < o.sick_scans ? "sick360" : "ilris3d", sim::hashCombine(o.seed, 0x7AB1E1 + static_cast<std::uint64_t>(i))});
   }
   std::vector<ScanResult> results(jobs.size());
   std::atomic<int> done{0};
@@ -75,8 +71,16 @@ nlohmann::json runDecimationExperiment(const DecimationExperimentOptions& o,
   tbb::parallel_for(std::size_t{0}, jobs.size(), [&](std::size_t i) {
     const Job& j = jobs[i];
     sim::LidarOptions lidar = sim::sensorPreset(j.sensor);
-    lidar.seed = j.noise;
-    const PolarScan scan = sim::simulateScan(caster, sim::sensorPoseAt(caster, j.x, j.y, j.yaw, lidar.mast_height_m), lidar);
+    // A position and heading across the terrain; views that see (almost) nothing, such as an
+    // ilris3d facing off the terrain's edge, are drawn again, as an operator would aim anew.
+    sim::Rng rng(j.seed);
+    PolarScan scan;
+    for (int attempt = 0; attempt < 50 && scan.samples.size() < 2000; ++attempt) {
+      const double x = rng.uniform(2, world.width_m - 2), y = rng.uniform(2, world.depth_m - 2), yaw = rng.uniform(0, 2 * M_PI);
+      lidar.seed = rng.next();
+      scan = sim::simulateScan(caster, sim::sensorPoseAt(caster, x, y, yaw, lidar.mast_height_m), lidar);
+    }
+    if (scan.samples.empty()) return;
     const terrain::PolarMesh full = terrain::triangulatePolar(scan, o.pipeline.triangulation);
     const terrain::PolarMesh filtered = terrain::filterArtifacts(full, o.pipeline.filters);
     ScanResult& r = results[i];
@@ -102,7 +106,7 @@ nlohmann::json runDecimationExperiment(const DecimationExperimentOptions& o,
     std::vector<double> pin, tin;
     std::vector<ScanResult> mine;
     for (std::size_t i = 0; i < jobs.size(); ++i) {
-      if (jobs[i].sensor != sensor) continue;
+      if (jobs[i].sensor != sensor || results[i].points_in == 0) continue;
       mine.push_back(results[i]);
       pin.push_back(results[i].points_in);
       tin.push_back(results[i].triangles_in);
