@@ -46,4 +46,5 @@ target_sources(itmnav_lib PRIVATE
 target_sources(itmnav_lib PRIVATE
   experiments/decimation_table.cpp
   experiments/filter_quality.cpp
+  experiments/grid_vs_itm.cpp
 )

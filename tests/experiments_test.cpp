@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "itmnav/experiments/decimation_table.h"
 
 namespace itmnav {
@@ -44,6 +46,28 @@ TEST(Experiments, FiltersRaisePrecisionAgainstTheTrueSurface) {
   EXPECT_DOUBLE_EQ(none["coverage"].get<double>(), 1.0);
   EXPECT_GT(defaults["precision"].get<double>(), none["precision"].get<double>() + 0.05);
   EXPECT_GT(defaults["coverage"].get<double>(), 0.8);
+}
+
+}  // namespace
+}  // namespace itmnav
+
+#include "itmnav/experiments/grid_vs_itm.h"
+
+namespace itmnav {
+namespace {
+
+TEST(Experiments, GridVsItmMeasuresBoth) {
+  experiments::GridVsItmOptions o;
+  o.scans = 1;
+  o.terrain.cell_m = 0.1;
+  o.effective_range_m = 8;
+  o.pipeline.decimation.along_line_of_sight = false;
+  const auto r = experiments::runGridVsItm(o);
+  EXPECT_GT(r["itm_coverage"].get<double>(), 0.3);
+  EXPECT_GT(r["grid_cells_mean"].get<double>(), 100);
+  EXPECT_NEAR(r["grid_cells_mean"].get<double>(), r["itm_points_mean"].get<double>(), 2 * std::sqrt(r["itm_points_mean"].get<double>()) + 1);
+  EXPECT_GT(r["fictitious_share"].get<double>(), 0.0);  // shadows and the corners beyond range
+  EXPECT_LT(r["itm_error"]["rms_m"].get<double>(), 0.05);
 }
 
 }  // namespace

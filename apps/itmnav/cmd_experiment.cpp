@@ -7,6 +7,7 @@
 #include "config.h"
 #include "itmnav/experiments/decimation_table.h"
 #include "itmnav/experiments/filter_quality.h"
+#include "itmnav/experiments/grid_vs_itm.h"
 #include "itmnav/io/atomic_file.h"
 
 namespace itmnav::cli {
@@ -43,6 +44,37 @@ void addExperimentCommand(CLI::App& app, const GlobalOptions& global) {
     std::printf("wall time %.0f s\n", elapsedMs(start) / 1000);
     if (!args->out.empty()) {
       io::AtomicFile f(args->out, false);
+      f.stream() << r.dump(2) << "\n";
+      f.commit();
+    }
+  });
+
+  struct GridArgs {
+    int scans = 20;
+    std::uint64_t seed = 1;
+    double range = 15;
+    std::string out;
+  };
+  auto gargs = std::make_shared<GridArgs>();
+  auto* grid = cmd->add_subcommand("grid-vs-itm", "ITM against a regular grid of equal storage, both against the true terrain");
+  grid->add_option("--scans", gargs->scans, "Number of sick360 scans (default 20)");
+  grid->add_option("--seed", gargs->seed, "World seed");
+  grid->add_option("--range", gargs->range, "Effective range in metres (default 15)");
+  grid->add_option("--out", gargs->out, "Write the results as JSON");
+  grid->callback([gargs, &global] {
+    const PipelineConfig config = loadConfig(global.config_file);
+    experiments::GridVsItmOptions o;
+    o.scans = gargs->scans;
+    o.seed = gargs->seed;
+    o.effective_range_m = gargs->range;
+    o.terrain = config.terrain;
+    o.pipeline = config.itm;
+    const auto start = std::chrono::steady_clock::now();
+    const nlohmann::json r = experiments::runGridVsItm(o);
+    std::printf("%s", experiments::formatGridVsItm(r).c_str());
+    std::printf("wall time %.0f s\n", elapsedMs(start) / 1000);
+    if (!gargs->out.empty()) {
+      io::AtomicFile f(gargs->out, false);
       f.stream() << r.dump(2) << "\n";
       f.commit();
     }
