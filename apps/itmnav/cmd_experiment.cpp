@@ -11,6 +11,35 @@
 #include "itmnav/io/atomic_file.h"
 
 namespace itmnav::cli {
+namespace {
+
+/// Prints an experiment's table and wall time; writes its JSON when asked.
+void finish(const std::string& table, const nlohmann::json& result, const std::string& out,
+            std::chrono::steady_clock::time_point start) {
+  std::printf("%s", table.c_str());
+  std::printf("wall time %.0f s\n", elapsedMs(start) / 1000);
+  if (out.empty()) return;
+  io::AtomicFile f(out, false);
+  f.stream() << result.dump(2) << "\n";
+  f.commit();
+}
+
+/// The options every experiment shares.
+struct CommonArgs {
+  int scans = 20;
+  std::uint64_t seed = 1;
+  double range = 15;
+  std::string out;
+};
+
+void addCommon(CLI::App* cmd, CommonArgs& a) {
+  cmd->add_option("--scans", a.scans, "Number of sick360 scans (default 20)");
+  cmd->add_option("--seed", a.seed, "World seed");
+  cmd->add_option("--range", a.range, "Effective range in metres (default 15)");
+  cmd->add_option("--out", a.out, "Write the results as JSON");
+}
+
+}  // namespace
 
 void addExperimentCommand(CLI::App& app, const GlobalOptions& global) {
   auto* cmd = app.add_subcommand("experiment", "Re-run the paper's experiments on the emulated terrain");
@@ -40,27 +69,12 @@ void addExperimentCommand(CLI::App& app, const GlobalOptions& global) {
     const nlohmann::json r = experiments::runDecimationExperiment(o, [](int done, int total) {
       if (done % 10 == 0 || done == total) progress(fmt::format("  {} / {} scans", done, total));
     });
-    std::printf("%s", experiments::formatDecimationTable(r).c_str());
-    std::printf("wall time %.0f s\n", elapsedMs(start) / 1000);
-    if (!args->out.empty()) {
-      io::AtomicFile f(args->out, false);
-      f.stream() << r.dump(2) << "\n";
-      f.commit();
-    }
+    finish(experiments::formatDecimationTable(r), r, args->out, start);
   });
 
-  struct GridArgs {
-    int scans = 20;
-    std::uint64_t seed = 1;
-    double range = 15;
-    std::string out;
-  };
-  auto gargs = std::make_shared<GridArgs>();
+  auto gargs = std::make_shared<CommonArgs>();
   auto* grid = cmd->add_subcommand("grid-vs-itm", "ITM against a regular grid of equal storage, both against the true terrain");
-  grid->add_option("--scans", gargs->scans, "Number of sick360 scans (default 20)");
-  grid->add_option("--seed", gargs->seed, "World seed");
-  grid->add_option("--range", gargs->range, "Effective range in metres (default 15)");
-  grid->add_option("--out", gargs->out, "Write the results as JSON");
+  addCommon(grid, *gargs);
   grid->callback([gargs, &global] {
     const PipelineConfig config = loadConfig(global.config_file);
     experiments::GridVsItmOptions o;
@@ -71,27 +85,12 @@ void addExperimentCommand(CLI::App& app, const GlobalOptions& global) {
     o.pipeline = config.itm;
     const auto start = std::chrono::steady_clock::now();
     const nlohmann::json r = experiments::runGridVsItm(o);
-    std::printf("%s", experiments::formatGridVsItm(r).c_str());
-    std::printf("wall time %.0f s\n", elapsedMs(start) / 1000);
-    if (!gargs->out.empty()) {
-      io::AtomicFile f(gargs->out, false);
-      f.stream() << r.dump(2) << "\n";
-      f.commit();
-    }
+    finish(experiments::formatGridVsItm(r), r, gargs->out, start);
   });
 
-  struct FilterArgs {
-    int scans = 20;
-    std::uint64_t seed = 1;
-    double range = 15;
-    std::string out;
-  };
-  auto fargs = std::make_shared<FilterArgs>();
+  auto fargs = std::make_shared<CommonArgs>();
   auto* fil = cmd->add_subcommand("filters", "Precision and coverage of the shadow/frontier filters against the true surface");
-  fil->add_option("--scans", fargs->scans, "Number of sick360 scans (default 20)");
-  fil->add_option("--seed", fargs->seed, "World seed");
-  fil->add_option("--range", fargs->range, "Effective range in metres (default 15)");
-  fil->add_option("--out", fargs->out, "Write the results as JSON");
+  addCommon(fil, *fargs);
   fil->callback([fargs, &global] {
     const PipelineConfig config = loadConfig(global.config_file);
     experiments::FilterQualityOptions o;
@@ -101,13 +100,7 @@ void addExperimentCommand(CLI::App& app, const GlobalOptions& global) {
     o.terrain = config.terrain;
     const auto start = std::chrono::steady_clock::now();
     const nlohmann::json r = experiments::runFilterQuality(o);
-    std::printf("%s", experiments::formatFilterQuality(r).c_str());
-    std::printf("wall time %.0f s\n", elapsedMs(start) / 1000);
-    if (!fargs->out.empty()) {
-      io::AtomicFile f(fargs->out, false);
-      f.stream() << r.dump(2) << "\n";
-      f.commit();
-    }
+    finish(experiments::formatFilterQuality(r), r, fargs->out, start);
   });
 }
 
