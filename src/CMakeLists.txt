@@ -48,3 +48,11 @@ target_sources(itmnav_lib PRIVATE
   experiments/filter_quality.cpp
   experiments/grid_vs_itm.cpp
 )
+target_sources(itmnav_lib PRIVATE
+  planning/cell_locator.cpp
+  planning/cost_models.cpp
+  planning/graph_search.cpp
+  planning/clearance_map.cpp
+  planning/corridor.cpp
+  planning/planner.cpp
+)

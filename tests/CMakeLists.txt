@@ -17,6 +17,8 @@ add_executable(itmnav_tests
   terrain_triangulation_test.cpp
   terrain_filters_decimation_test.cpp
   experiments_test.cpp
+  planning_mesh.cpp
+  planning_test.cpp
 )
 target_link_libraries(itmnav_tests PRIVATE itmnav_lib GTest::gtest)
 target_compile_definitions(itmnav_tests PRIVATE

@@ -38,3 +38,10 @@ void progress(const std::string& line) {
 }
 
 }  // namespace itmnav::cli
+
+namespace itmnav::cli {
+Eigen::Vector3d parsePoint(const std::string& text, const std::string& flag) {
+  const std::vector<double> v = parseNumberList(text, flag, 2, 3);
+  return {v[0], v[1], v.size() > 2 ? v[2] : std::nan("")};
+}
+}  // namespace itmnav::cli

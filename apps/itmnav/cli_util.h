@@ -2,6 +2,7 @@
 #pragma once
 
 #include <CLI/CLI.hpp>
+#include <Eigen/Core>
 #include <chrono>
 #include <optional>
 #include <string>
@@ -17,6 +18,9 @@ struct GlobalOptions {
 /// "X,Y" or "X,Y,Z" style lists of numbers; throws CLI::ValidationError naming the flag.
 std::vector<double> parseNumberList(const std::string& text, const std::string& flag, std::size_t min_count,
                                     std::size_t max_count);
+
+/// "X,Y[,Z]" as a point; a missing Z is NaN (the surface under X, Y).
+Eigen::Vector3d parsePoint(const std::string& text, const std::string& flag);
 
 /// Milliseconds since `start`.
 double elapsedMs(std::chrono::steady_clock::time_point start);

@@ -13,5 +13,6 @@ void addInfoCommand(CLI::App& app, const GlobalOptions& global);
 void addDemoCommand(CLI::App& app, const GlobalOptions& global);
 void addMeshCommand(CLI::App& app, const GlobalOptions& global);
 void addExperimentCommand(CLI::App& app, const GlobalOptions& global);
+void addPlanCommand(CLI::App& app, const GlobalOptions& global);
 
 }  // namespace itmnav::cli

@@ -99,27 +99,71 @@ void bind(SectionBinder& b, terrain::DecimationOptions& o) {
   b.finish();
 }
 
+void bind(SectionBinder& b, planning::RoverModel& o) {
+  b.field("footprint_radius_m", o.footprint_radius_m);
+  b.field("width_m", o.width_m);
+  b.field("length_m", o.length_m);
+  b.field("theta_min_deg", o.theta_min_deg);
+  b.field("theta_max_deg", o.theta_max_deg);
+  b.field("phi_max_deg", o.phi_max_deg);
+  b.field("delta_max_m", o.delta_max_m);
+  b.field("ka", o.ka);
+  b.field("slope_max_deg", o.slope_max_deg);
+  b.field("slope_weight", o.slope_weight);
+  b.field("hard_cell_slope_deg", o.hard_cell_slope_deg);
+  b.field("wall_min_area_m2", o.wall_min_area_m2);
+  b.field("min_hole_m", o.min_hole_m);
+  b.finish();
+}
+
+YAML::Node loadYaml(const std::string& path, const char* what) {
+  try {
+    return YAML::LoadFile(path);
+  } catch (const YAML::BadFile&) {
+    throw FileError(path, std::string("cannot open ") + what);
+  } catch (const YAML::ParserException& e) {
+    throw ParseError({path, e.mark.line + 1, std::nullopt}, "yaml", "valid YAML", e.msg);
+  }
+}
+
+void checkRover(const planning::RoverModel& r, const std::string& file) {
+  auto need = [&](bool ok, const char* key, const char* expected) {
+    if (!ok) throw ConfigError(file + ": key '" + key + "': expected " + expected);
+  };
+  need(r.footprint_radius_m > 0, "footprint_radius_m", "a positive radius");
+  need(r.width_m > 0, "width_m", "a positive width");
+  need(r.theta_max_deg > 0 && r.theta_max_deg < 90, "theta_max_deg", "an angle in (0, 90)");
+  need(r.theta_min_deg < 0 && r.theta_min_deg > -90, "theta_min_deg", "an angle in (-90, 0)");
+  need(r.phi_max_deg > 0 && r.phi_max_deg < 90, "phi_max_deg", "an angle in (0, 90)");
+  need(r.delta_max_m > 0, "delta_max_m", "a positive height");
+  need(r.ka >= 0, "ka", "a non-negative factor");
+  need(r.slope_max_deg > 0 && r.slope_max_deg <= 90, "slope_max_deg", "an angle in (0, 90]");
+  need(r.slope_weight >= 0, "slope_weight", "a non-negative factor");
+}
+
 }  // namespace
+
+planning::RoverModel loadRover(const std::string& path, planning::RoverModel rover) {
+  if (path.empty()) return rover;
+  const YAML::Node root = loadYaml(path, "rover file");
+  SectionBinder b(root, "rover", path);
+  bind(b, rover);
+  checkRover(rover, path);
+  return rover;
+}
 
 PipelineConfig loadConfig(const std::string& path) {
   PipelineConfig config;
   if (path.empty()) return config;
   config.file = path;
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(path);
-  } catch (const YAML::BadFile&) {
-    throw FileError(path, "cannot open configuration file");
-  } catch (const YAML::ParserException& e) {
-    throw ParseError({path, e.mark.line + 1, std::nullopt}, "yaml", "valid YAML", e.msg);
-  }
+  const YAML::Node root = loadYaml(path, "configuration file");
   if (root.IsNull()) return config;
   if (!root.IsMap()) throw ConfigError(path + ": expected a mapping of sections (terrain, lidar)");
   for (const auto& kv : root) {
     const auto key = kv.first.as<std::string>();
-    static const std::set<std::string> sections = {"terrain", "lidar", "triangulation", "filters", "decimation"};
+    static const std::set<std::string> sections = {"terrain", "lidar", "triangulation", "filters", "decimation", "rover"};
     if (!sections.count(key)) {
-      throw ConfigError(path + ": unknown section '" + key + "': expected terrain, lidar, triangulation, filters or decimation");
+      throw ConfigError(path + ": unknown section '" + key + "': expected terrain, lidar, triangulation, filters, decimation or rover");
     }
   }
   SectionBinder terrain(root["terrain"], "terrain", path);
@@ -134,6 +178,9 @@ PipelineConfig loadConfig(const std::string& path) {
   bind(filters, config.itm.filters);
   SectionBinder decimation(root["decimation"], "decimation", path);
   bind(decimation, config.itm.decimation);
+  SectionBinder rover(root["rover"], "rover", path);
+  bind(rover, config.rover);
+  checkRover(config.rover, path);
   return config;
 }
 

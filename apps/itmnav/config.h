@@ -5,6 +5,7 @@
 //   triangulation: { method: auto }                                   # terrain::TriangulationOptions
 //   filters: { min_range_ratio: 0.8 }                                 # terrain::FilterOptions
 //   decimation: { max_error_m: 0.015, target_ratio: 0.95 }            # terrain::DecimationOptions
+//   rover:   { footprint_radius_m: 0.4, theta_max_deg: 20 }           # planning::RoverModel
 //
 // Unknown sections or keys, and values of the wrong type, are ConfigErrors naming the file and key.
 #pragma once
@@ -14,6 +15,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "itmnav/planning/rover.h"
 #include "itmnav/sim/lidar.h"
 #include "itmnav/sim/terrain.h"
 #include "itmnav/terrain/scan_to_itm.h"
@@ -25,7 +27,12 @@ struct PipelineConfig {
   sim::TerrainOptions terrain;
   YAML::Node lidar;  ///< applied over the sensor preset chosen at run time
   terrain::ItmPipelineOptions itm;  ///< sections triangulation, filters, decimation
+  planning::RoverModel rover;       ///< section rover
 };
+
+/// A rover file: a flat mapping of RoverModel keys applied over `rover`; returns `rover` when
+/// `path` is empty. Unknown keys and out-of-range values are ConfigErrors naming file and key.
+planning::RoverModel loadRover(const std::string& path, planning::RoverModel rover = {});
 
 /// Defaults when `path` is empty.
 PipelineConfig loadConfig(const std::string& path);

@@ -19,6 +19,7 @@ int main(int argc, char** argv) {
   addScanCommand(app, global);
   addInfoCommand(app, global);
   addMeshCommand(app, global);
+  addPlanCommand(app, global);
   addExperimentCommand(app, global);
   try {
     app.parse(argc, argv);

@@ -1,0 +1,61 @@
+// From cells to a trajectory (paper §5): the safety corridor is the path's cells; the path is
+// straightened inside it while keeping half the rover's width from "hard" edges, those that
+// border unseen terrain (mesh boundary: shadows, frontier) or a wall cell. All tests are in the
+// xy-plane: the rover's footprint is what must stay clear.
+#pragma once
+
+#include <vector>
+
+#include "itmnav/planning/rover.h"
+#include "itmnav/terrain/itm.h"
+
+namespace itmnav::planning {
+
+/// The hard edges of an ITM, binned for segment-distance queries.
+class ClearanceMap {
+ public:
+  ClearanceMap(const terrain::Itm& itm, const RoverModel& rover);
+  /// Smallest xy distance from segment ab to a hard edge, or `limit` when none is closer.
+  double clearance(const Point& a, const Point& b, double limit) const;
+  bool clear(const Point& a, const Point& b, double needed) const { return clearance(a, b, needed) >= needed; }
+  /// Whether vertex `v` ends a hard edge.
+  bool hardVertex(int v) const { return hard_vertex_[v] != 0; }
+  std::size_t hardEdgeCount() const { return edges_.size(); }
+
+ private:
+  std::vector<std::array<Point, 2>> edges_;
+  std::vector<char> hard_vertex_;
+  double x0_ = 0, y0_ = 0, bin_ = 1;
+  int nx_ = 0, ny_ = 0;
+  std::vector<int> start_, items_;
+};
+
+/// Whether segment ab (xy) lies inside the union of the given cells, up to `eps` metres.
+bool segmentInsideCells(const terrain::Itm& itm, const Point& a, const Point& b, const std::vector<int>& cells,
+                        double eps = 1e-9);
+
+/// The midpoint of the edge cells i and j share. Pre-condition: they are neighbours.
+Point portalMidpoint(const terrain::Itm& itm, int i, int j);
+
+enum class Smoothing { none, greedy, funnel };
+Smoothing parseSmoothing(const std::string& name);
+const char* smoothingName(Smoothing s);
+
+struct CorridorPath {
+  std::vector<Point> points;
+  Smoothing used = Smoothing::none;  ///< funnel falls back to greedy when a funnel segment fails the checks
+};
+
+/// The raw path (start, the centroids joined through the midpoints of the shared edges, goal),
+/// then: `greedy`, the paper's way-point removal while the straight segment stays inside the
+/// corridor with clearance; or `funnel`, the shortest path through the shared edges narrowed by
+/// half the width at hard vertices, each segment checked the same way.
+/// Pre-condition: start lies in cells.front() and goal in cells.back().
+CorridorPath corridorPath(const terrain::Itm& itm, const ClearanceMap& clearance, const std::vector<int>& cells,
+                          const Point& start, const Point& goal, double half_width, Smoothing smoothing);
+
+/// Centripetal Catmull-Rom spline through `points`, resampled every `spacing` metres along it
+/// (first and last points kept).
+std::vector<Point> catmullRom(const std::vector<Point>& points, double spacing = 0.5);
+
+}  // namespace itmnav::planning

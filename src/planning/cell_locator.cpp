@@ -1,0 +1,115 @@
+#include "itmnav/planning/cell_locator.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace itmnav::planning {
+namespace {
+
+/// Barycentric containment in the xy-plane, either orientation, with a small tolerance.
+bool containsXy(const Point& a, const Point& b, const Point& c, double x, double y) {
+  const double d = (b.x() - a.x()) * (c.y() - a.y()) - (c.x() - a.x()) * (b.y() - a.y());
+  if (std::abs(d) < 1e-14) return false;
+  const double l1 = ((b.x() - x) * (c.y() - y) - (c.x() - x) * (b.y() - y)) / d;
+  const double l2 = ((c.x() - x) * (a.y() - y) - (a.x() - x) * (c.y() - y)) / d;
+  const double l3 = 1 - l1 - l2;
+  const double eps = -1e-9;
+  return l1 >= eps && l2 >= eps && l3 >= eps;
+}
+
+/// Height of the triangle's plane at (x, y).
+double heightAt(const Point& a, const Point& b, const Point& c, double x, double y) {
+  const Vector n = (b - a).cross(c - a);
+  if (std::abs(n.z()) < 1e-14) return std::max({a.z(), b.z(), c.z()});
+  return a.z() - (n.x() * (x - a.x()) + n.y() * (y - a.y())) / n.z();
+}
+
+}  // namespace
+
+CellLocator::CellLocator(const terrain::Itm& itm) : itm_(itm) {
+  Bounds box;
+  double extent = 0;
+  for (const auto& t : itm.mesh.triangles) {
+    Bounds tb;
+    for (int k = 0; k < 3; ++k) tb.add(itm.mesh.vertices[t[k]]);
+    extent += std::max(tb.max.x() - tb.min.x(), tb.max.y() - tb.min.y());
+    box.add(tb.min);
+    box.add(tb.max);
+  }
+  const std::size_t n = itm.mesh.triangles.size();
+  if (n == 0) return;
+  // Bins about twice the mean triangle size, but never more than ~4 bins per triangle overall.
+  const double area = std::max(1e-6, (box.max.x() - box.min.x()) * (box.max.y() - box.min.y()));
+  bin_ = std::max({2 * extent / double(n), std::sqrt(area / (4.0 * double(n))), 1e-3});
+  x0_ = box.min.x();
+  y0_ = box.min.y();
+  nx_ = std::max(1, static_cast<int>(std::ceil((box.max.x() - x0_) / bin_)) + 1);
+  ny_ = std::max(1, static_cast<int>(std::ceil((box.max.y() - y0_) / bin_)) + 1);
+  std::vector<int> count(std::size_t(nx_) * ny_ + 1, 0);
+  auto each = [&](auto&& f) {
+    for (std::size_t t = 0; t < n; ++t) {
+      Bounds tb;
+      for (int k = 0; k < 3; ++k) tb.add(itm.mesh.vertices[itm.mesh.triangles[t][k]]);
+      forBins(tb.min.x(), tb.min.y(), tb.max.x(), tb.max.y(), [&](int b) { f(b, static_cast<int>(t)); });
+    }
+  };
+  each([&](int b, int) { ++count[b + 1]; });
+  for (std::size_t i = 1; i < count.size(); ++i) count[i] += count[i - 1];
+  start_ = count;
+  items_.resize(count.back());
+  each([&](int b, int t) { items_[count[b]++] = t; });
+}
+
+template <class F>
+void CellLocator::forBins(double xa, double ya, double xb, double yb, F&& f) const {
+  const int i0 = std::clamp(static_cast<int>(std::floor((xa - x0_) / bin_)), 0, nx_ - 1);
+  const int i1 = std::clamp(static_cast<int>(std::floor((xb - x0_) / bin_)), 0, nx_ - 1);
+  const int j0 = std::clamp(static_cast<int>(std::floor((ya - y0_) / bin_)), 0, ny_ - 1);
+  const int j1 = std::clamp(static_cast<int>(std::floor((yb - y0_) / bin_)), 0, ny_ - 1);
+  for (int j = j0; j <= j1; ++j)
+    for (int i = i0; i <= i1; ++i) f(j * nx_ + i);
+}
+
+int CellLocator::locate(double x, double y, std::optional<double> z) const {
+  if (items_.empty() || !std::isfinite(x) || !std::isfinite(y)) return -1;
+  const double fx = (x - x0_) / bin_, fy = (y - y0_) / bin_;
+  if (fx < 0 || fy < 0 || fx >= nx_ || fy >= ny_) return -1;
+  const int b = static_cast<int>(fy) * nx_ + static_cast<int>(fx);
+  int best = -1;
+  double best_score = std::numeric_limits<double>::infinity();
+  for (int k = start_[b]; k < start_[b + 1]; ++k) {
+    const int t = items_[k];
+    const auto& tri = itm_.mesh.triangles[t];
+    const Point &p = itm_.mesh.vertices[tri[0]], &q = itm_.mesh.vertices[tri[1]], &r = itm_.mesh.vertices[tri[2]];
+    if (!containsXy(p, q, r, x, y)) continue;
+    const double h = heightAt(p, q, r, x, y);
+    const double score = (z && std::isfinite(*z)) ? std::abs(h - *z) : -h;
+    if (score < best_score) {
+      best_score = score;
+      best = t;
+    }
+  }
+  return best;
+}
+
+std::vector<int> CellLocator::cellsNear(double x, double y, double radius) const {
+  std::vector<std::pair<double, int>> found;
+  if (!items_.empty()) {
+    forBins(x - radius, y - radius, x + radius, y + radius, [&](int b) {
+      for (int k = start_[b]; k < start_[b + 1]; ++k) {
+        const int t = items_[k];
+        const double d = std::hypot(itm_.centroid[t].x() - x, itm_.centroid[t].y() - y);
+        if (d <= radius) found.emplace_back(d, t);
+      }
+    });
+  }
+  std::sort(found.begin(), found.end());
+  found.erase(std::unique(found.begin(), found.end()), found.end());
+  std::vector<int> out;
+  out.reserve(found.size());
+  for (const auto& f : found) out.push_back(f.second);
+  return out;
+}
+
+}  // namespace itmnav::planning

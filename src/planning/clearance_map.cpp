@@ -1,0 +1,158 @@
+#include <algorithm>
+#include <cmath>
+#include <unordered_map>
+
+#include "itmnav/planning/corridor.h"
+
+namespace itmnav::planning {
+namespace {
+
+double cross2(const Point& a, const Point& b, const Point& c) {
+  return (b.x() - a.x()) * (c.y() - a.y()) - (b.y() - a.y()) * (c.x() - a.x());
+}
+
+double pointSegmentXy(const Point& p, const Point& a, const Point& b) {
+  const double dx = b.x() - a.x(), dy = b.y() - a.y();
+  const double len2 = dx * dx + dy * dy;
+  double t = len2 > 0 ? ((p.x() - a.x()) * dx + (p.y() - a.y()) * dy) / len2 : 0;
+  t = std::clamp(t, 0.0, 1.0);
+  return std::hypot(p.x() - a.x() - t * dx, p.y() - a.y() - t * dy);
+}
+
+bool segmentsCrossXy(const Point& a, const Point& b, const Point& c, const Point& d) {
+  const double d1 = cross2(a, b, c), d2 = cross2(a, b, d), d3 = cross2(c, d, a), d4 = cross2(c, d, b);
+  return ((d1 > 0) != (d2 > 0)) && ((d3 > 0) != (d4 > 0)) && d1 != 0 && d2 != 0 && d3 != 0 && d4 != 0;
+}
+
+double segmentSegmentXy(const Point& a, const Point& b, const Point& c, const Point& d) {
+  if (segmentsCrossXy(a, b, c, d)) return 0;
+  return std::min({pointSegmentXy(a, c, d), pointSegmentXy(b, c, d), pointSegmentXy(c, a, b), pointSegmentXy(d, a, b)});
+}
+
+}  // namespace
+
+ClearanceMap::ClearanceMap(const terrain::Itm& itm, const RoverModel& rover)
+    : hard_vertex_(itm.mesh.vertices.size(), 0) {
+  const double wall_slope = rover.hard_cell_slope_deg * M_PI / 180;
+  auto wall = [&](int t) { return itm.slope[t] > wall_slope && itm.area[t] >= rover.wall_min_area_m2; };
+  std::vector<std::array<int, 2>> rim, walls;  // mesh-boundary edges; edges onto a wall cell
+  for (std::size_t t = 0; t < itm.cellCount(); ++t) {
+    if (wall(static_cast<int>(t))) continue;  // the inside of a wall is not an edge anyone reaches
+    const auto& tri = itm.mesh.triangles[t];
+    for (int k = 0; k < 3; ++k) {
+      const int nb = itm.neighbours[t][k];
+      if (nb < 0) rim.push_back({tri[k], tri[(k + 1) % 3]});
+      else if (wall(nb)) walls.push_back({tri[k], tri[(k + 1) % 3]});
+    }
+  }
+  // Boundary loops: a hole smaller than min_hole_m across is speckle, not unseen terrain.
+  std::vector<int> root(itm.mesh.vertices.size());
+  for (std::size_t v = 0; v < root.size(); ++v) root[v] = static_cast<int>(v);
+  auto find = [&](int v) {
+    while (root[v] != v) v = root[v] = root[root[v]];
+    return v;
+  };
+  for (const auto& e : rim) root[find(e[0])] = find(e[1]);
+  std::unordered_map<int, Bounds> loop_box;
+  for (const auto& e : rim)
+    for (int v : e) loop_box[find(v)].add(itm.mesh.vertices[v]);
+  Bounds box;
+  auto keep = [&](const std::array<int, 2>& e) {
+    edges_.push_back({itm.mesh.vertices[e[0]], itm.mesh.vertices[e[1]]});
+    for (int v : e) {
+      hard_vertex_[v] = 1;
+      box.add(itm.mesh.vertices[v]);
+    }
+  };
+  for (const auto& e : rim) {
+    const Bounds& b = loop_box[find(e[0])];
+    if (std::hypot(b.max.x() - b.min.x(), b.max.y() - b.min.y()) >= rover.min_hole_m) keep(e);
+  }
+  for (const auto& e : walls) keep(e);
+  if (edges_.empty()) return;
+  bin_ = std::max(0.25, rover.halfWidth() * 2);
+  x0_ = box.min.x();
+  y0_ = box.min.y();
+  nx_ = static_cast<int>(std::ceil((box.max.x() - x0_) / bin_)) + 1;
+  ny_ = static_cast<int>(std::ceil((box.max.y() - y0_) / bin_)) + 1;
+  std::vector<int> count(std::size_t(nx_) * ny_ + 1, 0);
+  auto each = [&](auto&& f) {
+    for (std::size_t e = 0; e < edges_.size(); ++e) {
+      const Point &a = edges_[e][0], &b = edges_[e][1];
+      const int i0 = static_cast<int>((std::min(a.x(), b.x()) - x0_) / bin_), i1 = static_cast<int>((std::max(a.x(), b.x()) - x0_) / bin_);
+      const int j0 = static_cast<int>((std::min(a.y(), b.y()) - y0_) / bin_), j1 = static_cast<int>((std::max(a.y(), b.y()) - y0_) / bin_);
+      for (int j = j0; j <= j1; ++j)
+        for (int i = i0; i <= i1; ++i) f(j * nx_ + i, static_cast<int>(e));
+    }
+  };
+  each([&](int b, int) { ++count[b + 1]; });
+  for (std::size_t i = 1; i < count.size(); ++i) count[i] += count[i - 1];
+  start_ = count;
+  items_.resize(count.back());
+  each([&](int b, int e) { items_[count[b]++] = e; });
+}
+
+double ClearanceMap::clearance(const Point& a, const Point& b, double limit) const {
+  if (edges_.empty()) return limit;
+  const int i0 = std::max(0, static_cast<int>(std::floor((std::min(a.x(), b.x()) - limit - x0_) / bin_)));
+  const int i1 = std::min(nx_ - 1, static_cast<int>(std::floor((std::max(a.x(), b.x()) + limit - x0_) / bin_)));
+  const int j0 = std::max(0, static_cast<int>(std::floor((std::min(a.y(), b.y()) - limit - y0_) / bin_)));
+  const int j1 = std::min(ny_ - 1, static_cast<int>(std::floor((std::max(a.y(), b.y()) + limit - y0_) / bin_)));
+  double best = limit;
+  for (int j = j0; j <= j1; ++j)
+    for (int i = i0; i <= i1; ++i) {
+      const int bin = j * nx_ + i;
+      for (int k = start_[bin]; k < start_[bin + 1]; ++k) {
+        const auto& e = edges_[items_[k]];
+        best = std::min(best, segmentSegmentXy(a, b, e[0], e[1]));
+        if (best == 0) return 0;
+      }
+    }
+  return best;
+}
+
+bool segmentInsideCells(const terrain::Itm& itm, const Point& a, const Point& b, const std::vector<int>& cells,
+                        double eps) {
+  const double len = std::hypot(b.x() - a.x(), b.y() - a.y());
+  const double teps = len > 0 ? eps / len : 0;
+  std::vector<std::pair<double, double>> spans;
+  for (int c : cells) {
+    const auto& tri = itm.mesh.triangles[c];
+    const Point &p = itm.mesh.vertices[tri[0]], &q = itm.mesh.vertices[tri[1]], &r = itm.mesh.vertices[tri[2]];
+    const double s = cross2(p, q, r);
+    if (std::abs(s) < 1e-14) continue;  // vertical in xy: covers nothing
+    const double sign = s > 0 ? 1 : -1;
+    double lo = 0, hi = 1;
+    const Point* v[3] = {&p, &q, &r};
+    for (int k = 0; k < 3 && lo <= hi; ++k) {
+      const Point &u = *v[k], &w = *v[(k + 1) % 3];
+      const double el = std::hypot(w.x() - u.x(), w.y() - u.y());
+      // Signed distance (inside positive) of a + t (b - a) to the edge line, plus eps.
+      const double f0 = sign * cross2(u, w, a) / el + eps, f1 = sign * cross2(u, w, b) / el + eps;
+      if (f0 < 0 && f1 < 0) { lo = 2; break; }
+      if (f0 >= 0 && f1 >= 0) continue;
+      const double t = f0 / (f0 - f1);
+      if (f0 < 0) lo = std::max(lo, t); else hi = std::min(hi, t);
+    }
+    if (lo <= hi) spans.emplace_back(lo, hi);
+  }
+  if (spans.empty()) return false;
+  std::sort(spans.begin(), spans.end());
+  double reach = 0;
+  for (const auto& [lo, hi] : spans) {
+    if (lo > reach + teps) return false;
+    reach = std::max(reach, hi);
+  }
+  return reach >= 1 - teps;
+}
+
+Point portalMidpoint(const terrain::Itm& itm, int i, int j) {
+  for (int k = 0; k < 3; ++k)
+    if (itm.neighbours[i][k] == j) {
+      const auto& tri = itm.mesh.triangles[i];
+      return 0.5 * (itm.mesh.vertices[tri[k]] + itm.mesh.vertices[tri[(k + 1) % 3]]);
+    }
+  return 0.5 * (itm.centroid[i] + itm.centroid[j]);
+}
+
+}  // namespace itmnav::planning

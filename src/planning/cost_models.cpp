@@ -1,0 +1,211 @@
+#include "itmnav/planning/cost_models.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "itmnav/core/errors.h"
+
+namespace itmnav::planning {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr double kDeg = M_PI / 180;
+
+class DistanceCost : public CostModel {
+ public:
+  DistanceCost(const terrain::Itm& itm, AreaTerm form) : itm_(itm), form_(form) {}
+  double edgeCost(int i, int j) override {
+    const double d = (itm_.centroid[j] - itm_.centroid[i]).norm();
+    return d * areaTerm(d, itm_.area[i], itm_.area[j], form_);
+  }
+  bool cellTraversable(int) override { return true; }
+
+ protected:
+  const terrain::Itm& itm_;
+  AreaTerm form_;
+};
+
+/// Eq. 1 with the slope of cell j itself in place of the footprint terms.
+class SlopeCost : public DistanceCost {
+ public:
+  SlopeCost(const terrain::Itm& itm, const RoverModel& rover, AreaTerm form)
+      : DistanceCost(itm, form), max_(rover.slope_max_deg * kDeg), weight_(rover.slope_weight) {}
+  double edgeCost(int i, int j) override {
+    if (!cellTraversable(j)) return kInf;
+    return DistanceCost::edgeCost(i, j) * (1 + weight_ * itm_.slope[j] / max_);
+  }
+  bool cellTraversable(int cell) override { return itm_.slope[cell] <= max_; }
+
+ private:
+  double max_, weight_;
+};
+
+class FootprintCost : public CostModel {
+ public:
+  FootprintCost(const terrain::Itm& itm, const RoverModel& rover, AreaTerm form)
+      : itm_(itm), rover_(rover), form_(form), cells_of_vertex_(itm.mesh.vertices.size()), cache_(itm.cellCount()),
+        cached_(itm.cellCount(), 0) {
+    for (std::size_t t = 0; t < itm.cellCount(); ++t)
+      for (int k = 0; k < 3; ++k) cells_of_vertex_[itm.mesh.triangles[t][k]].push_back(static_cast<int>(t));
+  }
+  double edgeCost(int i, int j) override {
+    const FootprintTerms& f = terms(j);
+    const double gamma = gammaPenalty(f.roughness_m, rover_);
+    if (!std::isfinite(gamma)) return kInf;
+    const Vector travel = itm_.centroid[j] - itm_.centroid[i];
+    const TrackAngles a = trackAngles(f.mean_normal, travel, itm_.up);
+    const double alpha = alphaPenalty(a.theta, rover_), beta = betaPenalty(a.phi, rover_);
+    if (!std::isfinite(alpha) || !std::isfinite(beta)) return kInf;
+    const double d = travel.norm();
+    return d * alpha * beta * gamma * areaTerm(d, itm_.area[i], itm_.area[j], form_);  // Eq. 1
+  }
+  bool cellTraversable(int cell) override {
+    const FootprintTerms& f = terms(cell);
+    if (!std::isfinite(gammaPenalty(f.roughness_m, rover_))) return false;
+    // Climbing or descending straight along the gradient is the gentlest heading.
+    const double tilt = std::acos(std::clamp(f.mean_normal.dot(itm_.up), -1.0, 1.0));
+    return tilt <= std::max(rover_.theta_max_deg, -rover_.theta_min_deg) * kDeg;
+  }
+  std::size_t footprintsComputed() const override { return computed_; }
+
+ private:
+  const FootprintTerms& terms(int cell) {
+    if (!cached_[cell]) {
+      cache_[cell] = computeFootprint(itm_, cells_of_vertex_, cell, rover_.footprint_radius_m);
+      cached_[cell] = 1;
+      ++computed_;
+    }
+    return cache_[cell];
+  }
+  const terrain::Itm& itm_;
+  RoverModel rover_;
+  AreaTerm form_;
+  std::vector<std::vector<int>> cells_of_vertex_;
+  std::vector<FootprintTerms> cache_;
+  std::vector<char> cached_;
+  std::size_t computed_ = 0;
+};
+
+}  // namespace
+
+CostKind parseCostKind(const std::string& name) {
+  if (name == "distance") return CostKind::distance;
+  if (name == "slope") return CostKind::slope;
+  if (name == "footprint") return CostKind::footprint;
+  throw InvalidArgument("cost model '" + name + "': expected distance, slope or footprint");
+}
+
+const char* costKindName(CostKind kind) {
+  switch (kind) {
+    case CostKind::distance: return "distance";
+    case CostKind::slope: return "slope";
+    case CostKind::footprint: return "footprint";
+  }
+  return "?";
+}
+
+FootprintTerms computeFootprint(const terrain::Itm& itm, const std::vector<std::vector<int>>& cells_of_vertex,
+                                int cell, double radius) {
+  const Point& xj = itm.centroid[cell];
+  const double r2 = radius * radius;
+  // Walk outwards through shared vertices: a vertex within r brings in every cell around it.
+  thread_local std::vector<int> cells, vertex_stack;
+  thread_local std::vector<int> seen_cell_mark, seen_vertex_mark;
+  thread_local int stamp = 0;
+  if (seen_cell_mark.size() < itm.cellCount()) seen_cell_mark.assign(itm.cellCount(), 0);
+  if (seen_vertex_mark.size() < itm.mesh.vertices.size()) seen_vertex_mark.assign(itm.mesh.vertices.size(), 0);
+  if (++stamp == 0) {
+    std::fill(seen_cell_mark.begin(), seen_cell_mark.end(), 0);
+    std::fill(seen_vertex_mark.begin(), seen_vertex_mark.end(), 0);
+    stamp = 1;
+  }
+  cells.clear();
+  vertex_stack.clear();
+  auto addCell = [&](int t) {
+    if (seen_cell_mark[t] == stamp) return;
+    seen_cell_mark[t] = stamp;
+    cells.push_back(t);
+    for (int k = 0; k < 3; ++k) {
+      const int v = itm.mesh.triangles[t][k];
+      if (seen_vertex_mark[v] == stamp) continue;
+      seen_vertex_mark[v] = stamp;
+      if ((itm.mesh.vertices[v] - xj).squaredNorm() < r2) vertex_stack.push_back(v);
+    }
+  };
+  addCell(cell);
+  std::vector<int> inside;  // vertices within r, for Eq. 9
+  while (!vertex_stack.empty()) {
+    const int v = vertex_stack.back();
+    vertex_stack.pop_back();
+    inside.push_back(v);
+    for (int t : cells_of_vertex[v]) addCell(t);
+  }
+  FootprintTerms f;
+  f.cells = static_cast<int>(cells.size());
+  Vector sum = Vector::Zero();  // Eq. 2
+  double area = 0;
+  for (int t : cells) {
+    sum += itm.area[t] * itm.normal[t];
+    area += itm.area[t];
+  }
+  f.mean_normal = (area > 0 && sum.norm() > 0) ? Vector(sum.normalized()) : itm.normal[cell];
+  // Eq. 9 (printed with x_i; the plane goes through x_j, the cell being entered). A footprint
+  // with no vertex inside r (one big cell) is measured on the cell's own corners.
+  if (inside.empty())
+    for (int k = 0; k < 3; ++k) inside.push_back(itm.mesh.triangles[cell][k]);
+  for (int v : inside) f.roughness_m = std::max(f.roughness_m, std::abs(f.mean_normal.dot(itm.mesh.vertices[v] - xj)));
+  return f;
+}
+
+TrackAngles trackAngles(const Vector& n, const Vector& travel, const Vector& up) {
+  const Vector c = n.cross(travel);  // Eq. 3, c = n x (x_j - x_i) (printed as x_i - x_i)
+  const Vector a = c.cross(n);       // Eq. 4: along the ground, forwards
+  auto elevation = [&](const Vector& v) {
+    const double z = v.dot(up);
+    return std::atan2(z, (v - z * up).norm());
+  };
+  TrackAngles out;
+  if (c.norm() < 1e-12) return out;  // no horizontal motion
+  out.phi = std::abs(elevation(c));  // Eq. 5
+  out.theta = elevation(a);          // Eq. 6
+  return out;
+}
+
+double alphaPenalty(double theta, const RoverModel& rover) {
+  const double tmax = rover.theta_max_deg * kDeg, tmin = rover.theta_min_deg * kDeg;
+  if (theta > tmax || theta < tmin) return kInf;  // Eq. 7
+  if (theta >= 0) return tmax > 0 ? 1 + rover.ka * theta / tmax : 1;
+  return tmin < 0 ? 1 + rover.ka * theta / tmin : 1;
+}
+
+double betaPenalty(double phi, const RoverModel& rover) { return phi <= rover.phi_max_deg * kDeg ? 1 : kInf; }
+
+double gammaPenalty(double roughness_m, const RoverModel& rover) { return roughness_m <= rover.delta_max_m ? 1 : kInf; }
+
+AreaTerm parseAreaTerm(const std::string& name) {
+  if (name == "paper") return AreaTerm::paper;
+  if (name == "shape") return AreaTerm::shape;
+  if (name == "none") return AreaTerm::none;
+  throw InvalidArgument("area term '" + name + "': expected paper, shape or none");
+}
+
+double areaTerm(double distance, double area_i, double area_j, AreaTerm form) {
+  if (form == AreaTerm::none) return 1;
+  const double a = area_i + area_j;
+  if (a <= 0) return kInf;  // two degenerate cells: nothing to stand on
+  const double e = form == AreaTerm::paper ? distance / a : distance * distance / a;
+  return std::exp(std::min(e, 50.0));
+}
+
+std::unique_ptr<CostModel> makeCostModel(CostKind kind, const terrain::Itm& itm, const RoverModel& rover,
+                                         AreaTerm form) {
+  switch (kind) {
+    case CostKind::distance: return std::make_unique<DistanceCost>(itm, form);
+    case CostKind::slope: return std::make_unique<SlopeCost>(itm, rover, form);
+    case CostKind::footprint: return std::make_unique<FootprintCost>(itm, rover, form);
+  }
+  throw InvalidArgument("unknown cost model");
+}
+
+}  // namespace itmnav::planning

@@ -1,0 +1,190 @@
+#include "itmnav/planning/planner.h"
+
+#include <chrono>
+#include <cmath>
+#include <limits>
+
+#include <fmt/core.h>
+
+namespace itmnav::planning {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+/// The trajectory constraint folded into the search: the way from centroid i through the
+/// shared edge's midpoint to centroid j keeps half the rover width from hard edges, so the raw
+/// path (and hence every straightened path) has the clearance.
+class ClearedCost : public CostModel {
+ public:
+  ClearedCost(std::unique_ptr<CostModel> inner, const terrain::Itm& itm, const ClearanceMap& clearance, double half_width)
+      : inner_(std::move(inner)), itm_(itm), clearance_(clearance), half_width_(half_width) {}
+  double edgeCost(int i, int j) override {
+    const Point m = portalMidpoint(itm_, i, j);
+    if (!clearance_.clear(itm_.centroid[i], m, half_width_) || !clearance_.clear(m, itm_.centroid[j], half_width_)) return kInf;
+    return inner_->edgeCost(i, j);
+  }
+  bool cellTraversable(int cell) override {
+    return clearance_.clear(itm_.centroid[cell], itm_.centroid[cell], half_width_) && inner_->cellTraversable(cell);
+  }
+  std::size_t footprintsComputed() const override { return inner_->footprintsComputed(); }
+
+ private:
+  std::unique_ptr<CostModel> inner_;
+  const terrain::Itm& itm_;
+  const ClearanceMap& clearance_;
+  double half_width_;
+};
+
+/// Height of cell `c`'s plane under (x, y).
+Point onCell(const terrain::Itm& itm, int c, double x, double y) {
+  const auto& tri = itm.mesh.triangles[c];
+  const Point& a = itm.mesh.vertices[tri[0]];
+  const Vector& n = itm.normal[c];
+  const double z = std::abs(n.z()) > 1e-12 ? a.z() - (n.x() * (x - a.x()) + n.y() * (y - a.y())) / n.z() : itm.centroid[c].z();
+  return {x, y, z};
+}
+
+std::optional<double> heightHint(const Point& p) {
+  return std::isfinite(p.z()) ? std::optional<double>(p.z()) : std::nullopt;
+}
+
+void fillStats(PlanResult& r, const terrain::Itm& itm) {
+  double area = 0, weighted = 0, worst = 0;
+  for (int c : r.cells) {
+    area += itm.area[c];
+    weighted += itm.area[c] * itm.slope[c];  // Eq. 11
+    worst = std::max(worst, itm.slope[c]);
+  }
+  r.stats.max_slope_deg = worst * 180 / M_PI;
+  r.stats.weighted_slope_deg = area > 0 ? weighted / area * 180 / M_PI : 0;
+  r.stats.length_m = 0;
+  for (std::size_t k = 1; k < r.waypoints.size(); ++k) r.stats.length_m += (r.waypoints[k] - r.waypoints[k - 1]).norm();
+}
+
+}  // namespace
+
+const char* statusName(PlanStatus s) {
+  switch (s) {
+    case PlanStatus::ok: return "ok";
+    case PlanStatus::no_path: return "no_path";
+    case PlanStatus::start_outside_map: return "start_outside_map";
+    case PlanStatus::goal_outside_map: return "goal_outside_map";
+    case PlanStatus::start_not_traversable: return "start_not_traversable";
+    case PlanStatus::goal_not_traversable: return "goal_not_traversable";
+    case PlanStatus::cancelled: return "cancelled";
+  }
+  return "?";
+}
+
+PlanningContext::PlanningContext(const terrain::Itm& itm_in, const PlannerOptions& o)
+    : itm(itm_in), options(o), locator(itm_in), clearance(itm_in, o.rover),
+      cost(std::make_unique<ClearedCost>(makeCostModel(o.cost, itm_in, o.rover, o.area_term), itm_in, clearance, o.rover.halfWidth())) {}
+
+PlanResult plan(const terrain::Itm& itm, const Point& from, const Point& to, const PlannerOptions& options,
+                const std::function<bool()>& cancel) {
+  PlanningContext context(itm, options);
+  return plan(context, from, to, cancel);
+}
+
+PlanResult plan(PlanningContext& ctx, const Point& from, const Point& to, const std::function<bool()>& cancel) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const terrain::Itm& itm = ctx.itm;
+  const PlannerOptions& o = ctx.options;
+  const double hw = o.rover.halfWidth();
+  PlanResult r;
+  auto finish = [&](PlanStatus s, std::string message) {
+    r.status = s;
+    r.message = std::move(message);
+    r.stats.footprints_computed = ctx.cost->footprintsComputed();
+    r.stats.time_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    return r;
+  };
+  r.stats.euclidean_m = std::hypot(to.x() - from.x(), to.y() - from.y());
+
+  // Start: on a good cell, or moved to the nearest good cell within the snap radius (the scan
+  // origin usually sits in the sensor's blind spot under the mast).
+  int start = ctx.locator.locate(from.x(), from.y(), heightHint(from));
+  Point start_point = start >= 0 ? onCell(itm, start, from.x(), from.y()) : from;
+  const bool start_ok = start >= 0 && ctx.cost->cellTraversable(start) && ctx.clearance.clear(start_point, itm.centroid[start], hw);
+  if (!start_ok) {
+    const int found = start;
+    start = -1;
+    for (int c : ctx.locator.cellsNear(from.x(), from.y(), o.start_snap_radius_m)) {
+      if (ctx.cost->cellTraversable(c)) {
+        start = c;
+        break;
+      }
+    }
+    if (start < 0) {
+      return finish(found < 0 ? PlanStatus::start_outside_map : PlanStatus::start_not_traversable,
+                    fmt::format("start ({:.2f}, {:.2f}) is {} and no traversable cell lies within {:.1f} m", from.x(), from.y(),
+                                found < 0 ? "outside the map" : "not traversable", o.start_snap_radius_m));
+    }
+    r.start_requested = start_point;
+    if (!std::isfinite(r.start_requested->z())) r.start_requested->z() = itm.centroid[start].z();
+    start_point = itm.centroid[start];
+  }
+  const int goal = ctx.locator.locate(to.x(), to.y(), heightHint(to));
+  if (goal < 0) return finish(PlanStatus::goal_outside_map, fmt::format("goal ({:.2f}, {:.2f}) is outside the map", to.x(), to.y()));
+  const Point goal_point = onCell(itm, goal, to.x(), to.y());
+  if (!ctx.cost->cellTraversable(goal) || !ctx.clearance.clear(itm.centroid[goal], goal_point, hw)) {
+    return finish(PlanStatus::goal_not_traversable,
+                  fmt::format("goal ({:.2f}, {:.2f}) lies on terrain the rover cannot stand on (slope, roughness or "
+                              "less than {:.2f} m from unseen terrain)", to.x(), to.y(), hw));
+  }
+  r.start = start_point;
+  r.goal = goal_point;
+  r.stats.euclidean_m = (goal_point - start_point).norm();
+
+  const auto deadline = o.time_limit_ms > 0 ? t0 + std::chrono::microseconds(static_cast<long long>(o.time_limit_ms * 1000))
+                                            : std::chrono::steady_clock::time_point::max();
+  auto stop = [&] { return (cancel && cancel()) || std::chrono::steady_clock::now() > deadline; };
+  const SearchResult s = searchCells(itm, *ctx.cost, start, goal, o.algorithm, stop);
+  r.stats.nodes_expanded = s.nodes_expanded;
+  if (s.cancelled) return finish(PlanStatus::cancelled, "search stopped by the cancel condition or time limit");
+  if (!s.found) return finish(PlanStatus::no_path, "no traversable path links the start to the goal");
+  r.cells = s.cells;
+  r.stats.cost = s.cost;
+  const CorridorPath path = corridorPath(itm, ctx.clearance, r.cells, start_point, goal_point, hw, o.smoothing);
+  r.waypoints = path.points;
+  r.smoothing = path.used;
+  r.spline = catmullRom(r.waypoints, o.spline_spacing_m);
+  fillStats(r, itm);
+  return finish(PlanStatus::ok, "");
+}
+
+nlohmann::json planToJson(const PlanResult& r, const terrain::Itm& itm) {
+  auto pts = [](const std::vector<Point>& v) {
+    nlohmann::json a = nlohmann::json::array();
+    for (const Point& p : v) a.push_back({p.x(), p.y(), p.z()});
+    return a;
+  };
+  nlohmann::json j = {{"status", statusName(r.status)},
+                      {"message", r.message},
+                      {"cells", r.cells},
+                      {"waypoints", pts(r.waypoints)},
+                      {"spline", pts(r.spline)},
+                      {"smoothing", smoothingName(r.smoothing)},
+                      {"length_m", r.stats.length_m},
+                      {"euclidean_m", r.stats.euclidean_m},
+                      {"n_points", r.waypoints.size()},
+                      {"n_triangles", itm.cellCount()},
+                      {"max_slope_deg", r.stats.max_slope_deg},
+                      {"weighted_slope_deg", r.stats.weighted_slope_deg},
+                      {"cost", r.stats.cost},
+                      {"nodes_expanded", r.stats.nodes_expanded},
+                      {"footprints_computed", r.stats.footprints_computed},
+                      {"time_ms", r.stats.time_ms},
+                      {"start_snapped", r.start_requested.has_value()}};
+  if (r.status == PlanStatus::ok || r.start_requested) {
+    j["start"] = {r.start.x(), r.start.y(), r.start.z()};
+    j["goal"] = {r.goal.x(), r.goal.y(), r.goal.z()};
+  }
+  if (r.start_requested) {
+    j["start_requested"] = {r.start_requested->x(), r.start_requested->y(), r.start_requested->z()};
+    j["start_snap_distance_m"] = std::hypot(r.start.x() - r.start_requested->x(), r.start.y() - r.start_requested->y());
+  }
+  return j;
+}
+
+}  // namespace itmnav::planning

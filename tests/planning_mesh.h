@@ -1,0 +1,23 @@
+// Terrain meshes built in code for the planning tests: height fields on a regular grid, with
+// holes cut out, and independent (brute-force) checks of the planner's geometric promises.
+#pragma once
+
+#include <functional>
+
+#include "itmnav/terrain/itm.h"
+
+namespace itmnav::test {
+
+/// n x n quads of `cell` metres from (0, 0), each split in two, z = height(x, y); triangles
+/// whose centroid satisfies `cut` are left out (holes, unseen terrain).
+terrain::Itm heightFieldItm(int n, double cell, const std::function<double(double, double)>& height,
+                            const std::function<bool(double, double)>& cut = {});
+
+/// Segment ab (xy) inside the union of `cells`: the segment is split at every crossing with a
+/// cell edge and the midpoint of each piece must lie in some cell. Exact up to `eps`.
+bool segmentCoveredBruteForce(const terrain::Itm& itm, const Point& a, const Point& b, const std::vector<int>& cells);
+
+/// Smallest xy distance from segment ab to any mesh-boundary edge, by brute force.
+double boundaryClearanceBruteForce(const terrain::Itm& itm, const Point& a, const Point& b);
+
+}  // namespace itmnav::test

@@ -1,0 +1,253 @@
+// Planning (paper §5): the cost equations against hand-computed values, A* against Dijkstra,
+// statuses, and the corridor's geometric promises checked by brute force.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "itmnav/planning/planner.h"
+#include "itmnav/sim/random.h"
+#include "planning_mesh.h"
+
+namespace itmnav {
+namespace {
+
+using planning::CostKind;
+constexpr double kDeg = M_PI / 180;
+
+terrain::Itm tiltedPlane(double slope_deg, int n = 40, double cell = 0.1) {
+  const double g = std::tan(slope_deg * kDeg);
+  return test::heightFieldItm(n, cell, [g](double x, double) { return g * x; });
+}
+
+TEST(PlanningCost, FootprintTermsOnATiltedPlane) {
+  const terrain::Itm itm = tiltedPlane(10);
+  std::vector<std::vector<int>> cov(itm.mesh.vertices.size());
+  for (std::size_t t = 0; t < itm.cellCount(); ++t)
+    for (int k = 0; k < 3; ++k) cov[itm.mesh.triangles[t][k]].push_back(static_cast<int>(t));
+  const int mid = static_cast<int>(itm.cellCount() / 2 + 20);
+  const planning::FootprintTerms f = planning::computeFootprint(itm, cov, mid, 0.4);
+  // Eq. 2: every cell has the plane's normal; Eq. 9: every vertex lies on the plane.
+  const Vector n = Vector(-std::sin(10 * kDeg), 0, std::cos(10 * kDeg));
+  EXPECT_NEAR(f.mean_normal.dot(n), 1.0, 1e-12);
+  EXPECT_NEAR(f.roughness_m, 0.0, 1e-12);
+  // A disk of 0.4 m on a 0.1 m grid: about pi 0.4^2 / 0.005 cells, a few more at the rim.
+  EXPECT_GT(f.cells, 100);
+  EXPECT_LT(f.cells, 200);
+  // Eq. 3-6: straight uphill theta = 10 deg, phi = 0; downhill -10; across, theta 0, phi 10.
+  planning::TrackAngles a = planning::trackAngles(f.mean_normal, Vector(1, 0, std::tan(10 * kDeg)));
+  EXPECT_NEAR(a.theta / kDeg, 10, 1e-9);
+  EXPECT_NEAR(a.phi / kDeg, 0, 1e-9);
+  a = planning::trackAngles(f.mean_normal, Vector(-1, 0, -std::tan(10 * kDeg)));
+  EXPECT_NEAR(a.theta / kDeg, -10, 1e-9);
+  a = planning::trackAngles(f.mean_normal, Vector(0, 1, 0));
+  EXPECT_NEAR(a.theta / kDeg, 0, 1e-9);
+  EXPECT_NEAR(a.phi / kDeg, 10, 1e-9);
+  // Diagonal (1, 1, tan 10): by hand, c = n x d = (-cos, cos + sin tan, -sin), so
+  // tan(phi) = sin / sqrt(cos^2 + 1 / cos^2); a is d itself, so tan(theta) = tan 10 / sqrt 2.
+  a = planning::trackAngles(f.mean_normal, Vector(1, 1, std::tan(10 * kDeg)));
+  const double s = std::sin(10 * kDeg), c = std::cos(10 * kDeg);
+  EXPECT_NEAR(a.theta, std::atan(std::tan(10 * kDeg) / std::sqrt(2.0)), 1e-9);
+  EXPECT_NEAR(a.phi, std::atan(s / std::sqrt(c * c + 1 / (c * c))), 1e-9);
+}
+
+TEST(PlanningCost, PenaltiesEq7To10AndAreaTerm) {
+  planning::RoverModel r;  // theta in [-20, 20], phi 15, delta 0.08, ka 2
+  EXPECT_DOUBLE_EQ(planning::alphaPenalty(0, r), 1.0);
+  EXPECT_DOUBLE_EQ(planning::alphaPenalty(10 * kDeg, r), 2.0);   // 1 + 2 * 10/20
+  EXPECT_DOUBLE_EQ(planning::alphaPenalty(-10 * kDeg, r), 2.0);
+  EXPECT_DOUBLE_EQ(planning::alphaPenalty(20 * kDeg, r), 3.0);
+  EXPECT_TRUE(std::isinf(planning::alphaPenalty(21 * kDeg, r)));
+  EXPECT_TRUE(std::isinf(planning::alphaPenalty(-21 * kDeg, r)));
+  EXPECT_DOUBLE_EQ(planning::betaPenalty(15 * kDeg, r), 1.0);
+  EXPECT_TRUE(std::isinf(planning::betaPenalty(16 * kDeg, r)));
+  EXPECT_DOUBLE_EQ(planning::gammaPenalty(0.08, r), 1.0);
+  EXPECT_TRUE(std::isinf(planning::gammaPenalty(0.081, r)));
+  EXPECT_DOUBLE_EQ(planning::areaTerm(0.5, 0.25, 0.25, planning::AreaTerm::paper), std::exp(1.0));
+  EXPECT_DOUBLE_EQ(planning::areaTerm(0.5, 0.25, 0.25, planning::AreaTerm::shape), std::exp(0.5));
+  EXPECT_DOUBLE_EQ(planning::areaTerm(0.5, 0.25, 0.25, planning::AreaTerm::none), 1.0);
+}
+
+TEST(PlanningCost, EdgeCostEq1OnATiltedPlaneAndUphillLimit) {
+  planning::RoverModel rover;
+  for (double slope : {5.0, 15.0, 25.0}) {
+    const terrain::Itm itm = tiltedPlane(slope);
+    auto cost = planning::makeCostModel(CostKind::footprint, itm, rover, planning::AreaTerm::none);
+    // Two cells of one quad (same centroid row) and a move between quads straight uphill.
+    const int i = 2 * (20 * 40 + 20), j = 2 * (20 * 40 + 21);  // quads (20, 20) and (21, 20), lower triangles
+    const Vector d = itm.centroid[j] - itm.centroid[i];
+    if (slope <= 20) EXPECT_NEAR(cost->edgeCost(i, j), d.norm() * (1 + 2 * slope / 20), 1e-9) << slope;
+    else EXPECT_TRUE(std::isinf(cost->edgeCost(i, j))) << slope;
+    EXPECT_EQ(cost->cellTraversable(j), slope <= 20) << slope;
+  }
+}
+
+TEST(PlanningCost, RoughnessOfAStep) {
+  // A 0.15 m step at x = 2 (a 0.1 m ramp): a footprint centred on it sees vertices 0.075 m
+  // above and below its mean plane; one 0.5 m away sees flat ground.
+  const terrain::Itm itm = test::heightFieldItm(40, 0.1, [](double x, double) { return x >= 2.05 ? 0.15 : 0.0; });
+  std::vector<std::vector<int>> cov(itm.mesh.vertices.size());
+  for (std::size_t t = 0; t < itm.cellCount(); ++t)
+    for (int k = 0; k < 3; ++k) cov[itm.mesh.triangles[t][k]].push_back(static_cast<int>(t));
+  planning::CellLocator loc(itm);
+  const int on_step = loc.locate(2.04, 2.03), away = loc.locate(1.3, 2.03);
+  const planning::FootprintTerms f = planning::computeFootprint(itm, cov, on_step, 0.4);
+  EXPECT_GT(f.roughness_m, 0.06);
+  EXPECT_LT(f.roughness_m, 0.15);
+  planning::RoverModel r;
+  r.delta_max_m = 0.05;
+  EXPECT_TRUE(std::isinf(planning::gammaPenalty(f.roughness_m, r)));
+  EXPECT_NEAR(planning::computeFootprint(itm, cov, away, 0.4).roughness_m, 0.0, 1e-12);
+}
+
+/// A rough random height field with random holes.
+terrain::Itm randomTerrain(std::uint64_t seed) {
+  sim::Rng rng(seed);
+  const double a = rng.uniform(0.05, 0.3), k = rng.uniform(0.5, 2.0), ph = rng.uniform(0, 6);
+  std::vector<std::array<double, 3>> holes;
+  for (int h = 0; h < 6; ++h) holes.push_back({rng.uniform(0.5, 5.5), rng.uniform(0.5, 5.5), rng.uniform(0.2, 0.6)});
+  const std::uint64_t noise = rng.next();
+  return test::heightFieldItm(
+      30, 0.2,
+      [=](double x, double y) {
+        return a * std::sin(k * x + ph) * std::cos(k * y) +
+               0.02 * sim::hashedNormal(sim::hashCombine(noise, static_cast<std::uint64_t>(x * 1000 + 7 * y * 1000)));
+      },
+      [holes](double x, double y) {
+        for (const auto& h : holes)
+          if (std::hypot(x - h[0], y - h[1]) < h[2]) return true;
+        return false;
+      });
+}
+
+TEST(PlanningSearch, AStarAndDijkstraReturnTheSameCost) {
+  const std::uint64_t seed = 20261212;
+  std::printf("seed %llu\n", static_cast<unsigned long long>(seed));
+  int compared = 0, with_path = 0;
+  for (int m = 0; m < 6; ++m) {
+    const terrain::Itm itm = randomTerrain(sim::hashCombine(seed, m));
+    sim::Rng rng(sim::hashCombine(seed, 100 + m));
+    for (CostKind kind : {CostKind::distance, CostKind::slope, CostKind::footprint}) {
+      auto astar = planning::makeCostModel(kind, itm, {});
+      auto dijkstra = planning::makeCostModel(kind, itm, {});
+      for (int q = 0; q < 8; ++q) {
+        const int s = rng.uniformInt(0, static_cast<int>(itm.cellCount()) - 1);
+        const int g = rng.uniformInt(0, static_cast<int>(itm.cellCount()) - 1);
+        const auto a = planning::searchCells(itm, *astar, s, g, planning::SearchAlgorithm::astar);
+        const auto d = planning::searchCells(itm, *dijkstra, s, g, planning::SearchAlgorithm::dijkstra);
+        ASSERT_EQ(a.found, d.found) << "mesh " << m << " query " << q;
+        ++compared;
+        if (!a.found) continue;
+        ++with_path;
+        EXPECT_NEAR(a.cost, d.cost, 1e-9 * d.cost) << "mesh " << m << " query " << q;
+        EXPECT_LE(a.nodes_expanded, d.nodes_expanded);
+        // The path is connected through shared edges and every step has a finite cost.
+        for (std::size_t k = 1; k < a.cells.size(); ++k) {
+          const auto& nb = itm.neighbours[a.cells[k - 1]];
+          EXPECT_TRUE(nb[0] == a.cells[k] || nb[1] == a.cells[k] || nb[2] == a.cells[k]);
+          EXPECT_TRUE(std::isfinite(astar->edgeCost(a.cells[k - 1], a.cells[k])));
+        }
+      }
+    }
+  }
+  EXPECT_EQ(compared, 6 * 3 * 8);
+  EXPECT_GT(with_path, compared / 3);  // the oracle compared real paths, not only failures
+}
+
+TEST(PlanningPlan, CorridorSegmentsAreInsideWithClearance) {
+  const std::uint64_t seed = 77;
+  std::printf("seed %llu\n", static_cast<unsigned long long>(seed));
+  int checked = 0;
+  for (int m = 0; m < 5; ++m) {
+    const terrain::Itm itm = randomTerrain(sim::hashCombine(seed, m));
+    sim::Rng rng(sim::hashCombine(seed, 50 + m));
+    for (planning::Smoothing sm : {planning::Smoothing::greedy, planning::Smoothing::funnel}) {
+      planning::PlannerOptions o;
+      o.smoothing = sm;
+      o.cost = CostKind::distance;
+      planning::PlanningContext ctx(itm, o);
+      for (int q = 0; q < 10; ++q) {
+        const Point from(rng.uniform(0.3, 5.7), rng.uniform(0.3, 5.7), NAN), to(rng.uniform(0.3, 5.7), rng.uniform(0.3, 5.7), NAN);
+        const planning::PlanResult r = planning::plan(ctx, from, to);
+        if (r.status != planning::PlanStatus::ok) continue;
+        ASSERT_GE(r.waypoints.size(), 2u);
+        for (int c : r.cells) EXPECT_TRUE(ctx.cost->cellTraversable(c));
+        for (std::size_t k = 1; k < r.waypoints.size(); ++k) {
+          const Point &a = r.waypoints[k - 1], &b = r.waypoints[k];
+          EXPECT_TRUE(test::segmentCoveredBruteForce(itm, a, b, r.cells)) << "mesh " << m << " query " << q << " segment " << k;
+          EXPECT_GE(test::boundaryClearanceBruteForce(itm, a, b), o.rover.halfWidth() - 1e-9) << "mesh " << m << " query " << q;
+          ++checked;
+        }
+        EXPECT_NEAR((r.waypoints.back() - r.goal).norm(), 0, 1e-9);
+      }
+    }
+  }
+  EXPECT_GT(checked, 40);
+}
+
+TEST(PlanningPlan, FunnelIsNoLongerThanGreedyNorGreedyThanRaw) {
+  const terrain::Itm itm = tiltedPlane(3, 60, 0.1);
+  double len[3];
+  int k = 0;
+  for (planning::Smoothing sm : {planning::Smoothing::none, planning::Smoothing::greedy, planning::Smoothing::funnel}) {
+    planning::PlannerOptions o;
+    o.smoothing = sm;
+    const planning::PlanResult r = planning::plan(itm, Point(0.6, 0.7, NAN), Point(5.2, 4.1, NAN), o);
+    ASSERT_EQ(r.status, planning::PlanStatus::ok);
+    len[k++] = r.stats.length_m;
+  }
+  EXPECT_LT(len[1], len[0]);
+  EXPECT_LE(len[2], len[1] + 1e-9);
+  EXPECT_NEAR(len[2], std::hypot(4.6, 3.4) / std::cos(3 * kDeg), 0.2);  // nearly straight
+}
+
+TEST(PlanningPlan, StatusesForUnreachableOutsideAndUntraversable) {
+  // Two plateaus split by a 1 m gap with no data: no path across.
+  const terrain::Itm itm = test::heightFieldItm(50, 0.1, [](double x, double) { return x > 3.5 ? 0.5 * (x - 3.5) : 0.0; },
+                                               [](double x, double) { return x > 2 && x < 3; });
+  EXPECT_EQ(planning::plan(itm, Point(1, 2.5, NAN), Point(4.0, 2.5, NAN)).status, planning::PlanStatus::goal_not_traversable);  // 26.6 deg
+  EXPECT_EQ(planning::plan(itm, Point(1, 2.5, NAN), Point(3.3, 2.5, NAN)).status, planning::PlanStatus::no_path);
+  EXPECT_EQ(planning::plan(itm, Point(1, 2.5, NAN), Point(9, 9, NAN)).status, planning::PlanStatus::goal_outside_map);
+  EXPECT_EQ(planning::plan(itm, Point(-5, 2.5, NAN), Point(1, 1, NAN)).status, planning::PlanStatus::start_outside_map);
+  planning::PlannerOptions no_snap;
+  no_snap.start_snap_radius_m = 0.5;  // the flat strip at x < 3.5 is 1.3 m away
+  EXPECT_EQ(planning::plan(itm, Point(4.8, 2.5, NAN), Point(1, 1, NAN), no_snap).status, planning::PlanStatus::start_not_traversable);
+  // A start in a hole moves to the nearest good cell within the snap radius, and says so.
+  const terrain::Itm holed = test::heightFieldItm(50, 0.1, [](double, double) { return 0.0; },
+                                                  [](double x, double y) { return std::hypot(x - 2.5, y - 2.5) < 0.6; });
+  const planning::PlanResult r = planning::plan(holed, Point(2.5, 2.5, NAN), Point(4.5, 2.5, NAN));
+  ASSERT_EQ(r.status, planning::PlanStatus::ok) << r.message;
+  ASSERT_TRUE(r.start_requested.has_value());
+  EXPECT_GT(std::hypot(r.start.x() - 2.5, r.start.y() - 2.5), 0.6 + 0.25 - 0.1);
+  EXPECT_LT(std::hypot(r.start.x() - 2.5, r.start.y() - 2.5), 1.2);
+  planning::PlannerOptions tight;
+  tight.start_snap_radius_m = 0.3;
+  EXPECT_EQ(planning::plan(holed, Point(2.5, 2.5, NAN), Point(4.5, 2.5, NAN), tight).status, planning::PlanStatus::start_outside_map);
+  // The cancel condition stops the search.
+  EXPECT_EQ(planning::plan(holed, Point(0.5, 0.5, NAN), Point(4.5, 4.5, NAN), {}, [] { return true; }).status,
+            planning::PlanStatus::cancelled);
+}
+
+TEST(PlanningPlan, WeightedSlopeIsEq11) {
+  const terrain::Itm itm = tiltedPlane(8);
+  const planning::PlanResult r = planning::plan(itm, Point(0.5, 0.5, NAN), Point(3.5, 3.0, NAN));
+  ASSERT_EQ(r.status, planning::PlanStatus::ok);
+  EXPECT_NEAR(r.stats.weighted_slope_deg, 8, 1e-6);
+  EXPECT_NEAR(r.stats.max_slope_deg, 8, 1e-6);
+}
+
+TEST(PlanningSpline, CatmullRomEveryHalfMetreThroughTheEnds) {
+  const std::vector<Point> pts = {{0, 0, 0}, {3, 0, 0}, {3, 4, 0.5}, {6, 6, 0.5}};
+  const std::vector<Point> s = planning::catmullRom(pts, 0.5);
+  EXPECT_NEAR((s.front() - pts.front()).norm(), 0, 1e-12);
+  EXPECT_NEAR((s.back() - pts.back()).norm(), 0, 1e-12);
+  for (std::size_t k = 1; k + 1 < s.size(); ++k) EXPECT_NEAR((s[k] - s[k - 1]).norm(), 0.5, 0.02) << k;  // chords of 0.5 m arcs
+  // It passes through the interior control points (within one sample).
+  for (const Point& p : {pts[1], pts[2]}) {
+    double best = 1e9;
+    for (const Point& q : s) best = std::min(best, (q - p).norm());
+    EXPECT_LT(best, 0.26);
+  }
+}
+
+}  // namespace
+}  // namespace itmnav
