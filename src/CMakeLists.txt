@@ -51,6 +51,7 @@ target_sources(itmnav_lib PRIVATE
 target_sources(itmnav_lib PRIVATE
   planning/cell_locator.cpp
   planning/cost_models.cpp
+  planning/footprint_grid.cpp
   planning/graph_search.cpp
   planning/clearance_map.cpp
   planning/corridor.cpp

@@ -75,7 +75,7 @@ TEST(PlanningCost, EdgeCostEq1OnATiltedPlaneAndUphillLimit) {
     // Two cells of one quad (same centroid row) and a move between quads straight uphill.
     const int i = 2 * (20 * 40 + 20), j = 2 * (20 * 40 + 21);  // quads (20, 20) and (21, 20), lower triangles
     const Vector d = itm.centroid[j] - itm.centroid[i];
-    if (slope <= 20) EXPECT_NEAR(cost->edgeCost(i, j), d.norm() * (1 + 2 * slope / 20), 1e-9) << slope;
+    if (slope <= 20) EXPECT_NEAR(cost->edgeCost(i, j), d.norm() * (1 + 2 * slope / 20), 1e-7) << slope;
     else EXPECT_TRUE(std::isinf(cost->edgeCost(i, j))) << slope;
     EXPECT_EQ(cost->cellTraversable(j), slope <= 20) << slope;
   }

@@ -113,6 +113,7 @@ void bind(SectionBinder& b, planning::RoverModel& o) {
   b.field("hard_cell_slope_deg", o.hard_cell_slope_deg);
   b.field("wall_min_area_m2", o.wall_min_area_m2);
   b.field("min_hole_m", o.min_hole_m);
+  b.field("exact_footprint", o.exact_footprint);
   b.finish();
 }
 

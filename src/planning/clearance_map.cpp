@@ -16,7 +16,8 @@ double pointSegmentXy(const Point& p, const Point& a, const Point& b) {
   const double len2 = dx * dx + dy * dy;
   double t = len2 > 0 ? ((p.x() - a.x()) * dx + (p.y() - a.y()) * dy) / len2 : 0;
   t = std::clamp(t, 0.0, 1.0);
-  return std::hypot(p.x() - a.x() - t * dx, p.y() - a.y() - t * dy);
+  const double ex = p.x() - a.x() - t * dx, ey = p.y() - a.y() - t * dy;
+  return std::sqrt(ex * ex + ey * ey);
 }
 
 bool segmentsCrossXy(const Point& a, const Point& b, const Point& c, const Point& d) {
@@ -70,7 +71,10 @@ ClearanceMap::ClearanceMap(const terrain::Itm& itm, const RoverModel& rover)
   }
   for (const auto& e : walls) keep(e);
   if (edges_.empty()) return;
-  bin_ = std::max(0.25, rover.halfWidth() * 2);
+  // Small bins: a query then meets only the edges near it (a sick360's blind-spot rim alone is
+  // ~700 edges within 0.6 m of the mast); at most ~1M bins over the map.
+  const double area = std::max(1e-6, (box.max.x() - box.min.x()) * (box.max.y() - box.min.y()));
+  bin_ = std::max({0.5 * rover.halfWidth(), std::sqrt(area / 1e6), 1e-3});
   x0_ = box.min.x();
   y0_ = box.min.y();
   nx_ = static_cast<int>(std::ceil((box.max.x() - x0_) / bin_)) + 1;
@@ -92,7 +96,7 @@ ClearanceMap::ClearanceMap(const terrain::Itm& itm, const RoverModel& rover)
   each([&](int b, int e) { items_[count[b]++] = e; });
 }
 
-double ClearanceMap::clearance(const Point& a, const Point& b, double limit) const {
+double ClearanceMap::clearance(const Point& a, const Point& b, double limit, double stop_below) const {
   if (edges_.empty()) return limit;
   const int i0 = std::max(0, static_cast<int>(std::floor((std::min(a.x(), b.x()) - limit - x0_) / bin_)));
   const int i1 = std::min(nx_ - 1, static_cast<int>(std::floor((std::max(a.x(), b.x()) + limit - x0_) / bin_)));
@@ -105,10 +109,25 @@ double ClearanceMap::clearance(const Point& a, const Point& b, double limit) con
       for (int k = start_[bin]; k < start_[bin + 1]; ++k) {
         const auto& e = edges_[items_[k]];
         best = std::min(best, segmentSegmentXy(a, b, e[0], e[1]));
-        if (best == 0) return 0;
+        if (best == 0 || best < stop_below) return best;
       }
     }
   return best;
+}
+
+double ClearanceMap::binClearance(double x, double y, double limit) const {
+  if (edges_.empty()) return limit;
+  const int i = static_cast<int>(std::floor((x - x0_) / bin_)), j = static_cast<int>(std::floor((y - y0_) / bin_));
+  if (i < 0 || j < 0 || i >= nx_ || j >= ny_) return clearance(Point(x, y, 0), Point(x, y, 0), limit);
+  if (bin_clearance_.empty()) bin_clearance_.assign(std::size_t(nx_) * ny_, std::nanf(""));
+  float& cached = bin_clearance_[std::size_t(j) * nx_ + i];
+  if (std::isnan(cached)) {
+    // Distance from the bin's centre, less its half diagonal: a bound for every point inside.
+    const Point c(x0_ + (i + 0.5) * bin_, y0_ + (j + 0.5) * bin_, 0);
+    const double half_diagonal = bin_ * M_SQRT1_2;
+    cached = static_cast<float>(std::max(0.0, clearance(c, c, limit + half_diagonal) - half_diagonal));
+  }
+  return cached;
 }
 
 bool segmentInsideCells(const terrain::Itm& itm, const Point& a, const Point& b, const std::vector<int>& cells,

@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "itmnav/core/errors.h"
+#include "itmnav/planning/footprint_grid.h"
 
 namespace itmnav::planning {
 namespace {
@@ -44,10 +45,14 @@ class SlopeCost : public DistanceCost {
 class FootprintCost : public CostModel {
  public:
   FootprintCost(const terrain::Itm& itm, const RoverModel& rover, AreaTerm form)
-      : itm_(itm), rover_(rover), form_(form), cells_of_vertex_(itm.mesh.vertices.size()), cache_(itm.cellCount()),
-        cached_(itm.cellCount(), 0) {
-    for (std::size_t t = 0; t < itm.cellCount(); ++t)
-      for (int k = 0; k < 3; ++k) cells_of_vertex_[itm.mesh.triangles[t][k]].push_back(static_cast<int>(t));
+      : itm_(itm), rover_(rover), form_(form), cache_(itm.cellCount()), cached_(itm.cellCount(), 0) {
+    if (rover.exact_footprint) {
+      cells_of_vertex_.resize(itm.mesh.vertices.size());
+      for (std::size_t t = 0; t < itm.cellCount(); ++t)
+        for (int k = 0; k < 3; ++k) cells_of_vertex_[itm.mesh.triangles[t][k]].push_back(static_cast<int>(t));
+    } else {
+      grid_ = std::make_unique<FootprintGrid>(itm, rover.footprint_radius_m);
+    }
   }
   double edgeCost(int i, int j) override {
     const FootprintTerms& f = terms(j);
@@ -72,7 +77,7 @@ class FootprintCost : public CostModel {
  private:
   const FootprintTerms& terms(int cell) {
     if (!cached_[cell]) {
-      cache_[cell] = computeFootprint(itm_, cells_of_vertex_, cell, rover_.footprint_radius_m);
+      cache_[cell] = grid_ ? grid_->terms(cell) : computeFootprint(itm_, cells_of_vertex_, cell, rover_.footprint_radius_m);
       cached_[cell] = 1;
       ++computed_;
     }
@@ -81,7 +86,8 @@ class FootprintCost : public CostModel {
   const terrain::Itm& itm_;
   RoverModel rover_;
   AreaTerm form_;
-  std::vector<std::vector<int>> cells_of_vertex_;
+  std::vector<std::vector<int>> cells_of_vertex_;  // exact footprints
+  std::unique_ptr<FootprintGrid> grid_;            // binned footprints (default)
   std::vector<FootprintTerms> cache_;
   std::vector<char> cached_;
   std::size_t computed_ = 0;
@@ -143,13 +149,18 @@ FootprintTerms computeFootprint(const terrain::Itm& itm, const std::vector<std::
   }
   FootprintTerms f;
   f.cells = static_cast<int>(cells.size());
-  Vector sum = Vector::Zero();  // Eq. 2
-  double area = 0;
+  // Eq. 2 with each n_k in the mesh's own consistent orientation, the sum then turned up. A
+  // patch's summed A_k n_k depends only on its rim, so range noise cancels; flipping every
+  // n_k up first would not cancel the folded slivers of the close range, tilting n-bar by 10
+  // degrees there (measured on sick360 scans) and faking 7 cm of roughness 0.4 m out.
+  Vector sum = Vector::Zero();
   for (int t : cells) {
-    sum += itm.area[t] * itm.normal[t];
-    area += itm.area[t];
+    const auto& tri = itm.mesh.triangles[t];
+    const Point& a = itm.mesh.vertices[tri[0]];
+    sum += 0.5 * (itm.mesh.vertices[tri[1]] - a).cross(itm.mesh.vertices[tri[2]] - a);
   }
-  f.mean_normal = (area > 0 && sum.norm() > 0) ? Vector(sum.normalized()) : itm.normal[cell];
+  if (sum.dot(itm.up) < 0) sum = -sum;
+  f.mean_normal = sum.norm() > 0 ? Vector(sum.normalized()) : itm.normal[cell];
   // Eq. 9 (printed with x_i; the plane goes through x_j, the cell being entered). A footprint
   // with no vertex inside r (one big cell) is measured on the cell's own corners.
   if (inside.empty())

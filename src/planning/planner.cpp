@@ -20,19 +20,32 @@ class ClearedCost : public CostModel {
       : inner_(std::move(inner)), itm_(itm), clearance_(clearance), half_width_(half_width) {}
   double edgeCost(int i, int j) override {
     const Point m = portalMidpoint(itm_, i, j);
-    if (!clearance_.clear(itm_.centroid[i], m, half_width_) || !clearance_.clear(m, itm_.centroid[j], half_width_)) return kInf;
+    // Clearance is 1-Lipschitz: a centroid with margin to spare clears any segment shorter than
+    // the margin without a query.
+    const bool quick = centroidClearance(i) >= half_width_ + (m - itm_.centroid[i]).head<2>().norm() &&
+                       centroidClearance(j) >= half_width_ + (m - itm_.centroid[j]).head<2>().norm();
+    if (!quick && (!clearance_.clear(itm_.centroid[i], m, half_width_) || !clearance_.clear(m, itm_.centroid[j], half_width_)))
+      return kInf;
     return inner_->edgeCost(i, j);
   }
-  bool cellTraversable(int cell) override {
-    return clearance_.clear(itm_.centroid[cell], itm_.centroid[cell], half_width_) && inner_->cellTraversable(cell);
-  }
+  bool cellTraversable(int cell) override { return centroidClearance(cell) >= half_width_ && inner_->cellTraversable(cell); }
   std::size_t footprintsComputed() const override { return inner_->footprintsComputed(); }
 
  private:
+  double centroidClearance(int c) {
+    if (std::isnan(centroid_clearance_[c])) {
+      const Point& p = itm_.centroid[c];
+      const double bound = clearance_.binClearance(p.x(), p.y(), half_width_ + kMargin);
+      centroid_clearance_[c] = bound >= half_width_ + kMargin ? bound : clearance_.clearance(p, p, half_width_ + kMargin, half_width_);
+    }
+    return centroid_clearance_[c];
+  }
+  static constexpr double kMargin = 0.1;  // clearance looked up to half width + this
   std::unique_ptr<CostModel> inner_;
   const terrain::Itm& itm_;
   const ClearanceMap& clearance_;
   double half_width_;
+  std::vector<double> centroid_clearance_ = std::vector<double>(itm_.cellCount(), std::nan(""));
 };
 
 /// Height of cell `c`'s plane under (x, y).
@@ -82,8 +95,13 @@ PlanningContext::PlanningContext(const terrain::Itm& itm_in, const PlannerOption
 
 PlanResult plan(const terrain::Itm& itm, const Point& from, const Point& to, const PlannerOptions& options,
                 const std::function<bool()>& cancel) {
+  const auto t0 = std::chrono::steady_clock::now();
   PlanningContext context(itm, options);
-  return plan(context, from, to, cancel);
+  const double setup = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  PlanResult r = plan(context, from, to, cancel);
+  r.stats.setup_ms = setup;
+  r.stats.time_ms += setup;
+  return r;
 }
 
 PlanResult plan(PlanningContext& ctx, const Point& from, const Point& to, const std::function<bool()>& cancel) {
@@ -175,6 +193,7 @@ nlohmann::json planToJson(const PlanResult& r, const terrain::Itm& itm) {
                       {"nodes_expanded", r.stats.nodes_expanded},
                       {"footprints_computed", r.stats.footprints_computed},
                       {"time_ms", r.stats.time_ms},
+                      {"setup_ms", r.stats.setup_ms},
                       {"start_snapped", r.start_requested.has_value()}};
   if (r.status == PlanStatus::ok || r.start_requested) {
     j["start"] = {r.start.x(), r.start.y(), r.start.z()};

@@ -15,9 +15,13 @@ namespace itmnav::planning {
 class ClearanceMap {
  public:
   ClearanceMap(const terrain::Itm& itm, const RoverModel& rover);
-  /// Smallest xy distance from segment ab to a hard edge, or `limit` when none is closer.
-  double clearance(const Point& a, const Point& b, double limit) const;
-  bool clear(const Point& a, const Point& b, double needed) const { return clearance(a, b, needed) >= needed; }
+  /// Smallest xy distance from segment ab to a hard edge, or `limit` when none is closer. With
+  /// `stop_below` > 0 it may return any value < stop_below as soon as it knows the answer is.
+  double clearance(const Point& a, const Point& b, double limit, double stop_below = 0) const;
+  bool clear(const Point& a, const Point& b, double needed) const { return clearance(a, b, needed, needed) >= needed; }
+  /// A lower bound of the clearance anywhere in the bin holding (x, y), capped at `limit`;
+  /// cached per bin (the limit of the first call is kept).
+  double binClearance(double x, double y, double limit) const;
   /// Whether vertex `v` ends a hard edge.
   bool hardVertex(int v) const { return hard_vertex_[v] != 0; }
   std::size_t hardEdgeCount() const { return edges_.size(); }
@@ -28,6 +32,7 @@ class ClearanceMap {
   double x0_ = 0, y0_ = 0, bin_ = 1;
   int nx_ = 0, ny_ = 0;
   std::vector<int> start_, items_;
+  mutable std::vector<float> bin_clearance_;  // NaN until asked
 };
 
 /// Whether segment ab (xy) lies inside the union of the given cells, up to `eps` metres.

@@ -23,7 +23,7 @@ const char* costKindName(CostKind kind);
 
 /// What Eq. 2-10 give for a footprint centred on cell j (cached per cell by the footprint model).
 struct FootprintTerms {
-  Vector mean_normal = Vector::UnitZ();  ///< Eq. 2, unit, area-weighted over the footprint
+  Vector mean_normal = Vector::UnitZ();  ///< Eq. 2, unit, area-weighted over the footprint (consistently oriented cells)
   double roughness_m = 0;                ///< Eq. 9: delta, max distance of footprint vertices to the mean plane
   int cells = 0;                         ///< |C|
 };

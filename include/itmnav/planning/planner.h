@@ -36,7 +36,8 @@ struct PlanStats {
   double cost = 0;
   std::size_t nodes_expanded = 0;
   std::size_t footprints_computed = 0;
-  double time_ms = 0;
+  double time_ms = 0;           ///< setup + search + trajectory
+  double setup_ms = 0;          ///< locator, clearance map and footprint grid (0 with a reused context)
   double length_m = 0;          ///< along the way-points
   double euclidean_m = 0;       ///< start to goal
   double max_slope_deg = 0;     ///< over the path's cells

@@ -20,6 +20,7 @@ struct RoverModel {
                                       ///< range, which the footprint's roughness term judges instead.
   double min_hole_m = 0.15;           ///< holes in the mesh smaller than this across are filter speckle inside
                                       ///< seen terrain, not shadows: their rims need no clearance
+  bool exact_footprint = false;       ///< Eq. 2/9 cell by cell (slow) instead of on the footprint grid
 
   double halfWidth() const { return 0.5 * width_m; }
 };
