@@ -4,6 +4,10 @@ add_executable(bench_lidar bench_lidar.cpp)
 target_link_libraries(bench_lidar PRIVATE itmnav_lib benchmark::benchmark)
 itmnav_target_defaults(bench_lidar)
 
+add_executable(bench_planning bench_planning.cpp)
+target_link_libraries(bench_planning PRIVATE itmnav_lib)
+itmnav_target_defaults(bench_planning)
+
 # Scenario benchmark against the peers (GPL CGAL is linked into this executable only).
 find_package(VTK 9 COMPONENTS CommonCore CommonDataModel FiltersCore FiltersGeneral QUIET)
 set(CGAL_DO_NOT_WARN_ABOUT_CMAKE_BUILD_TYPE TRUE)

@@ -41,12 +41,15 @@ target_sources(itmnav_lib PRIVATE
   common/embree_scene.cpp
   terrain/mesh_distance.cpp
   terrain/itm.cpp
+  terrain/dem_mesh.cpp
   terrain/scan_to_itm.cpp
 )
 target_sources(itmnav_lib PRIVATE
   experiments/decimation_table.cpp
   experiments/filter_quality.cpp
   experiments/grid_vs_itm.cpp
+  experiments/planning_table.cpp
+  experiments/cost_functions.cpp
 )
 target_sources(itmnav_lib PRIVATE
   planning/cell_locator.cpp

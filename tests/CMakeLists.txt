@@ -19,6 +19,7 @@ add_executable(itmnav_tests
   experiments_test.cpp
   planning_mesh.cpp
   planning_test.cpp
+  planning_cli_test.cpp
 )
 target_link_libraries(itmnav_tests PRIVATE itmnav_lib GTest::gtest)
 target_compile_definitions(itmnav_tests PRIVATE

@@ -14,7 +14,7 @@ TEST(Cli, VersionAndHelp) {
   std::string out;
   EXPECT_EQ(runCli("--version", &out), 0);
   EXPECT_NE(out.find("itmnav"), std::string::npos);
-  for (const char* sub : {"demo", "terrain", "scan", "info", "mesh"}) {
+  for (const char* sub : {"demo", "terrain", "scan", "info", "mesh", "plan"}) {
     EXPECT_EQ(runCli(std::string(sub) + " --help", &out), 0) << sub;
     EXPECT_NE(out.find("--"), std::string::npos) << sub;
   }

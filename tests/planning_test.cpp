@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "itmnav/planning/footprint_grid.h"
 #include "itmnav/planning/planner.h"
 #include "itmnav/sim/random.h"
 #include "planning_mesh.h"
@@ -247,6 +248,59 @@ TEST(PlanningSpline, CatmullRomEveryHalfMetreThroughTheEnds) {
     for (const Point& q : s) best = std::min(best, (q - p).norm());
     EXPECT_LT(best, 0.26);
   }
+}
+
+}  // namespace
+}  // namespace itmnav
+
+namespace itmnav {
+namespace {
+
+TEST(PlanningFootprint, BinnedTermsBoundTheExactOnes) {
+  // Oracle: the binned footprint's roughness is never below the exact Eq. 9 value over the
+  // same vertices by more than float rounding, and at most bin * sin(tilt) + noise above;
+  // the mean normals agree within a few degrees.
+  const std::uint64_t seed = 4242;
+  std::printf("seed %llu\n", static_cast<unsigned long long>(seed));
+  for (int m = 0; m < 4; ++m) {
+    const terrain::Itm itm = randomTerrain(sim::hashCombine(seed, m));
+    std::vector<std::vector<int>> cov(itm.mesh.vertices.size());
+    for (std::size_t t = 0; t < itm.cellCount(); ++t)
+      for (int k = 0; k < 3; ++k) cov[itm.mesh.triangles[t][k]].push_back(static_cast<int>(t));
+    planning::FootprintGrid grid(itm, 0.4);
+    sim::Rng rng(sim::hashCombine(seed, 9 + m));
+    for (int q = 0; q < 50; ++q) {
+      const int c = rng.uniformInt(0, static_cast<int>(itm.cellCount()) - 1);
+      const auto exact = planning::computeFootprint(itm, cov, c, 0.4);
+      const auto binned = grid.terms(c);
+      EXPECT_LT(std::acos(std::clamp(exact.mean_normal.dot(binned.mean_normal), -1.0, 1.0)) / kDeg, 8.0) << m << " " << c;
+      // The binned disk differs from the exact one by up to a bin at the rim, where the terrain
+      // can rise by bin * slope; the bound itself adds bin * sin(tilt).
+      EXPECT_GT(binned.roughness_m, exact.roughness_m - 0.03) << m << " " << c;
+      EXPECT_LT(binned.roughness_m, exact.roughness_m + 0.06) << m << " " << c;
+    }
+  }
+  // On a plane both are exact: every bin's vertices lie on it.
+  const terrain::Itm flat = test::heightFieldItm(40, 0.1, [](double, double) { return 0.3; });
+  planning::FootprintGrid grid(flat, 0.4);
+  EXPECT_NEAR(grid.terms(800).roughness_m, 0.0, 1e-6);
+  EXPECT_NEAR(grid.terms(800).mean_normal.z(), 1.0, 1e-12);
+}
+
+TEST(PlanningPlan, ExactAndBinnedFootprintsFindPathsOfSimilarCost) {
+  const terrain::Itm itm = randomTerrain(99);
+  planning::PlannerOptions exact, binned;
+  exact.rover.exact_footprint = true;
+  int both = 0;
+  sim::Rng rng(5);
+  for (int q = 0; q < 12; ++q) {
+    const Point a(rng.uniform(0.5, 5.5), rng.uniform(0.5, 5.5), NAN), b(rng.uniform(0.5, 5.5), rng.uniform(0.5, 5.5), NAN);
+    const auto e = planning::plan(itm, a, b, exact), f = planning::plan(itm, a, b, binned);
+    if (e.status != planning::PlanStatus::ok || f.status != planning::PlanStatus::ok) continue;
+    ++both;
+    EXPECT_LT(std::abs(e.stats.length_m - f.stats.length_m), 0.25 * e.stats.length_m + 0.5);
+  }
+  EXPECT_GT(both, 3);
 }
 
 }  // namespace

@@ -9,6 +9,7 @@ add_executable(itmnav
   cmd_mesh.cpp
   cmd_experiment.cpp
   cmd_plan.cpp
+  cmd_experiment_planning.cpp
 )
 target_link_libraries(itmnav PRIVATE itmnav_lib CLI11::CLI11 yaml-cpp fmt::fmt)
 itmnav_target_defaults(itmnav)

@@ -1,5 +1,7 @@
 #include "cli_util.h"
 
+#include "itmnav/io/atomic_file.h"
+
 #include <cmath>
 #include <cstdio>
 #include <sstream>
@@ -43,5 +45,17 @@ namespace itmnav::cli {
 Eigen::Vector3d parsePoint(const std::string& text, const std::string& flag) {
   const std::vector<double> v = parseNumberList(text, flag, 2, 3);
   return {v[0], v[1], v.size() > 2 ? v[2] : std::nan("")};
+}
+}  // namespace itmnav::cli
+
+namespace itmnav::cli {
+void finishExperiment(const std::string& table, const nlohmann::json& result, const std::string& out,
+                      std::chrono::steady_clock::time_point start) {
+  std::printf("%s", table.c_str());
+  std::printf("wall time %.0f s\n", elapsedMs(start) / 1000);
+  if (out.empty()) return;
+  io::AtomicFile f(out, false);
+  f.stream() << result.dump(2) << "\n";
+  f.commit();
 }
 }  // namespace itmnav::cli

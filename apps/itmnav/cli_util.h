@@ -3,6 +3,7 @@
 
 #include <CLI/CLI.hpp>
 #include <Eigen/Core>
+#include <nlohmann/json.hpp>
 #include <chrono>
 #include <optional>
 #include <string>
@@ -27,5 +28,9 @@ double elapsedMs(std::chrono::steady_clock::time_point start);
 
 /// Progress lines go to stderr so stdout stays machine-readable.
 void progress(const std::string& line);
+
+/// Prints an experiment's table and wall time; writes its JSON to `out` unless empty.
+void finishExperiment(const std::string& table, const nlohmann::json& result, const std::string& out,
+                      std::chrono::steady_clock::time_point start);
 
 }  // namespace itmnav::cli

@@ -1,4 +1,4 @@
-// itmnav experiment decimation [--sick N] [--ilris N] [--seed S] [--bound both|points] [--out FILE.json]
+// itmnav experiment decimation|grid-vs-itm|filters (terrain modelling); planning ones in cmd_experiment_planning.cpp
 #include <fmt/core.h>
 
 #include <cstdio>
@@ -12,17 +12,6 @@
 
 namespace itmnav::cli {
 namespace {
-
-/// Prints an experiment's table and wall time; writes its JSON when asked.
-void finish(const std::string& table, const nlohmann::json& result, const std::string& out,
-            std::chrono::steady_clock::time_point start) {
-  std::printf("%s", table.c_str());
-  std::printf("wall time %.0f s\n", elapsedMs(start) / 1000);
-  if (out.empty()) return;
-  io::AtomicFile f(out, false);
-  f.stream() << result.dump(2) << "\n";
-  f.commit();
-}
 
 /// The options every experiment shares.
 struct CommonArgs {
@@ -69,7 +58,7 @@ void addExperimentCommand(CLI::App& app, const GlobalOptions& global) {
     const nlohmann::json r = experiments::runDecimationExperiment(o, [](int done, int total) {
       if (done % 10 == 0 || done == total) progress(fmt::format("  {} / {} scans", done, total));
     });
-    finish(experiments::formatDecimationTable(r), r, args->out, start);
+    finishExperiment(experiments::formatDecimationTable(r), r, args->out, start);
   });
 
   auto gargs = std::make_shared<CommonArgs>();
@@ -85,7 +74,7 @@ void addExperimentCommand(CLI::App& app, const GlobalOptions& global) {
     o.pipeline = config.itm;
     const auto start = std::chrono::steady_clock::now();
     const nlohmann::json r = experiments::runGridVsItm(o);
-    finish(experiments::formatGridVsItm(r), r, gargs->out, start);
+    finishExperiment(experiments::formatGridVsItm(r), r, gargs->out, start);
   });
 
   auto fargs = std::make_shared<CommonArgs>();
@@ -100,8 +89,9 @@ void addExperimentCommand(CLI::App& app, const GlobalOptions& global) {
     o.terrain = config.terrain;
     const auto start = std::chrono::steady_clock::now();
     const nlohmann::json r = experiments::runFilterQuality(o);
-    finish(experiments::formatFilterQuality(r), r, fargs->out, start);
+    finishExperiment(experiments::formatFilterQuality(r), r, fargs->out, start);
   });
+  addPlanningExperiments(cmd, global);
 }
 
 }  // namespace itmnav::cli

@@ -14,5 +14,7 @@ void addDemoCommand(CLI::App& app, const GlobalOptions& global);
 void addMeshCommand(CLI::App& app, const GlobalOptions& global);
 void addExperimentCommand(CLI::App& app, const GlobalOptions& global);
 void addPlanCommand(CLI::App& app, const GlobalOptions& global);
+/// `experiment planning` and `experiment cost-functions`, under the experiment subcommand.
+void addPlanningExperiments(CLI::App* experiment, const GlobalOptions& global);
 
 }  // namespace itmnav::cli

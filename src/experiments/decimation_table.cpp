@@ -11,6 +11,7 @@
 #include "itmnav/sim/lidar.h"
 #include "itmnav/sim/random.h"
 #include "itmnav/sim/ray_caster.h"
+#include "summary.h"
 
 namespace itmnav::experiments {
 namespace {
@@ -19,20 +20,6 @@ struct ScanResult {
   double points_in = 0, triangles_in = 0;
   std::vector<double> points_out, triangles_out;
 };
-
-struct Stats {
-  double mean = 0, std = 0;
-};
-
-Stats stats(const std::vector<double>& v) {
-  Stats s;
-  if (v.empty()) return s;
-  for (double x : v) s.mean += x;
-  s.mean /= double(v.size());
-  for (double x : v) s.std += (x - s.mean) * (x - s.mean);
-  s.std = v.size() > 1 ? std::sqrt(s.std / double(v.size() - 1)) : 0.0;
-  return s;
-}
 
 // Paper Table 1 (acceptable error 1.5 cm): {points mean, points std, triangles mean, triangles std}
 // and per target {points kept, points %, points % std, triangles kept, triangles %, triangles % std}.

@@ -1,0 +1,68 @@
+// itmnav experiment planning [--scans N] [--seed S] [--real FILE ...] [--cost C] [--out FILE.json]
+// itmnav experiment cost-functions [--seed S] [--from X,Y] [--to X,Y] [--dem FILE] [--out FILE.json]
+#include <fmt/core.h>
+
+#include "commands.h"
+#include "config.h"
+#include "itmnav/experiments/cost_functions.h"
+#include "itmnav/experiments/planning_table.h"
+#include "itmnav/io/dem_io.h"
+
+namespace itmnav::cli {
+
+void addPlanningExperiments(CLI::App* cmd, const GlobalOptions& global) {
+  struct Args {
+    int scans = 94;
+    std::uint64_t seed = 1;
+    std::vector<std::string> real;
+    std::string cost = "footprint", rover, out, from, to, dem;
+  };
+  auto a = std::make_shared<Args>();
+  auto* pl = cmd->add_subcommand("planning", "Table 2: A* from each scan's origin to destinations at 5 m and 10 m; A* against Dijkstra");
+  pl->add_option("--scans", a->scans, "Simulated sick360 scans across the emulated terrain (default 94)");
+  pl->add_option("--seed", a->seed, "World seed; positions, noise and destinations derive from it");
+  pl->add_option("--real", a->real, "Real captures to add (any scan format itmnav reads), planned in their sensor frame")
+      ->check(CLI::ExistingFile);
+  pl->add_option("--cost", a->cost, "distance | slope | footprint (default)")->check(CLI::IsMember({"distance", "slope", "footprint"}));
+  pl->add_option("--rover", a->rover, "Rover YAML")->check(CLI::ExistingFile);
+  pl->add_option("--out", a->out, "Write the results as JSON");
+  pl->callback([a, &global] {
+    const PipelineConfig config = loadConfig(global.config_file);
+    experiments::PlanningExperimentOptions o;
+    o.scans = a->scans;
+    o.seed = a->seed;
+    o.real_scans = a->real;
+    o.terrain = config.terrain;
+    o.pipeline = config.itm;
+    o.planner.rover = loadRover(a->rover, config.rover);
+    o.planner.cost = planning::parseCostKind(a->cost);
+    std::printf("seed %llu\n", static_cast<unsigned long long>(o.seed));
+    const auto start = std::chrono::steady_clock::now();
+    const nlohmann::json r = experiments::runPlanningExperiment(o, [](int done, int total) {
+      if (done % 10 == 0 || done == total) progress(fmt::format("  {} / {} ITMs", done, total));
+    });
+    finishExperiment(experiments::formatPlanningTable(r), r, a->out, start);
+  });
+
+  auto* cf = cmd->add_subcommand("cost-functions", "Fig. 10: direct line and four cost functions on the global map");
+  cf->add_option("--seed", a->seed, "World seed");
+  cf->add_option("--from", a->from, "Start X,Y (default 3,4)");
+  cf->add_option("--to", a->to, "Goal X,Y (default 57,26)");
+  cf->add_option("--dem", a->dem, "Use this DEM as the global map instead of the emulated terrain's")->check(CLI::ExistingFile);
+  cf->add_option("--rover", a->rover, "Rover YAML")->check(CLI::ExistingFile);
+  cf->add_option("--out", a->out, "Write the results (with the paths) as JSON");
+  cf->callback([a, &global] {
+    const PipelineConfig config = loadConfig(global.config_file);
+    experiments::CostFunctionsOptions o;
+    o.seed = a->seed;
+    o.terrain = config.terrain;
+    o.rover = loadRover(a->rover, config.rover);
+    if (!a->from.empty()) o.from = parsePoint(a->from, "--from");
+    if (!a->to.empty()) o.to = parsePoint(a->to, "--to");
+    const auto start = std::chrono::steady_clock::now();
+    const nlohmann::json r = a->dem.empty() ? experiments::runCostFunctions(o) : experiments::runCostFunctions(io::readDem(a->dem), o);
+    finishExperiment(experiments::formatCostFunctions(r), r, a->out, start);
+  });
+}
+
+}  // namespace itmnav::cli

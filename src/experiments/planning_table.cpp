@@ -1,0 +1,201 @@
+#include "itmnav/experiments/planning_table.h"
+
+#include <tbb/parallel_for.h>
+
+#include <atomic>
+#include <cmath>
+#include <mutex>
+#include <sstream>
+
+#include "itmnav/core/errors.h"
+#include "itmnav/io/scan_io.h"
+#include "itmnav/sim/lidar.h"
+#include "itmnav/sim/random.h"
+#include "itmnav/sim/ray_caster.h"
+#include "itmnav/terrain/itm.h"
+#include "summary.h"
+
+namespace itmnav::experiments {
+namespace {
+
+struct ScanJob {
+  std::string name;
+  terrain::Itm itm;
+  Point origin;         ///< scan origin in the ITM's frame
+  bool inside_terrain;  ///< destinations must fall inside [0, W] x [0, D] (simulated scans)
+  std::uint64_t seed;
+};
+
+struct Query {
+  int scan = 0;
+  double distance = 0;
+  int attempts = 0;
+  planning::PlanResult astar, dijkstra;
+};
+
+// Paper Table 2 (SICK-based LIDAR): mean and std per row.
+const nlohmann::json kPaper = {
+    {"5", {{"found", 82}, {"of", 94}, {"time_s", {13.8, 17.8}}, {"length_m", {6.3, 1.06}}, {"euclidean_m", {5.0, 0.1}},
+           {"points", {10, 5.5}}, {"triangles", {7744, 2330}}, {"max_slope_deg", {27.2, 22.8}}, {"weighted_slope_deg", {1.8, 2.0}}}},
+    {"10", {{"found", 68}, {"of", 94}, {"time_s", {25.4, 29.8}}, {"length_m", {12.70, 2.23}}, {"euclidean_m", {10.0, 0.0}},
+            {"points", {14.5, 6.5}}, {"triangles", {7550, 1598}}, {"max_slope_deg", {34.8, 22.8}}, {"weighted_slope_deg", {1.3, 3.2}}}},
+    {"astar_speedup", "3-6x"}};
+
+ScanJob simulatedJob(const sim::World& world, const sim::RayCaster& caster, std::uint64_t seed,
+                     const terrain::ItmPipelineOptions& pipeline) {
+  sim::Rng rng(seed);
+  sim::LidarOptions lidar = sim::sensorPreset("sick360");
+  lidar.seed = rng.next();
+  const double x = rng.uniform(2, world.width_m - 2), y = rng.uniform(2, world.depth_m - 2), yaw = rng.uniform(0, 2 * M_PI);
+  const Pose pose = sim::sensorPoseAt(caster, x, y, yaw, lidar.mast_height_m);
+  const PolarScan scan = sim::simulateScan(caster, pose, lidar);
+  terrain::ItmPipelineOptions p = pipeline;
+  p.verify = false;
+  const terrain::ItmPipelineResult r = terrain::buildItmFromScan(scan, p);
+  return {"sim", terrain::buildItm(terrain::worldFrameMesh(r.decimated)), Point(x, y, NAN), true, rng.next()};
+}
+
+ScanJob realJob(const std::string& file, std::uint64_t seed, const terrain::ItmPipelineOptions& pipeline) {
+  const PolarScan scan = io::readScan(file);
+  terrain::ItmPipelineOptions p = pipeline;
+  p.verify = false;
+  const terrain::ItmPipelineResult r = terrain::buildItmFromScan(scan, p);
+  return {file, terrain::buildItm(r.decimated.mesh), Point(0, 0, NAN), false, seed};
+}
+
+nlohmann::json summarize(const std::vector<Query>& qs, double distance, int scans) {
+  std::vector<double> t, len, euc, pts, ms, ws, td, ratio_t, ratio_n;
+  int found = 0;
+  for (const Query& q : qs) {
+    if (q.distance != distance || q.astar.status != planning::PlanStatus::ok) continue;
+    ++found;
+    t.push_back(q.astar.stats.time_ms);
+    len.push_back(q.astar.stats.length_m);
+    euc.push_back(q.astar.stats.euclidean_m);
+    pts.push_back(double(q.astar.waypoints.size()));
+    ms.push_back(q.astar.stats.max_slope_deg);
+    ws.push_back(q.astar.stats.weighted_slope_deg);
+    td.push_back(q.dijkstra.stats.time_ms);
+    ratio_t.push_back(q.dijkstra.stats.time_ms / std::max(1e-6, q.astar.stats.time_ms));
+    ratio_n.push_back(double(q.dijkstra.stats.nodes_expanded) / std::max<double>(1, double(q.astar.stats.nodes_expanded)));
+  }
+  auto ms_pair = [](const std::vector<double>& v) { const Stats s = stats(v); return nlohmann::json{s.mean, s.std}; };
+  return {{"found", found}, {"of", scans}, {"time_ms", ms_pair(t)}, {"time_ms_median", stats(t).median},
+          {"length_m", ms_pair(len)}, {"euclidean_m", ms_pair(euc)}, {"points", ms_pair(pts)},
+          {"max_slope_deg", ms_pair(ms)}, {"weighted_slope_deg", ms_pair(ws)},
+          {"dijkstra_time_ms_median", stats(td).median}, {"dijkstra_over_astar_time_median", stats(ratio_t).median},
+          {"dijkstra_over_astar_nodes_median", stats(ratio_n).median},
+          {"length_over_euclidean", stats(len).mean / std::max(1e-9, stats(euc).mean)}};
+}
+
+}  // namespace
+
+nlohmann::json runPlanningExperiment(const PlanningExperimentOptions& o, const std::function<void(int, int)>& progress) {
+  if (o.scans < 0 || o.distances.empty() || o.attempts < 1) throw InvalidArgument("planning experiment: need scans, distances and attempts >= 1");
+  const sim::World world = sim::makeMetWorld(o.seed, o.terrain);
+  const sim::RayCaster caster(world.mesh);
+  const int total = o.scans + static_cast<int>(o.real_scans.size());
+  std::vector<ScanJob> jobs(total);
+  std::atomic<int> done{0};
+  std::mutex m;
+  // ITMs in parallel; the plans below run one at a time so their timings are not shared cores.
+  tbb::parallel_for(0, total, [&](int i) {
+    const std::uint64_t seed = sim::hashCombine(o.seed, 0x7AB1E2 + static_cast<std::uint64_t>(i));
+    jobs[i] = i < o.scans ? simulatedJob(world, caster, seed, o.pipeline) : realJob(o.real_scans[i - o.scans], seed, o.pipeline);
+    const int n = ++done;
+    if (progress) {
+      std::lock_guard<std::mutex> lock(m);
+      progress(n, total);
+    }
+  });
+  std::vector<Query> queries;
+  std::vector<std::vector<nlohmann::json>> per_scan(total);
+  for (int i = 0; i < total; ++i) {
+    const ScanJob& job = jobs[i];
+    sim::Rng rng(job.seed);
+    for (double d : o.distances) {
+      Query q;
+      q.scan = i;
+      q.distance = d;
+      for (q.attempts = 1; q.attempts <= o.attempts; ++q.attempts) {
+        // A destination at distance d inside the terrain; only unreachable ones count as attempts.
+        Point goal;
+        for (int draw = 0; draw < 1000; ++draw) {
+          const double a = rng.uniform(0, 2 * M_PI);
+          goal = Point(job.origin.x() + d * std::cos(a), job.origin.y() + d * std::sin(a), NAN);
+          if (!job.inside_terrain || (goal.x() > 0.5 && goal.y() > 0.5 && goal.x() < world.width_m - 0.5 && goal.y() < world.depth_m - 0.5)) break;
+        }
+        planning::PlannerOptions po = o.planner;
+        po.algorithm = planning::SearchAlgorithm::astar;
+        q.astar = planning::plan(job.itm, job.origin, goal, po);
+        if (q.astar.status != planning::PlanStatus::ok) continue;
+        po.algorithm = planning::SearchAlgorithm::dijkstra;
+        q.dijkstra = planning::plan(job.itm, job.origin, goal, po);
+        break;
+      }
+      per_scan[i].push_back({{"distance_m", d}, {"status", planning::statusName(q.astar.status)}, {"attempts", std::min(q.attempts, o.attempts)},
+                             {"time_ms", q.astar.stats.time_ms}, {"length_m", q.astar.stats.length_m},
+                             {"nodes_astar", q.astar.stats.nodes_expanded}, {"nodes_dijkstra", q.dijkstra.stats.nodes_expanded}});
+      queries.push_back(std::move(q));
+    }
+  }
+  nlohmann::json out = {{"seed", o.seed}, {"scans_simulated", o.scans}, {"real_scans", o.real_scans},
+                        {"cost", planning::costKindName(o.planner.cost)}, {"paper", kPaper}, {"rows", nlohmann::json::array()}};
+  std::vector<double> tris_sim;
+  for (int i = 0; i < o.scans; ++i) tris_sim.push_back(double(jobs[i].itm.cellCount()));
+  out["triangles"] = {stats(tris_sim).mean, stats(tris_sim).std};
+  for (double d : o.distances) {
+    std::vector<Query> sim_q, real_q;
+    for (const Query& q : queries) (q.scan < o.scans ? sim_q : real_q).push_back(q);
+    nlohmann::json row = summarize(sim_q, d, o.scans);
+    row["triangles"] = out["triangles"];
+    if (!o.real_scans.empty()) row["real"] = summarize(real_q, d, static_cast<int>(o.real_scans.size()));
+    row["distance_m"] = d;
+    out["rows"].push_back(row);
+  }
+  out["per_scan"] = per_scan;
+  return out;
+}
+
+std::string formatPlanningTable(const nlohmann::json& r) {
+  std::ostringstream s;
+  char line[512];
+  s << "Table 2 re-run: " << r["scans_simulated"] << " simulated sick360 scans, cost " << r["cost"].get<std::string>()
+    << ", world seed " << r["seed"] << "   (ours | paper)\n";
+  std::snprintf(line, sizeof line, "%-12s %7s %17s %15s %15s %13s %15s %13s %15s\n", "", "found", "time", "path length",
+                "euclidean", "path points", "triangles", "max slope", "weighted slope");
+  s << line;
+  for (const auto& row : r["rows"]) {
+    const std::string key = std::to_string(static_cast<int>(row["distance_m"].get<double>()));
+    if (!r["paper"].contains(key)) continue;
+    const auto& p = r["paper"][key];
+    for (int k = 0; k < 2; ++k) {
+      const char* what = k == 0 ? "mean" : "std";
+      std::snprintf(line, sizeof line, "%-12s %7s %8.3fs|%6.1fs %6.2f|%6.2fm %6.2f|%6.2fm %5.1f|%5.1f %7.0f|%6.0f %5.1f|%5.1f° %5.1f|%5.1f°\n",
+                    (key + " m (" + what + ")").c_str(),
+                    k == 0 ? (std::to_string(row["found"].get<int>()) + "/" + std::to_string(row["of"].get<int>())).c_str() : "",
+                    row["time_ms"][k].get<double>() / 1000, p["time_s"][k].get<double>(), row["length_m"][k].get<double>(),
+                    p["length_m"][k].get<double>(), row["euclidean_m"][k].get<double>(), p["euclidean_m"][k].get<double>(),
+                    row["points"][k].get<double>(), p["points"][k].get<double>(), row["triangles"][k].get<double>(),
+                    p["triangles"][k].get<double>(), row["max_slope_deg"][k].get<double>(), p["max_slope_deg"][k].get<double>(),
+                    row["weighted_slope_deg"][k].get<double>(), p["weighted_slope_deg"][k].get<double>());
+      s << line;
+    }
+    std::snprintf(line, sizeof line, "  paper found %d/%d; path / straight line %.2f (paper 1.25); A* median %.1f ms, Dijkstra %.1f ms: "
+                  "%.2fx faster, %.2fx fewer cells expanded (paper 3-6x)\n",
+                  p["found"].get<int>(), p["of"].get<int>(), row["length_over_euclidean"].get<double>(), row["time_ms_median"].get<double>(),
+                  row["dijkstra_time_ms_median"].get<double>(), row["dijkstra_over_astar_time_median"].get<double>(),
+                  row["dijkstra_over_astar_nodes_median"].get<double>());
+    s << line;
+    if (row.contains("real")) {
+      const auto& q = row["real"];
+      std::snprintf(line, sizeof line, "  real captures: found %d/%d, time %.3f s, length %.2f m, straight %.2f m, %.1f points\n",
+                    q["found"].get<int>(), q["of"].get<int>(), q["time_ms"][0].get<double>() / 1000, q["length_m"][0].get<double>(),
+                    q["euclidean_m"][0].get<double>(), q["points"][0].get<double>());
+      s << line;
+    }
+  }
+  return s.str();
+}
+
+}  // namespace itmnav::experiments
