@@ -146,7 +146,7 @@ void checkRover(const planning::RoverModel& r, const std::string& file) {
 
 planning::RoverModel loadRover(const std::string& path, planning::RoverModel rover) {
   if (path.empty()) return rover;
-  const YAML::Node root = loadYaml(path, "rover file");
+  YAML::Node root = loadYaml(path, "rover file");
   SectionBinder b(root, "rover", path);
   bind(b, rover);
   checkRover(rover, path);
@@ -157,7 +157,7 @@ PipelineConfig loadConfig(const std::string& path) {
   PipelineConfig config;
   if (path.empty()) return config;
   config.file = path;
-  const YAML::Node root = loadYaml(path, "configuration file");
+  YAML::Node root = loadYaml(path, "configuration file");  // non-const: a missing section reads as undefined
   if (root.IsNull()) return config;
   if (!root.IsMap()) throw ConfigError(path + ": expected a mapping of sections (terrain, lidar)");
   for (const auto& kv : root) {
