@@ -10,11 +10,13 @@ add_library(itmnav_lib
   io/scan_binary.cpp
   io/dem_io.cpp
   io/file_info.cpp
+  io/top_down_map.cpp
   sim/random.cpp
   sim/terrain.cpp
   sim/world_io.cpp
   sim/ray_caster.cpp
   sim/lidar.cpp
+  sim/rover_sim.cpp
 )
 add_library(itmnav::itmnav ALIAS itmnav_lib)
 set_target_properties(itmnav_lib PROPERTIES OUTPUT_NAME itmnav)
@@ -50,6 +52,8 @@ target_sources(itmnav_lib PRIVATE
   experiments/grid_vs_itm.cpp
   experiments/planning_table.cpp
   experiments/cost_functions.cpp
+  experiments/sim_mission.cpp
+  experiments/navigation_experiments.cpp
 )
 target_sources(itmnav_lib PRIVATE
   planning/cell_locator.cpp
@@ -59,4 +63,10 @@ target_sources(itmnav_lib PRIVATE
   planning/clearance_map.cpp
   planning/corridor.cpp
   planning/planner.cpp
+)
+target_sources(itmnav_lib PRIVATE
+  estimation/odometry.cpp
+  navigation/path_follower.cpp
+  navigation/segmentation.cpp
+  navigation/mission.cpp
 )

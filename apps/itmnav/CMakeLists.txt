@@ -9,7 +9,10 @@ add_executable(itmnav
   cmd_mesh.cpp
   cmd_experiment.cpp
   cmd_plan.cpp
+  cmd_mission.cpp
+  mission_output.cpp
   cmd_experiment_planning.cpp
+  cmd_experiment_navigation.cpp
 )
 target_link_libraries(itmnav PRIVATE itmnav_lib CLI11::CLI11 yaml-cpp fmt::fmt)
 itmnav_target_defaults(itmnav)

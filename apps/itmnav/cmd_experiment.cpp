@@ -92,6 +92,7 @@ void addExperimentCommand(CLI::App& app, const GlobalOptions& global) {
     finishExperiment(experiments::formatFilterQuality(r), r, fargs->out, start);
   });
   addPlanningExperiments(cmd, global);
+  addNavigationExperiments(cmd, global);
 }
 
 }  // namespace itmnav::cli

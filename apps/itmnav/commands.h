@@ -4,6 +4,8 @@
 #include <CLI/CLI.hpp>
 
 #include "cli_util.h"
+#include "config.h"
+#include "itmnav/experiments/sim_mission.h"
 
 namespace itmnav::cli {
 
@@ -14,7 +16,16 @@ void addDemoCommand(CLI::App& app, const GlobalOptions& global);
 void addMeshCommand(CLI::App& app, const GlobalOptions& global);
 void addExperimentCommand(CLI::App& app, const GlobalOptions& global);
 void addPlanCommand(CLI::App& app, const GlobalOptions& global);
+void addMissionCommand(CLI::App& app, const GlobalOptions& global);
 /// `experiment planning` and `experiment cost-functions`, under the experiment subcommand.
 void addPlanningExperiments(CLI::App* experiment, const GlobalOptions& global);
+/// `experiment odometry` and `experiment missions`.
+void addNavigationExperiments(CLI::App* experiment, const GlobalOptions& global);
+
+/// The mission options from the configuration, a rover file and a seed.
+experiments::SimMissionOptions simMissionOptions(const PipelineConfig& config, const std::string& rover_file, std::uint64_t seed);
+/// Runs and writes one simulated mission; 0 when reached, 4 otherwise.
+int runMissionCommand(const sim::World& world, const Point& from, const Point& to, const std::string& out,
+                      const experiments::SimMissionOptions& options);
 
 }  // namespace itmnav::cli

@@ -20,6 +20,7 @@ int main(int argc, char** argv) {
   addInfoCommand(app, global);
   addMeshCommand(app, global);
   addPlanCommand(app, global);
+  addMissionCommand(app, global);
   addExperimentCommand(app, global);
   try {
     app.parse(argc, argv);

@@ -17,9 +17,16 @@ SearchAlgorithm parseSearchAlgorithm(const std::string& name) {
 
 SearchResult searchCells(const terrain::Itm& itm, CostModel& cost, int start, int goal, SearchAlgorithm algorithm,
                          const std::function<bool()>& cancel) {
+  return searchCells(itm, cost, std::vector<std::pair<int, double>>{{start, 0.0}}, goal, algorithm, cancel);
+}
+
+SearchResult searchCells(const terrain::Itm& itm, CostModel& cost, const std::vector<std::pair<int, double>>& starts, int goal,
+                         SearchAlgorithm algorithm, const std::function<bool()>& cancel) {
   SearchResult r;
   const int n = static_cast<int>(itm.cellCount());
-  if (start < 0 || goal < 0 || start >= n || goal >= n) throw InvalidArgument("searchCells: start or goal is not a cell");
+  if (starts.empty() || goal < 0 || goal >= n) throw InvalidArgument("searchCells: no start, or the goal is not a cell");
+  for (const auto& [c, g0] : starts)
+    if (c < 0 || c >= n || !(g0 >= 0)) throw InvalidArgument("searchCells: a start is not a cell or has a negative cost");
   constexpr double kInf = std::numeric_limits<double>::infinity();
   // Per-search arrays sized to the mesh; a closed cell is never re-expanded (the heuristic is
   // consistent: every edge costs at least the distance between the centroids).
@@ -30,8 +37,11 @@ SearchResult searchCells(const terrain::Itm& itm, CostModel& cost, int start, in
   auto h = [&](int c) { return algorithm == SearchAlgorithm::astar ? (itm.centroid[c] - target).norm() : 0.0; };
   using Entry = std::pair<double, int>;  // f, cell
   std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> open;
-  g[start] = 0;
-  open.emplace(h(start), start);
+  for (const auto& [c, g0] : starts) {
+    if (g0 >= g[c]) continue;
+    g[c] = g0;
+    open.emplace(g0 + h(c), c);
+  }
   while (!open.empty()) {
     const auto [f, c] = open.top();
     open.pop();

@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <unordered_set>
 
 #include <fmt/core.h>
 
@@ -119,28 +120,34 @@ PlanResult plan(PlanningContext& ctx, const Point& from, const Point& to, const 
   };
   r.stats.euclidean_m = std::hypot(to.x() - from.x(), to.y() - from.y());
 
-  // Start: on a good cell, or moved to the nearest good cell within the snap radius (the scan
-  // origin usually sits in the sensor's blind spot under the mast).
+  // Start: on a good cell, or moved to a good cell within the snap radius (the scan origin
+  // usually sits in the sensor's blind spot under the mast). Every good cell near the start is
+  // a candidate, one per 10 cm bin, entered at ten times its distance (a snap must not become a
+  // free jump towards the goal): the search picks the nearest one that leads on, not a nearer
+  // one in an isolated pocket.
   int start = ctx.locator.locate(from.x(), from.y(), heightHint(from));
   Point start_point = start >= 0 ? onCell(itm, start, from.x(), from.y()) : from;
   const bool start_ok = start >= 0 && ctx.cost->cellTraversable(start) && ctx.clearance.clear(start_point, itm.centroid[start], hw);
-  if (!start_ok) {
-    const int found = start;
-    start = -1;
+  std::vector<std::pair<int, double>> starts;
+  if (start_ok) {
+    starts.emplace_back(start, 0.0);
+  } else {
+    std::unordered_set<long long> bins;
     for (int c : ctx.locator.cellsNear(from.x(), from.y(), o.start_snap_radius_m)) {
-      if (ctx.cost->cellTraversable(c)) {
-        start = c;
-        break;
-      }
+      const Point& q = itm.centroid[c];
+      const long long key = (static_cast<long long>(std::floor(q.x() / 0.1)) << 32) ^ static_cast<long long>(std::floor(q.y() / 0.1) + (1 << 30));
+      if (std::isfinite(from.z()) && std::abs(q.z() - from.z()) > o.start_snap_max_dz_m) continue;
+      if (bins.count(key) || !ctx.cost->cellTraversable(c)) continue;
+      bins.insert(key);
+      starts.emplace_back(c, 10 * std::hypot(q.x() - from.x(), q.y() - from.y()));
     }
-    if (start < 0) {
-      return finish(found < 0 ? PlanStatus::start_outside_map : PlanStatus::start_not_traversable,
+    if (starts.empty()) {
+      return finish(start < 0 ? PlanStatus::start_outside_map : PlanStatus::start_not_traversable,
                     fmt::format("start ({:.2f}, {:.2f}) is {} and no traversable cell lies within {:.1f} m", from.x(), from.y(),
-                                found < 0 ? "outside the map" : "not traversable", o.start_snap_radius_m));
+                                start < 0 ? "outside the map" : "not traversable", o.start_snap_radius_m));
     }
     r.start_requested = start_point;
-    if (!std::isfinite(r.start_requested->z())) r.start_requested->z() = itm.centroid[start].z();
-    start_point = itm.centroid[start];
+    if (!std::isfinite(r.start_requested->z())) r.start_requested->z() = itm.centroid[starts.front().first].z();
   }
   const int goal = ctx.locator.locate(to.x(), to.y(), heightHint(to));
   if (goal < 0) return finish(PlanStatus::goal_outside_map, fmt::format("goal ({:.2f}, {:.2f}) is outside the map", to.x(), to.y()));
@@ -150,18 +157,19 @@ PlanResult plan(PlanningContext& ctx, const Point& from, const Point& to, const 
                   fmt::format("goal ({:.2f}, {:.2f}) lies on terrain the rover cannot stand on (slope, roughness or "
                               "less than {:.2f} m from unseen terrain)", to.x(), to.y(), hw));
   }
-  r.start = start_point;
   r.goal = goal_point;
-  r.stats.euclidean_m = (goal_point - start_point).norm();
 
   const auto deadline = o.time_limit_ms > 0 ? t0 + std::chrono::microseconds(static_cast<long long>(o.time_limit_ms * 1000))
                                             : std::chrono::steady_clock::time_point::max();
   auto stop = [&] { return (cancel && cancel()) || std::chrono::steady_clock::now() > deadline; };
-  const SearchResult s = searchCells(itm, *ctx.cost, start, goal, o.algorithm, stop);
+  const SearchResult s = searchCells(itm, *ctx.cost, starts, goal, o.algorithm, stop);
   r.stats.nodes_expanded = s.nodes_expanded;
   if (s.cancelled) return finish(PlanStatus::cancelled, "search stopped by the cancel condition or time limit");
   if (!s.found) return finish(PlanStatus::no_path, "no traversable path links the start to the goal");
   r.cells = s.cells;
+  if (!start_ok) start_point = itm.centroid[r.cells.front()];
+  r.start = start_point;
+  r.stats.euclidean_m = (goal_point - start_point).norm();
   r.stats.cost = s.cost;
   const CorridorPath path = corridorPath(itm, ctx.clearance, r.cells, start_point, goal_point, hw, o.smoothing);
   r.waypoints = path.points;

@@ -25,4 +25,9 @@ struct SearchResult {
 SearchResult searchCells(const terrain::Itm& itm, CostModel& cost, int start, int goal, SearchAlgorithm algorithm,
                          const std::function<bool()>& cancel = {});
 
+/// The same from several start cells, each with an initial cost (>= 0); the path begins at
+/// whichever start gives the lowest total.
+SearchResult searchCells(const terrain::Itm& itm, CostModel& cost, const std::vector<std::pair<int, double>>& starts, int goal,
+                         SearchAlgorithm algorithm, const std::function<bool()>& cancel = {});
+
 }  // namespace itmnav::planning

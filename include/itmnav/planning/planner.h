@@ -28,6 +28,7 @@ struct PlannerOptions {
   Smoothing smoothing = Smoothing::funnel;
   RoverModel rover;
   double start_snap_radius_m = 2.0;  ///< a start in the sensor's blind spot moves to the nearest good cell this close
+  double start_snap_max_dz_m = 0.3;  ///< ... and this close in height, when the start has a height (never off a ledge)
   double spline_spacing_m = 0.5;     ///< paper §7
   double time_limit_ms = 0;          ///< 0: none
 };

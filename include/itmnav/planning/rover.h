@@ -5,13 +5,14 @@
 namespace itmnav::planning {
 
 struct RoverModel {
-  double footprint_radius_m = 0.40;   ///< r: cells with a vertex this close to x_j form the footprint
+  double footprint_radius_m = 0.50;   ///< r: cells with a vertex this close to x_j form the footprint; the
+                                      ///< body's half-diagonal (0.40 m) plus 10 cm for tracking and drift
   double width_m = 0.50;              ///< half of it is the clearance kept from untraversable or unseen terrain
   double length_m = 0.63;
   double theta_min_deg = -20;         ///< steepest descent allowed (along-track, negative downhill)
   double theta_max_deg = 20;          ///< steepest climb allowed
   double phi_max_deg = 15;            ///< steepest cross-track tilt allowed
-  double delta_max_m = 0.08;          ///< roughness limit: about the ground clearance
+  double delta_max_m = 0.06;          ///< roughness limit: three quarters of the 8 cm ground clearance
   double ka = 2.0;                    ///< Eq. 7 slope penalty: alpha = 1 + ka |theta| / limit
   double slope_max_deg = 35;          ///< `slope` cost: steeper cells are not acceptable (paper §5, Fig. 10)
   double slope_weight = 1.0;          ///< `slope` cost: penalty 1 + w * slope / slope_max

@@ -1,0 +1,65 @@
+// itmnav mission --world DIR --from X,Y --to X,Y --out DIR [--seed S] [--rover ROVER.yaml] [--max-legs N]
+#include <fmt/core.h>
+
+#include "commands.h"
+#include "config.h"
+#include "mission_output.h"
+#include "itmnav/sim/world_io.h"
+
+namespace itmnav::cli {
+
+experiments::SimMissionOptions simMissionOptions(const PipelineConfig& config, const std::string& rover_file, std::uint64_t seed) {
+  experiments::SimMissionOptions o;
+  o.mission.itm = config.itm;
+  o.mission.itm.verify = false;
+  o.mission.local.rover = loadRover(rover_file, config.rover);
+  o.mission.global.rover = o.mission.local.rover;
+  o.lidar = lidarOptions(config, "sick360");
+  o.rover.seed = seed;
+  return o;
+}
+
+int runMissionCommand(const sim::World& world, const Point& from, const Point& to, const std::string& out,
+                      const experiments::SimMissionOptions& o) {
+  const sim::RayCaster caster(world.mesh);
+  progress(fmt::format("mission from ({:.1f}, {:.1f}) to ({:.1f}, {:.1f}), {:.1f} m straight", from.x(), from.y(), to.x(), to.y(),
+                       std::hypot(to.x() - from.x(), to.y() - from.y())));
+  const experiments::SimMissionResult r = experiments::runSimulatedMission(
+      world, caster, from, to, o, [&](const navigation::Leg& leg, const Pose& truth) { progress(legLine(leg, truth, to)); });
+  const nlohmann::json j = writeMissionDirectory(out, world, caster, r);
+  fmt::print("{}: {} after {} scans; final error {:.2f} m; travelled {:.1f} m ({:.1f} m straight); odometry error {:.2f} %; "
+             "collisions {}, tip-overs {}; {:.0f} s -> {}/mission.json, {}/map.png\n",
+             j["reached"].get<bool>() ? "reached" : "NOT reached", j["outcome"].get<std::string>(), j["n_scans"].get<int>(),
+             j["final_error_m"].get<double>(), j["distance_travelled_m"].get<double>(), j["straight_line_m"].get<double>(),
+             j["odometry_error_pct"].get<double>(), j["collisions"].get<int>(), j["tipovers"].get<int>(), j["wall_time_s"].get<double>(),
+             out, out);
+  return j["reached"].get<bool>() ? 0 : 4;
+}
+
+void addMissionCommand(CLI::App& app, const GlobalOptions& global) {
+  struct Args {
+    std::string world, from, to, out, rover;
+    std::uint64_t seed = 1;
+    int max_legs = 60;
+  };
+  auto a = std::make_shared<Args>();
+  auto* cmd = app.add_subcommand("mission", "Over-the-horizon traverse in simulation: global path, then scan -> ITM -> way-point -> plan -> drive");
+  cmd->add_option("--world", a->world, "World directory (itmnav terrain --out)")->required()->check(CLI::ExistingDirectory);
+  cmd->add_option("--from", a->from, "Start X,Y")->required();
+  cmd->add_option("--to", a->to, "Goal X,Y")->required();
+  cmd->add_option("--out", a->out, "Output directory: mission.json, itm_NNN.ply, map.png")->required();
+  cmd->add_option("--seed", a->seed, "Rover seed (slip, sensor noise, scan noise)");
+  cmd->add_option("--rover", a->rover, "Rover YAML (planning model)")->check(CLI::ExistingFile);
+  cmd->add_option("--max-legs", a->max_legs, "Give up after this many scans (default 60)");
+  cmd->callback([a, &global] {
+    const PipelineConfig config = loadConfig(global.config_file);
+    experiments::SimMissionOptions o = simMissionOptions(config, a->rover, a->seed);
+    o.mission.max_legs = a->max_legs;
+    const sim::World world = sim::readWorld(a->world);
+    const Point from = parsePoint(a->from, "--from"), to = parsePoint(a->to, "--to");
+    const int rc = runMissionCommand(world, from, to, a->out, o);
+    if (rc != 0) throw CLI::RuntimeError(rc);
+  });
+}
+
+}  // namespace itmnav::cli

@@ -1,0 +1,78 @@
+#include "mission_output.h"
+
+#include <fmt/core.h>
+
+#include <cmath>
+#include <filesystem>
+
+#include "itmnav/io/atomic_file.h"
+#include "itmnav/io/ply.h"
+#include "itmnav/io/top_down_map.h"
+
+namespace itmnav::cli {
+namespace {
+
+/// The true surface sampled from above, for the picture's hillshade.
+Dem surfaceGrid(const sim::World& world, const sim::RayCaster& caster, double cell) {
+  Dem d;
+  d.cols = std::max(1, static_cast<int>(std::ceil(world.width_m / cell)));
+  d.rows = std::max(1, static_cast<int>(std::ceil(world.depth_m / cell)));
+  d.cell_x = d.cell_y = cell;
+  d.origin_x = 0;
+  d.origin_y = d.rows * cell;
+  d.z.resize(static_cast<std::size_t>(d.rows) * d.cols);
+  for (int r = 0; r < d.rows; ++r)
+    for (int c = 0; c < d.cols; ++c) {
+      const auto h = caster.heightAt(d.centerX(c), d.centerY(r));
+      d.at(r, c) = h ? *h : NAN;
+    }
+  return d;
+}
+
+}  // namespace
+
+nlohmann::json writeMissionDirectory(const std::string& dir, const sim::World& world, const sim::RayCaster& caster,
+                                     const experiments::SimMissionResult& result) {
+  namespace fs = std::filesystem;
+  fs::create_directories(dir);
+  nlohmann::json j = experiments::missionJson(result);
+  for (std::size_t k = 0; k < result.mission.legs.size(); ++k) {
+    const auto& leg = result.mission.legs[k];
+    if (leg.itm.triangles.empty()) continue;
+    const std::string name = fmt::format("itm_{:03d}.ply", k);
+    io::writePly((fs::path(dir) / name).string(), leg.itm);
+    j["legs"][k]["itm_file"] = name;
+  }
+  // Fig. 16h: hillshade, global path green, travelled (true) red, odometry black.
+  const double extent = std::max(world.width_m, world.depth_m);
+  const double cell = std::max(0.05, extent / 1600);
+  std::vector<io::MapLine> lines;
+  lines.push_back({result.mission.global_plan.waypoints, {40, 200, 60}, 3});
+  for (const auto& leg : result.mission.legs) lines.push_back({leg.choice.plan.waypoints, {60, 120, 255}, 1.5});
+  lines.push_back({result.true_track, {220, 30, 30}, 2.5});
+  lines.push_back({result.mission.odometry_track, {0, 0, 0}, 1.5});
+  std::vector<io::MapMarker> markers;
+  const auto& from = result.summary["from"], to = result.summary["to"];
+  markers.push_back({Point(from[0].get<double>(), from[1].get<double>(), 0), {255, 255, 255}, 5});
+  markers.push_back({Point(to[0].get<double>(), to[1].get<double>(), 0), {255, 215, 0}, 6});
+  for (const auto& leg : result.mission.legs) markers.push_back({leg.start_estimate, {0, 0, 0}, 3});
+  io::writeTopDownPng((fs::path(dir) / "map.png").string(), surfaceGrid(world, caster, cell), 1.0 / cell, lines, markers);
+  j["map"] = "map.png";
+  io::AtomicFile f((fs::path(dir) / "mission.json").string(), false);
+  f.stream() << j.dump(2) << "\n";
+  f.commit();
+  return j;
+}
+
+std::string legLine(const navigation::Leg& leg, const Pose& truth, const Point& goal) {
+  const auto& c = leg.choice;
+  const Point t = truth.translation();
+  return fmt::format("  leg {:2d}: scan {:6d} returns -> ITM {:6d} triangles ({:.1f} s); range {:.0f} m (coverage {:.0f}%); "
+                     "{} ({:.1f} m path, {:.0f} ms); {}; {:.1f} m to go",
+                     leg.index, leg.scan_returns, leg.itm_triangles, leg.itm_ms / 1000, c.range_m, 100 * c.coverage,
+                     c.found ? (c.to_goal ? "to the goal" : fmt::format("way-point ({:.1f}, {:.1f})", c.waypoint.x(), c.waypoint.y()))
+                             : "no way-point",
+                     c.plan.stats.length_m, c.plan.stats.time_ms, leg.outcome, std::hypot(goal.x() - t.x(), goal.y() - t.y()));
+}
+
+}  // namespace itmnav::cli

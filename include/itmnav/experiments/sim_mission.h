@@ -1,0 +1,40 @@
+// A mission driven in simulation: the executive (navigation) joined to the simulated rover
+// (sim), and the ground-truth report the executive never sees: true final error, distance
+// travelled, collisions, tip-overs, odometry error.
+#pragma once
+
+#include <functional>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "itmnav/navigation/mission.h"
+#include "itmnav/sim/rover_sim.h"
+
+namespace itmnav::experiments {
+
+struct SimMissionOptions {
+  navigation::MissionOptions mission;
+  sim::RoverSimOptions rover;
+  sim::LidarOptions lidar = sim::sensorPreset("sick360");
+  /// `reached`: the executive arrived and the true position is within this plus 3 % of the
+  /// distance travelled of the goal (the odometry's share of the error, paper: 2.19 %).
+  double reach_tolerance_m = 0.5;
+};
+
+struct SimMissionResult {
+  navigation::MissionResult mission;
+  std::vector<Point> true_track;
+  nlohmann::json summary;  ///< reached, final_error_m, distance_travelled_m, n_scans, collisions, tipovers, ...
+};
+
+/// Start heading: towards the goal. `on_leg` gets each leg and the rover's true pose.
+SimMissionResult runSimulatedMission(const sim::World& world, const sim::RayCaster& caster, const Point& from, const Point& to,
+                                     const SimMissionOptions& options = {},
+                                     const std::function<void(const navigation::Leg&, const Pose& truth)>& on_leg = {});
+
+/// mission.json's content (without the per-leg meshes): the summary, the global path, per-leg
+/// way-point, local path and plan time, the true and odometry tracks.
+nlohmann::json missionJson(const SimMissionResult& result);
+
+}  // namespace itmnav::experiments

@@ -1,0 +1,182 @@
+#include "itmnav/experiments/navigation_experiments.h"
+
+#include <tbb/parallel_for.h>
+
+#include <atomic>
+#include <cmath>
+#include <mutex>
+#include <sstream>
+
+#include "itmnav/core/errors.h"
+#include "itmnav/core/geometry.h"
+#include "itmnav/io/dem_io.h"
+#include "itmnav/planning/corridor.h"
+#include "summary.h"
+
+namespace itmnav::experiments {
+namespace {
+
+sim::World makeWorld(std::uint64_t seed, const std::string& dem_file, const sim::TerrainOptions& terrain) {
+  return dem_file.empty() ? sim::makeMetWorld(seed, terrain) : sim::makeDemWorld(io::readDem(dem_file), seed, terrain);
+}
+
+/// A level-enough spot: terrain under the rover's four corners, no tall rock within `clear`.
+bool goodSpot(const sim::World& world, const sim::RayCaster& caster, double x, double y, double clear) {
+  if (clear > 0)
+    for (const auto& r : world.rocks)
+      if (r.height > 0.05 && std::hypot(r.center.x() - x, r.center.y() - y) < r.radius + clear) return false;
+  for (double dx : {-0.6, 0.6})
+    for (double dy : {-0.6, 0.6})
+      if (!caster.heightAt(x + dx, y + dy)) return false;
+  const auto a = caster.heightAt(x - 0.6, y), b = caster.heightAt(x + 0.6, y), c = caster.heightAt(x, y - 0.6), d = caster.heightAt(x, y + 0.6);
+  return std::abs(*b - *a) < 1.2 * std::tan(15 * M_PI / 180) && std::abs(*d - *c) < 1.2 * std::tan(15 * M_PI / 180);
+}
+
+}  // namespace
+
+nlohmann::json runOdometryExperiment(const OdometryExperimentOptions& o) {
+  if (o.runs < 1) throw InvalidArgument("odometry experiment: need at least one run");
+  const sim::World world = sim::makeMetWorld(o.seed, o.terrain);
+  const sim::RayCaster caster(world.mesh);
+  std::vector<nlohmann::json> runs(o.runs);
+  tbb::parallel_for(0, o.runs, [&](int i) {
+    sim::Rng rng(sim::hashCombine(o.seed, 0x0D0 + static_cast<std::uint64_t>(i)));
+    // A rectangle of varying size somewhere on the terrain, clear of tall rocks at its corners.
+    double w = 0, h = 0, x = 0, y = 0;
+    for (int tries = 0; tries < 200; ++tries) {
+      w = rng.uniform(o.min_side_m, o.max_side_m);
+      h = rng.uniform(o.min_side_m, std::min(o.max_side_m, world.depth_m - 4));
+      x = rng.uniform(2, world.width_m - 2 - w);
+      y = rng.uniform(2, world.depth_m - 2 - h);
+      // Drivable all the way round (the loop is blind): no canyon wall or steep flank on it.
+      bool ok = true;
+      const double perimeter = 2 * (w + h);
+      for (double s = 0; s < perimeter && ok; s += 0.5) {
+        const double px = s < w ? x + s : s < w + h ? x + w : s < 2 * w + h ? x + w - (s - w - h) : x;
+        const double py = s < w ? y : s < w + h ? y + (s - w) : s < 2 * w + h ? y + h : y + h - (s - 2 * w - h);
+        ok = goodSpot(world, caster, px, py, 0.0);
+      }
+      if (ok) break;
+    }
+    sim::RoverSimOptions ro = o.rover;
+    ro.seed = rng.next();
+    ro.ground_clearance_m = 1e9;  // the loop is blind: this measures odometry, not obstacle avoidance
+    sim::SimulatedRover rover(world, caster, sim::sensorPreset("sick360"), x, y, 0.0, ro);
+    estimation::OdometryOptions oo = o.odometry;
+    oo.track_m = rover.trackWidth();
+    estimation::Odometry odo(makePose(rover.truePose().translation(), 0.0), rover.read(), oo);
+    const std::vector<Point> corners = {Point(x, y, 0), Point(x + w, y, 0), Point(x + w, y + h, 0), Point(x, y + h, 0), Point(x, y, 0)};
+    const std::vector<Point> path = planning::catmullRom(corners, 0.5);
+    navigation::PathFollower follower(path, o.controller);
+    for (double t = 0; t < 600; t += 0.1) {
+      const auto c = follower.update(odo.pose());
+      if (c.done || rover.halted()) break;
+      rover.drive(c.v, c.omega, 0.1);
+      odo.update(rover.read());
+    }
+    rover.rest(1.0);
+    odo.update(rover.read());
+    const double err = (odo.pose().translation() - rover.truePose().translation()).head<2>().norm();
+    runs[i] = {{"x", x}, {"y", y}, {"width_m", w}, {"height_m", h}, {"travelled_m", rover.distanceTravelled()}, {"error_m", err},
+               {"error_pct", 100 * err / std::max(1e-9, rover.distanceTravelled())}, {"halted", rover.halted().value_or("")}};
+  });
+  std::vector<double> pct, dist;
+  for (const auto& r : runs) {
+    pct.push_back(r["error_pct"].get<double>());
+    dist.push_back(r["travelled_m"].get<double>());
+  }
+  return {{"seed", o.seed}, {"runs", runs}, {"error_pct_mean", stats(pct).mean}, {"error_pct_std", stats(pct).std},
+          {"error_pct_median", stats(pct).median}, {"travelled_m_mean", stats(dist).mean},
+          {"paper", {{"error_pct_mean", 2.19}, {"error_pct_std", 2.25}, {"runs", 29}}}};
+}
+
+std::string formatOdometryExperiment(const nlohmann::json& r) {
+  char line[256];
+  std::snprintf(line, sizeof line,
+                "Odometry on %zu closed loops (world seed %llu), mean loop %.1f m: error %.2f %% +- %.2f %% of distance (median %.2f %%); "
+                "paper 2.19 %% +- 2.25 %% over 29 runs\n",
+                r["runs"].size(), static_cast<unsigned long long>(r["seed"].get<std::uint64_t>()), r["travelled_m_mean"].get<double>(),
+                r["error_pct_mean"].get<double>(), r["error_pct_std"].get<double>(), r["error_pct_median"].get<double>());
+  return line;
+}
+
+nlohmann::json runMissionsExperiment(const MissionsExperimentOptions& o,
+                                     const std::function<void(int, int, const nlohmann::json&)>& progress) {
+  if (o.count < 1) throw InvalidArgument("missions experiment: need at least one mission");
+  const sim::World world = makeWorld(o.seed, o.dem_file, o.terrain);
+  const sim::RayCaster caster(world.mesh);
+  const double diagonal = std::hypot(world.width_m, world.depth_m);
+  if (diagonal < o.min_distance_m + 4) {
+    throw InvalidArgument("missions experiment: the world (" + std::to_string(world.width_m) + " m x " + std::to_string(world.depth_m) +
+                          " m) has no pairs " + std::to_string(o.min_distance_m) + " m apart");
+  }
+  sim::Rng rng(sim::hashCombine(o.seed, 0x3155));
+  std::vector<std::array<double, 4>> pairs;
+  while (static_cast<int>(pairs.size()) < o.count) {
+    const double x0 = rng.uniform(2, world.width_m - 2), y0 = rng.uniform(2, world.depth_m - 2);
+    const double x1 = rng.uniform(2, world.width_m - 2), y1 = rng.uniform(2, world.depth_m - 2);
+    if (std::hypot(x1 - x0, y1 - y0) < o.min_distance_m) continue;
+    if (!goodSpot(world, caster, x0, y0, 0.8) || !goodSpot(world, caster, x1, y1, 0.8)) continue;
+    pairs.push_back({x0, y0, x1, y1});
+  }
+  std::vector<nlohmann::json> results(pairs.size());
+  std::atomic<int> done{0};
+  std::mutex m;
+  tbb::parallel_for(std::size_t{0}, pairs.size(), [&](std::size_t i) {
+    SimMissionOptions mo = o.mission;
+    mo.rover.seed = sim::hashCombine(o.seed, 100 + i);
+    mo.mission.keep_itms = false;
+    const auto& p = pairs[i];
+    nlohmann::json s;
+    try {
+      s = runSimulatedMission(world, caster, Point(p[0], p[1], NAN), Point(p[2], p[3], NAN), mo).summary;
+      s["rover_seed"] = mo.rover.seed;  // itmnav mission --seed reproduces it
+    } catch (const Error& e) {
+      s = {{"reached", false}, {"outcome", std::string("error: ") + e.what()}, {"from", {p[0], p[1]}}, {"to", {p[2], p[3]}}};
+    }
+    results[i] = s;
+    const int n = ++done;
+    if (progress) {
+      std::lock_guard<std::mutex> lock(m);
+      progress(n, static_cast<int>(pairs.size()), s);
+    }
+  });
+  int reached = 0, collisions = 0, tipovers = 0;
+  std::vector<double> err, ratio, wall, odo;
+  for (const auto& s : results) {
+    reached += s.value("reached", false);
+    collisions += s.value("collisions", 0);
+    tipovers += s.value("tipovers", 0);
+    if (s.contains("final_error_m")) err.push_back(s["final_error_m"].get<double>());
+    if (s.contains("distance_travelled_m")) ratio.push_back(s["distance_travelled_m"].get<double>() / s["straight_line_m"].get<double>());
+    if (s.contains("wall_time_s")) wall.push_back(s["wall_time_s"].get<double>());
+    if (s.contains("odometry_error_pct")) odo.push_back(s["odometry_error_pct"].get<double>());
+  }
+  return {{"seed", o.seed}, {"world", o.dem_file.empty() ? "met" : o.dem_file}, {"count", results.size()},
+          {"reached", reached}, {"success_rate", double(reached) / results.size()}, {"collisions", collisions}, {"tipovers", tipovers},
+          {"final_error_m_mean", stats(err).mean}, {"final_error_m_median", stats(err).median},
+          {"travelled_over_straight_mean", stats(ratio).mean}, {"odometry_error_pct_mean", stats(odo).mean},
+          {"wall_time_s_median", stats(wall).median}, {"wall_time_s_mean", stats(wall).mean}, {"missions", results}};
+}
+
+std::string formatMissionsExperiment(const nlohmann::json& r) {
+  std::ostringstream s;
+  char line[512];
+  std::snprintf(line, sizeof line,
+                "%d missions on %s (seed %llu): %d reached (%.0f %%), %d collisions, %d tip-overs; final error mean %.2f m (median %.2f m); "
+                "travelled / straight line %.2f; odometry error %.2f %%; wall time per mission median %.1f s\n",
+                r["count"].get<int>(), r["world"].get<std::string>().c_str(), static_cast<unsigned long long>(r["seed"].get<std::uint64_t>()),
+                r["reached"].get<int>(), 100 * r["success_rate"].get<double>(), r["collisions"].get<int>(), r["tipovers"].get<int>(),
+                r["final_error_m_mean"].get<double>(), r["final_error_m_median"].get<double>(), r["travelled_over_straight_mean"].get<double>(),
+                r["odometry_error_pct_mean"].get<double>(), r["wall_time_s_median"].get<double>());
+  s << line;
+  for (const auto& m : r["missions"]) {
+    if (m.value("reached", false)) continue;
+    std::snprintf(line, sizeof line, "  not reached: (%.1f, %.1f) -> (%.1f, %.1f): %s\n", m["from"][0].get<double>(), m["from"][1].get<double>(),
+                  m["to"][0].get<double>(), m["to"][1].get<double>(), m["outcome"].get<std::string>().c_str());
+    s << line;
+  }
+  return s.str();
+}
+
+}  // namespace itmnav::experiments

@@ -1,0 +1,86 @@
+#include "itmnav/experiments/sim_mission.h"
+
+#include <chrono>
+#include <cmath>
+
+#include "itmnav/core/geometry.h"
+
+namespace itmnav::experiments {
+namespace {
+
+nlohmann::json points(const std::vector<Point>& v) {
+  nlohmann::json a = nlohmann::json::array();
+  for (const Point& p : v) a.push_back({p.x(), p.y(), p.z()});
+  return a;
+}
+
+}  // namespace
+
+SimMissionResult runSimulatedMission(const sim::World& world, const sim::RayCaster& caster, const Point& from, const Point& to,
+                                     const SimMissionOptions& o,
+                                     const std::function<void(const navigation::Leg&, const Pose&)>& on_leg) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const double yaw = std::atan2(to.y() - from.y(), to.x() - from.x());
+  sim::SimulatedRover rover(world, caster, o.lidar, from.x(), from.y(), yaw, o.rover);
+  // The start pose is known (the operator's fix); odometry takes it from there.
+  Pose initial = makePose(rover.truePose().translation(), yaw);
+  SimMissionResult r;
+  r.mission = navigation::runMission(rover, world.global_dem, initial, to, o.mission,
+                                     [&](const navigation::Leg& leg) { if (on_leg) on_leg(leg, rover.truePose()); });
+  r.true_track = rover.trueTrack();
+  const Point truth = rover.truePose().translation();
+  const double final_error = std::hypot(truth.x() - to.x(), truth.y() - to.y());
+  const double travelled = rover.distanceTravelled();
+  const Point est = r.mission.final_estimate.translation();
+  const double odo_error = (est - truth).head<2>().norm();
+  const bool reached = r.mission.arrived && final_error <= o.reach_tolerance_m + 0.03 * travelled;
+  r.summary = {{"reached", reached},
+               {"arrived_by_estimate", r.mission.arrived},
+               {"outcome", r.mission.outcome},
+               {"from", {from.x(), from.y()}},
+               {"to", {to.x(), to.y()}},
+               {"final_error_m", final_error},
+               {"distance_travelled_m", travelled},
+               {"straight_line_m", std::hypot(to.x() - from.x(), to.y() - from.y())},
+               {"n_scans", r.mission.legs.size()},
+               {"collisions", rover.collisions()},
+               {"tipovers", rover.tipovers()},
+               {"odometry_error_m", odo_error},
+               {"odometry_error_pct", travelled > 0 ? 100 * odo_error / travelled : 0.0},
+               {"wall_time_s", std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()}};
+  return r;
+}
+
+nlohmann::json missionJson(const SimMissionResult& r) {
+  nlohmann::json j = r.summary;
+  j["global_path"] = points(r.mission.global_plan.waypoints);
+  j["global_plan"] = {{"status", planning::statusName(r.mission.global_plan.status)},
+                      {"length_m", r.mission.global_plan.stats.length_m},
+                      {"time_ms", r.mission.global_plan.stats.time_ms}};
+  j["legs"] = nlohmann::json::array();
+  for (const auto& leg : r.mission.legs) {
+    const auto& c = leg.choice;
+    j["legs"].push_back({{"index", leg.index},
+                         {"start_estimate", {leg.start_estimate.x(), leg.start_estimate.y(), leg.start_estimate.z()}},
+                         {"waypoint", {c.waypoint.x(), c.waypoint.y(), c.waypoint.z()}},
+                         {"to_goal", c.to_goal},
+                         {"effective_range_m", c.range_m},
+                         {"scan_coverage", c.coverage},
+                         {"step_backs", c.step_backs},
+                         {"scan_returns", leg.scan_returns},
+                         {"itm_triangles", leg.itm_triangles},
+                         {"itm_ms", leg.itm_ms},
+                         {"plan_status", planning::statusName(c.plan.status)},
+                         {"plan_time_ms", c.plan.stats.time_ms},
+                         {"plan_length_m", c.plan.stats.length_m},
+                         {"plan_nodes_expanded", c.plan.stats.nodes_expanded},
+                         {"local_path", points(c.plan.waypoints)},
+                         {"spline", points(c.plan.spline)},
+                         {"outcome", leg.outcome}});
+  }
+  j["travelled_true"] = points(r.true_track);
+  j["odometry_track"] = points(r.mission.odometry_track);
+  return j;
+}
+
+}  // namespace itmnav::experiments

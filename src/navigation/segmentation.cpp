@@ -1,0 +1,153 @@
+#include "itmnav/navigation/segmentation.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace itmnav::navigation {
+namespace {
+
+double xyDistance(const Point& a, const Point& b) { return std::hypot(a.x() - b.x(), a.y() - b.y()); }
+
+/// Where along ab (t in [0, 1]) the segment leaves the circle (c, r), if it does.
+std::optional<double> leaveCircle(const Point& a, const Point& b, const Point& c, double r) {
+  const Eigen::Vector2d d(b.x() - a.x(), b.y() - a.y()), f(a.x() - c.x(), a.y() - c.y());
+  const double A = d.squaredNorm(), B = 2 * f.dot(d), C = f.squaredNorm() - r * r;
+  if (A <= 0) return std::nullopt;
+  const double disc = B * B - 4 * A * C;
+  if (disc < 0) return std::nullopt;
+  const double t = (-B + std::sqrt(disc)) / (2 * A);  // the exit root
+  if (t < 0 || t > 1) return std::nullopt;
+  return t;
+}
+
+}  // namespace
+
+double scanCoverage(const planning::CellLocator& locator, const Point& at, double inner, double outer,
+                    const std::function<bool(double, double)>& known) {
+  int hits = 0, samples = 0;
+  for (double rho = inner; rho <= outer + 1e-9; rho += 0.25)
+    for (int a = 0; a < 180; ++a) {
+      const double t = a * M_PI / 90;
+      const double x = at.x() + rho * std::cos(t), y = at.y() + rho * std::sin(t);
+      if (known && !known(x, y)) continue;
+      ++samples;
+      hits += locator.locate(x, y) >= 0;
+    }
+  return samples ? double(hits) / samples : 0.0;
+}
+
+Point cutPath(const std::vector<Point>& path, const Point& from, double radius, std::size_t* progress) {
+  if (path.empty()) return from;
+  if (path.size() == 1) return path.front();
+  // Nearest segment to the rover, from `progress` on.
+  std::size_t start = progress ? std::min(*progress, path.size() - 2) : 0, nearest = start;
+  double best = 1e300;
+  for (std::size_t k = start; k + 1 < path.size(); ++k) {
+    const Eigen::Vector2d a = path[k].head<2>(), b = path[k + 1].head<2>(), p = from.head<2>();
+    const double len2 = (b - a).squaredNorm();
+    const double t = len2 > 0 ? std::clamp((p - a).dot(b - a) / len2, 0.0, 1.0) : 0.0;
+    const double d = (a + t * (b - a) - p).norm();
+    if (d < best) {
+      best = d;
+      nearest = k;
+    }
+  }
+  if (progress) *progress = nearest;
+  for (std::size_t k = nearest; k + 1 < path.size(); ++k) {
+    if (xyDistance(path[k + 1], from) < radius) continue;
+    if (const auto t = leaveCircle(path[k], path[k + 1], from, radius)) return path[k] + *t * (path[k + 1] - path[k]);
+  }
+  if (best >= radius) {  // the rover is further off the path than the radius: head back to it
+    const Eigen::Vector2d a = path[nearest].head<2>(), b = path[nearest + 1].head<2>(), p = from.head<2>();
+    const double len2 = (b - a).squaredNorm();
+    const double t = len2 > 0 ? std::clamp((p - a).dot(b - a) / len2, 0.0, 1.0) : 0.0;
+    return path[nearest] + t * (path[nearest + 1] - path[nearest]);
+  }
+  return path.back();
+}
+
+int pickWaypointCell(planning::PlanningContext& ctx, const Point& at, double radius, double max_dz) {
+  const terrain::Itm& itm = ctx.itm;
+  int best = -1, best_level = -1;  // any height; within max_dz of the path
+  // Candidates: cells with a corner within `radius`; their centroids lie within radius + size.
+  for (int c : ctx.locator.cellsNear(at.x(), at.y(), radius + 2.0)) {
+    bool near = false;
+    for (int k = 0; k < 3 && !near; ++k) near = xyDistance(itm.mesh.vertices[itm.mesh.triangles[c][k]], at) <= radius;
+    if (!near) continue;
+    const bool level = std::isfinite(at.z()) && std::abs(itm.centroid[c].z() - at.z()) <= max_dz;
+    const bool better = best < 0 || itm.area[c] > itm.area[best];
+    const bool better_level = level && (best_level < 0 || itm.area[c] > itm.area[best_level]);
+    if (!better && !better_level) continue;
+    if (!ctx.cost->cellTraversable(c)) continue;
+    if (better) best = c;
+    if (better_level) best_level = c;
+  }
+  return best_level >= 0 ? best_level : best;
+}
+
+WaypointChoice chooseWaypoint(planning::PlanningContext& ctx, const std::vector<Point>& path, const Point& from,
+                              const Point& goal, const SegmentationOptions& o, std::size_t* progress,
+                              const std::function<bool(double, double)>& known) {
+  WaypointChoice w;
+  w.coverage = scanCoverage(ctx.locator, from, o.coverage_inner_m, o.open_range_m, known);
+  w.range_m = w.coverage >= o.min_coverage ? o.open_range_m : o.cluttered_range_m;
+  // The goal inside the range: plan to it, or, when the rover may not stand on it, to the
+  // nearest cell within the search radius it may stand on.
+  if (xyDistance(goal, from) <= w.range_m) {
+    w.plan = planning::plan(ctx, from, goal);
+    if (w.plan.status == planning::PlanStatus::goal_not_traversable || w.plan.status == planning::PlanStatus::goal_outside_map) {
+      for (int c : ctx.locator.cellsNear(goal.x(), goal.y(), o.search_radius_m)) {
+        if (!ctx.cost->cellTraversable(c)) continue;
+        w.plan = planning::plan(ctx, from, ctx.itm.centroid[c]);
+        if (w.plan.status == planning::PlanStatus::ok) w.message = "the goal is not traversable: heading for the nearest safe cell";
+        break;
+      }
+    }
+    if (w.plan.status == planning::PlanStatus::ok) {
+      w.found = w.to_goal = true;
+      w.cut = w.waypoint = w.plan.goal;
+      return w;
+    }
+  }
+  w.cut = cutPath(path, from, w.range_m, progress);
+  // Back along the global path towards the rover, one step at a time.
+  std::vector<Point> candidates{w.cut};
+  {
+    std::size_t k = progress ? *progress : 0;
+    std::vector<Point> back;  // the path from the nearest segment to the cut
+    back.push_back(from);
+    for (std::size_t j = k + 1; j < path.size() && xyDistance(path[j], from) < xyDistance(w.cut, from) + 1e-9; ++j) back.push_back(path[j]);
+    back.push_back(w.cut);
+    for (std::size_t j = back.size() - 1; j > 0; --j) {
+      const Point a = back[j], b = back[j - 1];
+      const double len = xyDistance(a, b);
+      for (double s = o.step_back_m; s < len; s += o.step_back_m) candidates.push_back(a + (b - a) * (s / len));
+      candidates.push_back(b);
+    }
+  }
+  // Pass 1: cells at the global path's height only (a rim above the path's canyon floor is
+  // not the path); pass 2: any height.
+  for (const bool level_only : {true, false}) {
+    for (const Point& at : candidates) {
+      if (xyDistance(at, from) < 1.0) break;  // too close to be worth a leg
+      const int cell = pickWaypointCell(ctx, at, o.search_radius_m, level_only ? 0.5 : INFINITY);
+      if (cell < 0 || (level_only && !(std::abs(ctx.itm.centroid[cell].z() - at.z()) <= 0.5))) {
+        ++w.step_backs;
+        continue;
+      }
+      const Point target = ctx.itm.centroid[cell];
+      w.plan = planning::plan(ctx, from, target);
+      if (w.plan.status == planning::PlanStatus::ok) {
+        w.found = true;
+        w.cell = cell;
+        w.waypoint = target;
+        return w;
+      }
+      ++w.step_backs;
+    }
+  }
+  w.message = "no way-point on the global path within " + std::to_string(w.range_m) + " m is reachable in this scan";
+  return w;
+}
+
+}  // namespace itmnav::navigation
