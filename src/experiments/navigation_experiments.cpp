@@ -11,6 +11,8 @@
 #include "itmnav/core/geometry.h"
 #include "itmnav/io/dem_io.h"
 #include "itmnav/planning/corridor.h"
+#include "itmnav/terrain/dem_mesh.h"
+#include "itmnav/terrain/itm.h"
 #include "summary.h"
 
 namespace itmnav::experiments {
@@ -110,13 +112,19 @@ nlohmann::json runMissionsExperiment(const MissionsExperimentOptions& o,
     throw InvalidArgument("missions experiment: the world (" + std::to_string(world.width_m) + " m x " + std::to_string(world.depth_m) +
                           " m) has no pairs " + std::to_string(o.min_distance_m) + " m apart");
   }
+  // Pairs an operator could command: both ends on drivable ground clear of tall rocks, and a
+  // route between them on the global map within the rover's slope limit.
   sim::Rng rng(sim::hashCombine(o.seed, 0x3155));
+  const terrain::Itm global_itm = terrain::buildItm(terrain::demToMesh(world.global_dem));
+  planning::PlanningContext global_context(global_itm, navigation::globalPlannerOptions(o.mission.mission));
   std::vector<std::array<double, 4>> pairs;
-  while (static_cast<int>(pairs.size()) < o.count) {
+  for (int draws = 0; static_cast<int>(pairs.size()) < o.count; ++draws) {
+    if (draws > 100000) throw InvalidArgument("missions experiment: cannot draw enough start/goal pairs the global map links");
     const double x0 = rng.uniform(2, world.width_m - 2), y0 = rng.uniform(2, world.depth_m - 2);
     const double x1 = rng.uniform(2, world.width_m - 2), y1 = rng.uniform(2, world.depth_m - 2);
     if (std::hypot(x1 - x0, y1 - y0) < o.min_distance_m) continue;
     if (!goodSpot(world, caster, x0, y0, 0.8) || !goodSpot(world, caster, x1, y1, 0.8)) continue;
+    if (planning::plan(global_context, Point(x0, y0, NAN), Point(x1, y1, NAN)).status != planning::PlanStatus::ok) continue;
     pairs.push_back({x0, y0, x1, y1});
   }
   std::vector<nlohmann::json> results(pairs.size());

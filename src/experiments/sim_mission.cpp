@@ -33,13 +33,15 @@ SimMissionResult runSimulatedMission(const sim::World& world, const sim::RayCast
   const double travelled = rover.distanceTravelled();
   const Point est = r.mission.final_estimate.translation();
   const double odo_error = (est - truth).head<2>().norm();
-  const bool reached = r.mission.arrived && final_error <= o.reach_tolerance_m + 0.03 * travelled;
+  const double allowed = o.reach_tolerance_m + o.reach_drift_fraction * travelled;
+  const bool reached = r.mission.arrived && final_error <= allowed;
   r.summary = {{"reached", reached},
                {"arrived_by_estimate", r.mission.arrived},
                {"outcome", r.mission.outcome},
                {"from", {from.x(), from.y()}},
                {"to", {to.x(), to.y()}},
                {"final_error_m", final_error},
+               {"reach_allowance_m", allowed},
                {"distance_travelled_m", travelled},
                {"straight_line_m", std::hypot(to.x() - from.x(), to.y() - from.y())},
                {"n_scans", r.mission.legs.size()},

@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <memory>
 
 #include "itmnav/terrain/dem_mesh.h"
@@ -21,6 +22,12 @@ MissionOptions::MissionOptions() {
   global.start_snap_radius_m = 3.0;
 }
 
+planning::PlannerOptions globalPlannerOptions(const MissionOptions& o) {
+  planning::PlannerOptions g = o.global;
+  g.rover.slope_max_deg = std::min(g.rover.slope_max_deg, std::max(o.local.rover.theta_max_deg, -o.local.rover.theta_min_deg));
+  return g;
+}
+
 MissionResult runMission(RoverInterface& rover, const Dem& global_map, const Pose& initial, const Point& goal,
                          const MissionOptions& o, const std::function<void(const Leg&)>& on_leg) {
   MissionResult m;
@@ -31,11 +38,22 @@ MissionResult runMission(RoverInterface& rover, const Dem& global_map, const Pos
 
   // Global path (§6): the global map as an ITM, the fast distance-and-slope cost.
   const terrain::Itm global_itm = terrain::buildItm(terrain::demToMesh(global_map));
-  m.global_plan = planning::plan(global_itm, initial.translation(), goal, o.global);
+  m.global_plan = planning::plan(global_itm, initial.translation(), goal, globalPlannerOptions(o));
   if (m.global_plan.status != planning::PlanStatus::ok) {
     m.outcome = std::string("no global path: ") + m.global_plan.message;
     return m;
   }
+  // The global map's cost-to-goal, for detours when the global path cannot be followed.
+  planning::PlanningContext global_context(global_itm, globalPlannerOptions(o));
+  const int goal_cell = global_context.locator.locate(goal.x(), goal.y());
+  std::vector<double> to_goal;
+  if (goal_cell >= 0) to_goal = planning::costToGoal(global_itm, *global_context.cost, goal_cell);
+  GlobalKnowledge knowledge;
+  knowledge.known = [&](double x, double y) { return std::isfinite(global_map.heightAt(x, y)); };
+  knowledge.cost_to_goal = [&](double x, double y) {
+    const int c = global_context.locator.locate(x, y);
+    return c >= 0 && !to_goal.empty() ? to_goal[c] : std::numeric_limits<double>::infinity();
+  };
   std::vector<Point> global_path = m.global_plan.waypoints;
   global_path.back() = Point(goal.x(), goal.y(), global_path.back().z());
   std::size_t progress = 0;
@@ -75,14 +93,13 @@ MissionResult runMission(RoverInterface& rover, const Dem& global_map, const Pos
     leg.itm_triangles = itm.cellCount();
     // Way-point and local plan. When this scan offers none (the goal or the way ahead in the
     // blind spot under the mast, say), the previous scan, which saw this spot from afar, may.
-    const auto known = [&](double x, double y) { return std::isfinite(global_map.heightAt(x, y)); };
     planning::PlanningContext context(itm, o.local);
     std::size_t progress_before = progress;
-    leg.choice = chooseWaypoint(context, global_path, est.translation(), goal, o.segmentation, &progress, known);
+    leg.choice = chooseWaypoint(context, global_path, est.translation(), goal, o.segmentation, &progress, knowledge);
     if (!leg.choice.found && previous_itm) {
       planning::PlanningContext earlier(*previous_itm, o.local);
       std::size_t p = progress_before;
-      WaypointChoice again = chooseWaypoint(earlier, global_path, est.translation(), goal, o.segmentation, &p, known);
+      WaypointChoice again = chooseWaypoint(earlier, global_path, est.translation(), goal, o.segmentation, &p, knowledge);
       if (again.found) {
         again.message = "planned on the previous scan's ITM";
         leg.choice = std::move(again);
@@ -105,10 +122,17 @@ MissionResult runMission(RoverInterface& rover, const Dem& global_map, const Pos
     // Drive the spline, open loop between scans (odometry only).
     PathFollower follower(leg.choice.plan.spline, o.controller);
     leg.outcome = "timeout";
+    const double distance_at_start = odometry.distance();
+    const double path_length = leg.choice.plan.stats.length_m;
     for (double t = 0; t < o.max_leg_time_s; t += o.control_dt_s) {
       const ControlCommand c = follower.update(odometry.pose());
       if (c.done) {
         leg.outcome = leg.choice.to_goal ? "goal reached" : "way-point reached";
+        break;
+      }
+      const double driven = odometry.distance() - distance_at_start;
+      if (o.max_drive_m > 0 && driven >= o.max_drive_m && path_length - driven > 1.0) {
+        leg.outcome = "re-scan after " + std::to_string(static_cast<int>(o.max_drive_m)) + " m";
         break;
       }
       rover.drive(c.v, c.omega, o.control_dt_s);

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <unordered_set>
 
 namespace itmnav::navigation {
 namespace {
@@ -87,9 +88,9 @@ int pickWaypointCell(planning::PlanningContext& ctx, const Point& at, double rad
 
 WaypointChoice chooseWaypoint(planning::PlanningContext& ctx, const std::vector<Point>& path, const Point& from,
                               const Point& goal, const SegmentationOptions& o, std::size_t* progress,
-                              const std::function<bool(double, double)>& known) {
+                              const GlobalKnowledge& global) {
   WaypointChoice w;
-  w.coverage = scanCoverage(ctx.locator, from, o.coverage_inner_m, o.open_range_m, known);
+  w.coverage = scanCoverage(ctx.locator, from, o.coverage_inner_m, o.open_range_m, global.known);
   w.range_m = w.coverage >= o.min_coverage ? o.open_range_m : o.cluttered_range_m;
   // The goal inside the range: plan to it, or, when the rover may not stand on it, to the
   // nearest cell within the search radius it may stand on.
@@ -144,6 +145,32 @@ WaypointChoice chooseWaypoint(planning::PlanningContext& ctx, const std::vector<
         return w;
       }
       ++w.step_backs;
+    }
+  }
+  // Fall-back: the cell of this scan, within the range, the global map likes best.
+  if (global.cost_to_goal) {
+    const double here = global.cost_to_goal(from.x(), from.y());
+    std::vector<std::pair<double, int>> ranked;
+    std::unordered_set<long long> bins;
+    for (int c : ctx.locator.cellsNear(from.x(), from.y(), w.range_m)) {
+      const Point& q = ctx.itm.centroid[c];
+      if (xyDistance(q, from) < 1.5) continue;
+      const long long key = (static_cast<long long>(std::floor(q.x() / 0.5)) << 32) ^ static_cast<long long>(std::floor(q.y() / 0.5) + (1 << 30));
+      if (bins.count(key)) continue;
+      const double v = global.cost_to_goal(q.x(), q.y());
+      if (!(v < here - 1.0) || !ctx.cost->cellTraversable(c)) continue;
+      bins.insert(key);
+      ranked.emplace_back(v, c);
+    }
+    std::sort(ranked.begin(), ranked.end());
+    for (std::size_t k = 0; k < ranked.size() && k < 12; ++k) {
+      w.plan = planning::plan(ctx, from, ctx.itm.centroid[ranked[k].second]);
+      if (w.plan.status != planning::PlanStatus::ok) continue;
+      w.found = true;
+      w.cell = ranked[k].second;
+      w.waypoint = ctx.itm.centroid[w.cell];
+      w.message = "detour: no point of the global path reachable, heading for the scan's cell with the lowest global cost-to-goal";
+      return w;
     }
   }
   w.message = "no way-point on the global path within " + std::to_string(w.range_m) + " m is reachable in this scan";

@@ -202,9 +202,18 @@ std::vector<Point> catmullRom(const std::vector<Point>& input, double spacing) {
   for (const Point& q : input)
     if (p.empty() || (p.back() - q).norm() > 1e-9) p.push_back(q);
   if (p.size() < 2 || spacing <= 0) return p;
+  // Control points every `spacing` along the straight segments, corners kept: the spline
+  // then rounds each corner within about half a spacing instead of bulging between distant
+  // way-points (up to 0.7 m on a funnel path, measured), which could skim an obstacle.
+  std::vector<Point> dense{p.front()};
+  for (std::size_t i = 0; i + 1 < p.size(); ++i) {
+    const int parts = std::max(1, static_cast<int>(std::ceil((p[i + 1] - p[i]).norm() / spacing - 1e-9)));
+    for (int k = 1; k <= parts; ++k) dense.push_back(p[i] + (p[i + 1] - p[i]) * (double(k) / parts));
+  }
+  p.swap(dense);
   // Dense samples of the centripetal spline (knots spaced by sqrt of chord length: no cusps or
   // self-intersections within a segment), then resampled at equal arc length.
-  std::vector<Point> dense{p.front()};
+  std::vector<Point> curve{p.front()};
   for (std::size_t i = 0; i + 1 < p.size(); ++i) {
     const Point p1 = p[i], p2 = p[i + 1];
     const Point p0 = i > 0 ? p[i - 1] : Point(2 * p1 - p2);
@@ -219,24 +228,24 @@ std::vector<Point> catmullRom(const std::vector<Point>& input, double spacing) {
       const Point a3 = (t3 - t) / (t3 - t2) * p2 + (t - t2) / (t3 - t2) * p3;
       const Point b1 = (t2 - t) / (t2 - t0) * a1 + (t - t0) / (t2 - t0) * a2;
       const Point b2 = (t3 - t) / (t3 - t1) * a2 + (t - t1) / (t3 - t1) * a3;
-      dense.push_back((t2 - t) / (t2 - t1) * b1 + (t - t1) / (t2 - t1) * b2);
+      curve.push_back((t2 - t) / (t2 - t1) * b1 + (t - t1) / (t2 - t1) * b2);
     }
   }
-  std::vector<Point> out{dense.front()};
+  std::vector<Point> out{curve.front()};
   double carried = 0;
-  for (std::size_t i = 1; i < dense.size(); ++i) {
-    const Vector seg = dense[i] - dense[i - 1];
+  for (std::size_t i = 1; i < curve.size(); ++i) {
+    const Vector seg = curve[i] - curve[i - 1];
     double len = seg.norm(), used = 0;
     while (carried + (len - used) >= spacing) {
       used += spacing - carried;
-      out.push_back(dense[i - 1] + seg * (used / len));
+      out.push_back(curve[i - 1] + seg * (used / len));
       carried = 0;
     }
     carried += len - used;
   }
-  if ((out.back() - dense.back()).norm() > 1e-6) {
-    if ((out.back() - dense.back()).norm() < 0.25 * spacing && out.size() > 1) out.back() = dense.back();
-    else out.push_back(dense.back());
+  if ((out.back() - curve.back()).norm() > 1e-6) {
+    if ((out.back() - curve.back()).norm() < 0.25 * spacing && out.size() > 1) out.back() = curve.back();
+    else out.push_back(curve.back());
   }
   return out;
 }

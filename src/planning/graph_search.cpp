@@ -74,4 +74,31 @@ SearchResult searchCells(const terrain::Itm& itm, CostModel& cost, const std::ve
   return r;
 }
 
+std::vector<double> costToGoal(const terrain::Itm& itm, CostModel& cost, int goal) {
+  const int n = static_cast<int>(itm.cellCount());
+  if (goal < 0 || goal >= n) throw InvalidArgument("costToGoal: the goal is not a cell");
+  std::vector<double> g(n, std::numeric_limits<double>::infinity());
+  std::vector<char> closed(n, 0);
+  using Entry = std::pair<double, int>;
+  std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> open;
+  g[goal] = 0;
+  open.emplace(0.0, goal);
+  while (!open.empty()) {
+    const auto [d, c] = open.top();
+    open.pop();
+    if (closed[c]) continue;
+    closed[c] = 1;
+    for (int k = 0; k < 3; ++k) {
+      const int nb = itm.neighbours[c][k];
+      if (nb < 0 || closed[nb]) continue;
+      const double step = cost.edgeCost(nb, c);
+      if (std::isfinite(step) && d + step < g[nb]) {
+        g[nb] = d + step;
+        open.emplace(g[nb], nb);
+      }
+    }
+  }
+  return g;
+}
+
 }  // namespace itmnav::planning

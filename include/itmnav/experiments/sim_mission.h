@@ -17,9 +17,12 @@ struct SimMissionOptions {
   navigation::MissionOptions mission;
   sim::RoverSimOptions rover;
   sim::LidarOptions lidar = sim::sensorPreset("sick360");
-  /// `reached`: the executive arrived and the true position is within this plus 3 % of the
-  /// distance travelled of the goal (the odometry's share of the error, paper: 2.19 %).
+  /// `reached`: the executive arrived and the true position is within reach_tolerance_m plus
+  /// reach_drift_fraction of the distance travelled of the goal. The executive navigates on
+  /// odometry alone, as the paper's rover did; the default drift allowance is the paper's
+  /// odometry error at one sigma, 2.19 % + 2.25 %.
   double reach_tolerance_m = 0.5;
+  double reach_drift_fraction = 0.0444;
 };
 
 struct SimMissionResult {

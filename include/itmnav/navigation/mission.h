@@ -28,6 +28,9 @@ struct MissionOptions {
   double control_dt_s = 0.1;
   double max_leg_time_s = 180;
   double rest_s = 1.0;                      ///< standing still before each scan (compass, levelling)
+  /// Stop and scan again after this much of a local path: far returns are sparse, so a rock
+  /// 9 cm tall seen from 8 m can show only 6 cm of itself; seen again from closer, it is whole.
+  double max_drive_m = 5.0;
   bool keep_itms = true;                    ///< keep each leg's ITM (world frame) in the result
 
   MissionOptions();
@@ -53,6 +56,10 @@ struct MissionResult {
   double odometry_distance_m = 0;
   Pose final_estimate = Pose::Identity();
 };
+
+/// The global planner's options: `global`, with the acceptable slope no steeper than the
+/// rover's climb limit (a global path the local planner would refuse is no guide).
+planning::PlannerOptions globalPlannerOptions(const MissionOptions& options);
 
 /// Runs a mission from `initial` (the rover's known start pose) to `goal` over `global_map`.
 /// `on_leg` (optional) is called after each leg.

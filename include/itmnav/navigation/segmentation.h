@@ -56,9 +56,20 @@ struct WaypointChoice {
 };
 
 /// The next way-point and the local plan to it, from the rover at `from` (world frame).
-/// `known` (optional) tells where the global map has terrain, for the coverage.
+/// What the executive knows beyond the scan: where the global map has terrain (for the
+/// coverage) and the global map's cost-to-goal at a point (infinite off the map or where the
+/// goal cannot be reached). Both optional.
+struct GlobalKnowledge {
+  std::function<bool(double, double)> known;
+  std::function<double(double, double)> cost_to_goal;
+};
+
+/// The next way-point and the local plan to it. When no point of the global path is reachable
+/// in this scan (the path dives into a canyon the rover sees only from its rim, say) and the
+/// cost-to-goal is given, the fall-back is the reachable cell of the scan with the lowest
+/// cost-to-goal that is lower than the rover's own: a detour the global map approves of.
 WaypointChoice chooseWaypoint(planning::PlanningContext& context, const std::vector<Point>& global_path, const Point& from,
                               const Point& goal, const SegmentationOptions& options, std::size_t* progress = nullptr,
-                              const std::function<bool(double, double)>& known = {});
+                              const GlobalKnowledge& global = {});
 
 }  // namespace itmnav::navigation

@@ -30,4 +30,8 @@ SearchResult searchCells(const terrain::Itm& itm, CostModel& cost, int start, in
 SearchResult searchCells(const terrain::Itm& itm, CostModel& cost, const std::vector<std::pair<int, double>>& starts, int goal,
                          SearchAlgorithm algorithm, const std::function<bool()>& cancel = {});
 
+/// Cost of the cheapest way from every cell to `goal` (Dijkstra backwards: each edge priced as
+/// the move towards the goal); infinity where the goal cannot be reached.
+std::vector<double> costToGoal(const terrain::Itm& itm, CostModel& cost, int goal);
+
 }  // namespace itmnav::planning
