@@ -20,6 +20,7 @@ add_executable(itmnav_tests
   planning_mesh.cpp
   planning_test.cpp
   planning_cli_test.cpp
+  navigation_test.cpp
 )
 target_link_libraries(itmnav_tests PRIVATE itmnav_lib GTest::gtest)
 target_compile_definitions(itmnav_tests PRIVATE

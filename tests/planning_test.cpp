@@ -305,3 +305,26 @@ TEST(PlanningPlan, ExactAndBinnedFootprintsFindPathsOfSimilarCost) {
 
 }  // namespace
 }  // namespace itmnav
+
+namespace itmnav {
+namespace {
+
+TEST(PlanningSpline, StaysNearThePolylineAtSharpCorners) {
+  // Control points every 0.5 m keep the curve on the corridor path: it only rounds corners.
+  const std::vector<Point> pts = {{0, 0, 0}, {6, 0, 0}, {6.5, 5, 0}, {1, 5.5, 0}, {1.5, 9, 0}};
+  const std::vector<Point> s = planning::catmullRom(pts, 0.5);
+  double worst = 0;
+  for (const Point& q : s) {
+    double best = 1e9;
+    for (std::size_t k = 1; k < pts.size(); ++k) {
+      const Vector d = pts[k] - pts[k - 1];
+      const double t = std::clamp((q - pts[k - 1]).dot(d) / d.squaredNorm(), 0.0, 1.0);
+      best = std::min(best, (pts[k - 1] + t * d - q).norm());
+    }
+    worst = std::max(worst, best);
+  }
+  EXPECT_LT(worst, 0.15);
+}
+
+}  // namespace
+}  // namespace itmnav

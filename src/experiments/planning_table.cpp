@@ -2,6 +2,7 @@
 
 #include <tbb/parallel_for.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <mutex>
@@ -24,6 +25,7 @@ struct ScanJob {
   Point origin;         ///< scan origin in the ITM's frame
   bool inside_terrain;  ///< destinations must fall inside [0, W] x [0, D] (simulated scans)
   std::uint64_t seed;
+  double snap_radius_m = 2.0;  ///< real sensors on tall mounts see no ground for metres around them
 };
 
 struct Query {
@@ -60,7 +62,17 @@ ScanJob realJob(const std::string& file, std::uint64_t seed, const terrain::ItmP
   terrain::ItmPipelineOptions p = pipeline;
   p.verify = false;
   const terrain::ItmPipelineResult r = terrain::buildItmFromScan(scan, p);
-  return {file, terrain::buildItm(r.decimated.mesh), Point(0, 0, NAN), false, seed};
+  ScanJob job{file, terrain::buildItm(r.decimated.mesh), Point(0, 0, NAN), false, seed};
+  // The start moves from the origin to the nearest ground: as far as the blind spot reaches.
+  // (the distance within which the nearest 1 % of the cells lie: stray returns off the
+  // vehicle or a post next to the sensor do not count as ground).
+  std::vector<double> d;
+  for (const Point& c : job.itm.centroid) d.push_back(std::hypot(c.x(), c.y()));
+  if (!d.empty()) {
+    std::nth_element(d.begin(), d.begin() + d.size() / 100, d.end());
+    job.snap_radius_m = d[d.size() / 100] + 5.0;
+  }
+  return job;
 }
 
 nlohmann::json summarize(const std::vector<Query>& qs, double distance, int scans) {
@@ -126,6 +138,7 @@ nlohmann::json runPlanningExperiment(const PlanningExperimentOptions& o, const s
           if (!job.inside_terrain || (goal.x() > 0.5 && goal.y() > 0.5 && goal.x() < world.width_m - 0.5 && goal.y() < world.depth_m - 0.5)) break;
         }
         planning::PlannerOptions po = o.planner;
+        po.start_snap_radius_m = std::max(po.start_snap_radius_m, job.snap_radius_m);
         po.algorithm = planning::SearchAlgorithm::astar;
         q.astar = planning::plan(job.itm, job.origin, goal, po);
         if (q.astar.status != planning::PlanStatus::ok) continue;
@@ -133,7 +146,7 @@ nlohmann::json runPlanningExperiment(const PlanningExperimentOptions& o, const s
         q.dijkstra = planning::plan(job.itm, job.origin, goal, po);
         break;
       }
-      per_scan[i].push_back({{"distance_m", d}, {"status", planning::statusName(q.astar.status)}, {"attempts", std::min(q.attempts, o.attempts)},
+      per_scan[i].push_back({{"distance_m", d}, {"status", planning::statusName(q.astar.status)}, {"attempts", std::min(q.attempts, o.attempts)}, {"snap_radius_m", job.snap_radius_m}, {"message", q.astar.message},
                              {"time_ms", q.astar.stats.time_ms}, {"length_m", q.astar.stats.length_m},
                              {"nodes_astar", q.astar.stats.nodes_expanded}, {"nodes_dijkstra", q.dijkstra.stats.nodes_expanded}});
       queries.push_back(std::move(q));
