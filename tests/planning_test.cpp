@@ -52,7 +52,7 @@ TEST(PlanningCost, FootprintTermsOnATiltedPlane) {
 }
 
 TEST(PlanningCost, PenaltiesEq7To10AndAreaTerm) {
-  planning::RoverModel r;  // theta in [-20, 20], phi 15, delta 0.08, ka 2
+  planning::RoverModel r;  // theta in [-20, 20], phi 15, ka 2
   EXPECT_DOUBLE_EQ(planning::alphaPenalty(0, r), 1.0);
   EXPECT_DOUBLE_EQ(planning::alphaPenalty(10 * kDeg, r), 2.0);   // 1 + 2 * 10/20
   EXPECT_DOUBLE_EQ(planning::alphaPenalty(-10 * kDeg, r), 2.0);
@@ -61,8 +61,8 @@ TEST(PlanningCost, PenaltiesEq7To10AndAreaTerm) {
   EXPECT_TRUE(std::isinf(planning::alphaPenalty(-21 * kDeg, r)));
   EXPECT_DOUBLE_EQ(planning::betaPenalty(15 * kDeg, r), 1.0);
   EXPECT_TRUE(std::isinf(planning::betaPenalty(16 * kDeg, r)));
-  EXPECT_DOUBLE_EQ(planning::gammaPenalty(0.08, r), 1.0);
-  EXPECT_TRUE(std::isinf(planning::gammaPenalty(0.081, r)));
+  EXPECT_DOUBLE_EQ(planning::gammaPenalty(r.delta_max_m, r), 1.0);
+  EXPECT_TRUE(std::isinf(planning::gammaPenalty(r.delta_max_m + 0.001, r)));
   EXPECT_DOUBLE_EQ(planning::areaTerm(0.5, 0.25, 0.25, planning::AreaTerm::paper), std::exp(1.0));
   EXPECT_DOUBLE_EQ(planning::areaTerm(0.5, 0.25, 0.25, planning::AreaTerm::shape), std::exp(0.5));
   EXPECT_DOUBLE_EQ(planning::areaTerm(0.5, 0.25, 0.25, planning::AreaTerm::none), 1.0);
@@ -203,15 +203,15 @@ TEST(PlanningPlan, FunnelIsNoLongerThanGreedyNorGreedyThanRaw) {
 
 TEST(PlanningPlan, StatusesForUnreachableOutsideAndUntraversable) {
   // Two plateaus split by a 1 m gap with no data: no path across.
-  const terrain::Itm itm = test::heightFieldItm(50, 0.1, [](double x, double) { return x > 3.5 ? 0.5 * (x - 3.5) : 0.0; },
+  const terrain::Itm itm = test::heightFieldItm(60, 0.1, [](double x, double) { return x > 4.0 ? 0.5 * (x - 4.0) : 0.0; },
                                                [](double x, double) { return x > 2 && x < 3; });
-  EXPECT_EQ(planning::plan(itm, Point(1, 2.5, NAN), Point(4.0, 2.5, NAN)).status, planning::PlanStatus::goal_not_traversable);  // 26.6 deg
-  EXPECT_EQ(planning::plan(itm, Point(1, 2.5, NAN), Point(3.3, 2.5, NAN)).status, planning::PlanStatus::no_path);
+  EXPECT_EQ(planning::plan(itm, Point(1, 2.5, NAN), Point(4.9, 2.5, NAN)).status, planning::PlanStatus::goal_not_traversable);  // 26.6 deg
+  EXPECT_EQ(planning::plan(itm, Point(1, 2.5, NAN), Point(3.4, 2.5, NAN)).status, planning::PlanStatus::no_path);
   EXPECT_EQ(planning::plan(itm, Point(1, 2.5, NAN), Point(9, 9, NAN)).status, planning::PlanStatus::goal_outside_map);
   EXPECT_EQ(planning::plan(itm, Point(-5, 2.5, NAN), Point(1, 1, NAN)).status, planning::PlanStatus::start_outside_map);
   planning::PlannerOptions no_snap;
-  no_snap.start_snap_radius_m = 0.5;  // the flat strip at x < 3.5 is 1.3 m away
-  EXPECT_EQ(planning::plan(itm, Point(4.8, 2.5, NAN), Point(1, 1, NAN), no_snap).status, planning::PlanStatus::start_not_traversable);
+  no_snap.start_snap_radius_m = 0.5;  // the flat strip at x < 4 is 1.4 m away
+  EXPECT_EQ(planning::plan(itm, Point(5.4, 2.5, NAN), Point(1, 1, NAN), no_snap).status, planning::PlanStatus::start_not_traversable);
   // A start in a hole moves to the nearest good cell within the snap radius, and says so.
   const terrain::Itm holed = test::heightFieldItm(50, 0.1, [](double, double) { return 0.0; },
                                                   [](double x, double y) { return std::hypot(x - 2.5, y - 2.5) < 0.6; });
@@ -293,7 +293,7 @@ TEST(PlanningPlan, ExactAndBinnedFootprintsFindPathsOfSimilarCost) {
   exact.rover.exact_footprint = true;
   int both = 0;
   sim::Rng rng(5);
-  for (int q = 0; q < 12; ++q) {
+  for (int q = 0; q < 30; ++q) {
     const Point a(rng.uniform(0.5, 5.5), rng.uniform(0.5, 5.5), NAN), b(rng.uniform(0.5, 5.5), rng.uniform(0.5, 5.5), NAN);
     const auto e = planning::plan(itm, a, b, exact), f = planning::plan(itm, a, b, binned);
     if (e.status != planning::PlanStatus::ok || f.status != planning::PlanStatus::ok) continue;
