@@ -1,8 +1,9 @@
 #include "itmnav/navigation/segmentation.h"
 
+#include "itmnav/core/planar.h"
+
 #include <algorithm>
 #include <cmath>
-#include <unordered_set>
 
 namespace itmnav::navigation {
 namespace {
@@ -151,15 +152,13 @@ WaypointChoice chooseWaypoint(planning::PlanningContext& ctx, const std::vector<
   if (global.cost_to_goal) {
     const double here = global.cost_to_goal(from.x(), from.y());
     std::vector<std::pair<double, int>> ranked;
-    std::unordered_set<long long> bins;
+    BinSet bins(0.5);
     for (int c : ctx.locator.cellsNear(from.x(), from.y(), w.range_m)) {
       const Point& q = ctx.itm.centroid[c];
-      if (xyDistance(q, from) < 1.5) continue;
-      const long long key = (static_cast<long long>(std::floor(q.x() / 0.5)) << 32) ^ static_cast<long long>(std::floor(q.y() / 0.5) + (1 << 30));
-      if (bins.count(key)) continue;
+      if (xyDistance(q, from) < 1.5 || bins.contains(q)) continue;
       const double v = global.cost_to_goal(q.x(), q.y());
       if (!(v < here - 1.0) || !ctx.cost->cellTraversable(c)) continue;
-      bins.insert(key);
+      bins.insert(q);
       ranked.emplace_back(v, c);
     }
     std::sort(ranked.begin(), ranked.end());

@@ -2,23 +2,11 @@
 #include <cmath>
 #include <unordered_map>
 
+#include "itmnav/core/planar.h"
 #include "itmnav/planning/corridor.h"
 
 namespace itmnav::planning {
 namespace {
-
-double cross2(const Point& a, const Point& b, const Point& c) {
-  return (b.x() - a.x()) * (c.y() - a.y()) - (b.y() - a.y()) * (c.x() - a.x());
-}
-
-double pointSegmentXy(const Point& p, const Point& a, const Point& b) {
-  const double dx = b.x() - a.x(), dy = b.y() - a.y();
-  const double len2 = dx * dx + dy * dy;
-  double t = len2 > 0 ? ((p.x() - a.x()) * dx + (p.y() - a.y()) * dy) / len2 : 0;
-  t = std::clamp(t, 0.0, 1.0);
-  const double ex = p.x() - a.x() - t * dx, ey = p.y() - a.y() - t * dy;
-  return std::sqrt(ex * ex + ey * ey);
-}
 
 bool segmentsCrossXy(const Point& a, const Point& b, const Point& c, const Point& d) {
   const double d1 = cross2(a, b, c), d2 = cross2(a, b, d), d3 = cross2(c, d, a), d4 = cross2(c, d, b);

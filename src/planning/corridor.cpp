@@ -4,13 +4,10 @@
 #include <cmath>
 
 #include "itmnav/core/errors.h"
+#include "itmnav/core/planar.h"
 
 namespace itmnav::planning {
 namespace {
-
-double cross2(const Point& a, const Point& b, const Point& c) {
-  return (b.x() - a.x()) * (c.y() - a.y()) - (b.y() - a.y()) * (c.x() - a.x());
-}
 
 bool sameXy(const Point& a, const Point& b) { return std::hypot(a.x() - b.x(), a.y() - b.y()) < 1e-9; }
 

@@ -3,9 +3,10 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
-#include <unordered_set>
 
 #include <fmt/core.h>
+
+#include "itmnav/core/planar.h"
 
 namespace itmnav::planning {
 namespace {
@@ -132,13 +133,12 @@ PlanResult plan(PlanningContext& ctx, const Point& from, const Point& to, const 
   if (start_ok) {
     starts.emplace_back(start, 0.0);
   } else {
-    std::unordered_set<long long> bins;
+    BinSet bins(0.1);
     for (int c : ctx.locator.cellsNear(from.x(), from.y(), o.start_snap_radius_m)) {
       const Point& q = itm.centroid[c];
-      const long long key = (static_cast<long long>(std::floor(q.x() / 0.1)) << 32) ^ static_cast<long long>(std::floor(q.y() / 0.1) + (1 << 30));
       if (std::isfinite(from.z()) && std::abs(q.z() - from.z()) > o.start_snap_max_dz_m) continue;
-      if (bins.count(key) || !ctx.cost->cellTraversable(c)) continue;
-      bins.insert(key);
+      if (bins.contains(q) || !ctx.cost->cellTraversable(c)) continue;
+      bins.insert(q);
       starts.emplace_back(c, 10 * std::hypot(q.x() - from.x(), q.y() - from.y()));
     }
     if (starts.empty()) {

@@ -1,0 +1,43 @@
+// Helpers in the xy-plane (the ground seen from above), shared by planning and navigation.
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+#include <unordered_set>
+
+#include "itmnav/core/types.h"
+
+namespace itmnav {
+
+/// z of (b - a) x (c - a): positive when c lies left of a -> b.
+inline double cross2(const Point& a, const Point& b, const Point& c) {
+  return (b.x() - a.x()) * (c.y() - a.y()) - (b.y() - a.y()) * (c.x() - a.x());
+}
+
+/// xy distance from p to the segment ab.
+inline double pointSegmentXy(const Point& p, const Point& a, const Point& b) {
+  const double dx = b.x() - a.x(), dy = b.y() - a.y();
+  const double len2 = dx * dx + dy * dy;
+  const double t = len2 > 0 ? std::clamp(((p.x() - a.x()) * dx + (p.y() - a.y()) * dy) / len2, 0.0, 1.0) : 0.0;
+  const double ex = p.x() - a.x() - t * dx, ey = p.y() - a.y() - t * dy;
+  return std::sqrt(ex * ex + ey * ey);
+}
+
+/// One representative per square bin of the xy-plane: insert() is true the first time a bin is seen.
+class BinSet {
+ public:
+  explicit BinSet(double bin) : bin_(bin) {}
+  bool insert(const Point& p) { return seen_.insert(key(p)).second; }
+  bool contains(const Point& p) const { return seen_.count(key(p)) > 0; }
+
+ private:
+  unsigned long long key(const Point& p) const {
+    const auto i = static_cast<unsigned long long>(static_cast<long long>(std::floor(p.x() / bin_)));
+    const auto j = static_cast<unsigned long long>(static_cast<long long>(std::floor(p.y() / bin_)));
+    return (i << 32) ^ (j & 0xffffffffULL);
+  }
+  double bin_;
+  std::unordered_set<unsigned long long> seen_;
+};
+
+}  // namespace itmnav
