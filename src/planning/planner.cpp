@@ -134,12 +134,16 @@ PlanResult plan(PlanningContext& ctx, const Point& from, const Point& to, const 
     starts.emplace_back(start, 0.0);
   } else {
     BinSet bins(0.1);
+    double first = -1;  // candidates up to 1 m beyond the nearest good cell: enough to leave a pocket
     for (int c : ctx.locator.cellsNear(from.x(), from.y(), o.start_snap_radius_m)) {
       const Point& q = itm.centroid[c];
+      const double d = std::hypot(q.x() - from.x(), q.y() - from.y());
+      if (first >= 0 && d > first + 1.0) break;
       if (std::isfinite(from.z()) && std::abs(q.z() - from.z()) > o.start_snap_max_dz_m) continue;
       if (bins.contains(q) || !ctx.cost->cellTraversable(c)) continue;
       bins.insert(q);
-      starts.emplace_back(c, 10 * std::hypot(q.x() - from.x(), q.y() - from.y()));
+      if (first < 0) first = d;
+      starts.emplace_back(c, 10 * d);
     }
     if (starts.empty()) {
       return finish(start < 0 ? PlanStatus::start_outside_map : PlanStatus::start_not_traversable,
