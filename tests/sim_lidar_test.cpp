@@ -125,3 +125,28 @@ TEST(Lidar, Sick360OnMetTerrainIsPaperSized) {
 
 }  // namespace
 }  // namespace itmnav
+
+namespace itmnav {
+namespace {
+
+TEST(RayCaster, HeightAtNeverSlipsThroughSharedEdges) {
+  // A vertical ray exactly on a diagonal or a grid line of a split-quad mesh hits it.
+  const TriangleMesh plane = test::makePlane(2.0, 40, 0.25);
+  const sim::RayCaster caster(plane);
+  int misses = 0, casts = 0;
+  for (int i = -39; i < 40; ++i)
+    for (int j = -39; j < 40; ++j) {
+      const double x = i * 0.05, y = j * 0.05;  // grid vertices; edge midpoints; diagonal points
+      for (const auto& p : {std::array<double, 2>{x, y}, {x + 0.025, y}, {x + 0.025, y + 0.025}}) {
+        ++casts;
+        const auto h = caster.heightAt(p[0], p[1]);
+        if (!h) ++misses;
+        else EXPECT_NEAR(*h, 0.25, 1e-5);  // Embree works in floats
+      }
+    }
+  EXPECT_EQ(misses, 0) << casts << " casts";
+  EXPECT_FALSE(caster.heightAt(5, 5).has_value());  // off the mesh is still a miss
+}
+
+}  // namespace
+}  // namespace itmnav
