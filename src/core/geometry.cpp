@@ -46,6 +46,10 @@ Bounds scanBounds(const PolarScan& scan) {
   return b;
 }
 
+Vector rollPitchYaw(const Eigen::Matrix3d& r) {
+  return {std::atan2(r(2, 1), r(2, 2)), std::asin(std::clamp(-r(2, 0), -1.0, 1.0)), std::atan2(r(1, 0), r(0, 0))};
+}
+
 Pose makePose(const Point& translation, double yaw, double pitch, double roll) {
   Pose pose = Pose::Identity();
   pose.linear() = (Eigen::AngleAxisd(yaw, Vector::UnitZ()) *

@@ -2,25 +2,15 @@
 
 #include <cmath>
 
+#include "itmnav/core/geometry.h"
+
 namespace itmnav::estimation {
-namespace {
-
-Eigen::Matrix3d fromRollPitchYaw(double roll, double pitch, double yaw) {
-  return (Eigen::AngleAxisd(yaw, Vector::UnitZ()) * Eigen::AngleAxisd(pitch, Vector::UnitY()) *
-          Eigen::AngleAxisd(roll, Vector::UnitX())).toRotationMatrix();
-}
-
-}  // namespace
-
 Odometry::Odometry(const Pose& initial, const ProprioceptiveReading& first, const OdometryOptions& options)
     : options_(options), pose_(initial), last_(first) {
   update(first);
 }
 
-Vector Odometry::rollPitchYaw() const {
-  const Eigen::Matrix3d& r = pose_.linear();
-  return {std::atan2(r(2, 1), r(2, 2)), std::asin(std::clamp(-r(2, 0), -1.0, 1.0)), std::atan2(r(1, 0), r(0, 0))};
-}
+Vector Odometry::rollPitchYaw() const { return itmnav::rollPitchYaw(pose_.linear()); }
 
 void Odometry::update(const ProprioceptiveReading& r) {
   const double dt = r.time_s - last_.time_s;
@@ -50,7 +40,7 @@ void Odometry::update(const ProprioceptiveReading& r) {
     }
     if (options_.compass_at_rest && r.compass_yaw) rpy.z() = *r.compass_yaw;
     if (options_.gyro_bias_at_rest) gyro_bias_ = r.gyro;
-    pose_.linear() = fromRollPitchYaw(rpy.x(), rpy.y(), rpy.z());
+    pose_.linear() = makePose(Point::Zero(), rpy.z(), rpy.y(), rpy.x()).linear();
   }
   last_ = r;
 }

@@ -21,10 +21,7 @@ nlohmann::json profile(const terrain::Itm& itm, const planning::CellLocator& loc
       const Point p = a + (b - a) * (double(s) / n);
       const int c = loc.locate(p.x(), p.y());
       if (c < 0) continue;
-      const auto& t = itm.mesh.triangles[c];
-      const Vector& nrm = itm.normal[c];
-      const Point& v = itm.mesh.vertices[t[0]];
-      const Point q(p.x(), p.y(), v.z() - (nrm.x() * (p.x() - v.x()) + nrm.y() * (p.y() - v.y())) / nrm.z());
+      const Point q = planning::pointOnCell(itm, c, p.x(), p.y());
       if (std::isfinite(prev.x())) {
         const double d = (q - prev).norm();
         length += d;

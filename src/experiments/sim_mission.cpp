@@ -6,16 +6,6 @@
 #include "itmnav/core/geometry.h"
 
 namespace itmnav::experiments {
-namespace {
-
-nlohmann::json points(const std::vector<Point>& v) {
-  nlohmann::json a = nlohmann::json::array();
-  for (const Point& p : v) a.push_back({p.x(), p.y(), p.z()});
-  return a;
-}
-
-}  // namespace
-
 SimMissionResult runSimulatedMission(const sim::World& world, const sim::RayCaster& caster, const Point& from, const Point& to,
                                      const SimMissionOptions& o,
                                      const std::function<void(const navigation::Leg&, const Pose&)>& on_leg) {
@@ -55,7 +45,7 @@ SimMissionResult runSimulatedMission(const sim::World& world, const sim::RayCast
 
 nlohmann::json missionJson(const SimMissionResult& r) {
   nlohmann::json j = r.summary;
-  j["global_path"] = points(r.mission.global_plan.waypoints);
+  j["global_path"] = planning::pointsToJson(r.mission.global_plan.waypoints);
   j["global_plan"] = {{"status", planning::statusName(r.mission.global_plan.status)},
                       {"length_m", r.mission.global_plan.stats.length_m},
                       {"time_ms", r.mission.global_plan.stats.time_ms}};
@@ -76,12 +66,12 @@ nlohmann::json missionJson(const SimMissionResult& r) {
                          {"plan_time_ms", c.plan.stats.time_ms},
                          {"plan_length_m", c.plan.stats.length_m},
                          {"plan_nodes_expanded", c.plan.stats.nodes_expanded},
-                         {"local_path", points(c.plan.waypoints)},
-                         {"spline", points(c.plan.spline)},
+                         {"local_path", planning::pointsToJson(c.plan.waypoints)},
+                         {"spline", planning::pointsToJson(c.plan.spline)},
                          {"outcome", leg.outcome}});
   }
-  j["travelled_true"] = points(r.true_track);
-  j["odometry_track"] = points(r.mission.odometry_track);
+  j["travelled_true"] = planning::pointsToJson(r.true_track);
+  j["odometry_track"] = planning::pointsToJson(r.mission.odometry_track);
   return j;
 }
 

@@ -5,16 +5,11 @@
 #include <limits>
 #include <memory>
 
+#include "itmnav/core/planar.h"
 #include "itmnav/terrain/dem_mesh.h"
 #include "itmnav/terrain/itm.h"
 
 namespace itmnav::navigation {
-namespace {
-
-double xy(const Point& a, const Point& b) { return std::hypot(a.x() - b.x(), a.y() - b.y()); }
-
-}  // namespace
-
 MissionOptions::MissionOptions() {
   itm.verify = false;
   global.cost = planning::CostKind::slope;
@@ -70,14 +65,14 @@ MissionResult runMission(RoverInterface& rover, const Dem& global_map, const Pos
     odometry.update(rover.read());
     const Pose est = odometry.pose();
     leg.start_estimate = est.translation();
-    if (xy(est.translation(), goal) <= o.goal_tolerance_m) {
+    if (xyDistance(est.translation(), goal) <= o.goal_tolerance_m) {
       m.arrived = true;
       m.outcome = "arrived";
       break;
     }
     // The goal itself was off limits and the last leg reached the nearest safe cell to it.
     if (!m.legs.empty() && m.legs.back().choice.to_goal && m.legs.back().outcome == "goal reached" &&
-        xy(est.translation(), m.legs.back().choice.waypoint) <= o.goal_tolerance_m) {
+        xyDistance(est.translation(), m.legs.back().choice.waypoint) <= o.goal_tolerance_m) {
       m.arrived = true;
       m.outcome = "arrived at the nearest safe cell to the goal";
       break;
@@ -107,7 +102,7 @@ MissionResult runMission(RoverInterface& rover, const Dem& global_map, const Pos
       }
     }
     if (o.keep_itms) leg.itm = itm.mesh;
-    if (!leg.choice.found && xy(est.translation(), goal) <= o.segmentation.search_radius_m + o.goal_tolerance_m) {
+    if (!leg.choice.found && xyDistance(est.translation(), goal) <= o.segmentation.search_radius_m + o.goal_tolerance_m) {
       m.arrived = true;  // nothing the rover may stand on lies closer to the goal
       m.outcome = "arrived as close as is safe";
       break;

@@ -8,8 +8,6 @@
 namespace itmnav::navigation {
 namespace {
 
-double xyDistance(const Point& a, const Point& b) { return std::hypot(a.x() - b.x(), a.y() - b.y()); }
-
 /// Where along ab (t in [0, 1]) the segment leaves the circle (c, r), if it does.
 std::optional<double> leaveCircle(const Point& a, const Point& b, const Point& c, double r) {
   const Eigen::Vector2d d(b.x() - a.x(), b.y() - a.y()), f(a.x() - c.x(), a.y() - c.y());

@@ -18,14 +18,14 @@ bool containsXy(const Point& a, const Point& b, const Point& c, double x, double
   return l1 >= eps && l2 >= eps && l3 >= eps;
 }
 
-/// Height of the triangle's plane at (x, y).
-double heightAt(const Point& a, const Point& b, const Point& c, double x, double y) {
-  const Vector n = (b - a).cross(c - a);
-  if (std::abs(n.z()) < 1e-14) return std::max({a.z(), b.z(), c.z()});
-  return a.z() - (n.x() * (x - a.x()) + n.y() * (y - a.y())) / n.z();
-}
-
 }  // namespace
+
+Point pointOnCell(const terrain::Itm& itm, int cell, double x, double y) {
+  const Point& a = itm.mesh.vertices[itm.mesh.triangles[cell][0]];
+  const Vector& n = itm.normal[cell];
+  const double z = std::abs(n.z()) > 1e-12 ? a.z() - (n.x() * (x - a.x()) + n.y() * (y - a.y())) / n.z() : itm.centroid[cell].z();
+  return {x, y, z};
+}
 
 CellLocator::CellLocator(const terrain::Itm& itm) : itm_(itm) {
   Bounds box;
@@ -83,7 +83,7 @@ int CellLocator::locate(double x, double y, std::optional<double> z) const {
     const auto& tri = itm_.mesh.triangles[t];
     const Point &p = itm_.mesh.vertices[tri[0]], &q = itm_.mesh.vertices[tri[1]], &r = itm_.mesh.vertices[tri[2]];
     if (!containsXy(p, q, r, x, y)) continue;
-    const double h = heightAt(p, q, r, x, y);
+    const double h = pointOnCell(itm_, t, x, y).z();
     const double score = (z && std::isfinite(*z)) ? std::abs(h - *z) : -h;
     if (score < best_score) {
       best_score = score;

@@ -50,15 +50,6 @@ class ClearedCost : public CostModel {
   std::vector<double> centroid_clearance_ = std::vector<double>(itm_.cellCount(), std::nan(""));
 };
 
-/// Height of cell `c`'s plane under (x, y).
-Point onCell(const terrain::Itm& itm, int c, double x, double y) {
-  const auto& tri = itm.mesh.triangles[c];
-  const Point& a = itm.mesh.vertices[tri[0]];
-  const Vector& n = itm.normal[c];
-  const double z = std::abs(n.z()) > 1e-12 ? a.z() - (n.x() * (x - a.x()) + n.y() * (y - a.y())) / n.z() : itm.centroid[c].z();
-  return {x, y, z};
-}
-
 std::optional<double> heightHint(const Point& p) {
   return std::isfinite(p.z()) ? std::optional<double>(p.z()) : std::nullopt;
 }
@@ -127,7 +118,7 @@ PlanResult plan(PlanningContext& ctx, const Point& from, const Point& to, const 
   // free jump towards the goal): the search picks the nearest one that leads on, not a nearer
   // one in an isolated pocket.
   int start = ctx.locator.locate(from.x(), from.y(), heightHint(from));
-  Point start_point = start >= 0 ? onCell(itm, start, from.x(), from.y()) : from;
+  Point start_point = start >= 0 ? pointOnCell(itm, start, from.x(), from.y()) : from;
   const bool start_ok = start >= 0 && ctx.cost->cellTraversable(start) && ctx.clearance.clear(start_point, itm.centroid[start], hw);
   std::vector<std::pair<int, double>> starts;
   if (start_ok) {
@@ -155,7 +146,7 @@ PlanResult plan(PlanningContext& ctx, const Point& from, const Point& to, const 
   }
   const int goal = ctx.locator.locate(to.x(), to.y(), heightHint(to));
   if (goal < 0) return finish(PlanStatus::goal_outside_map, fmt::format("goal ({:.2f}, {:.2f}) is outside the map", to.x(), to.y()));
-  const Point goal_point = onCell(itm, goal, to.x(), to.y());
+  const Point goal_point = pointOnCell(itm, goal, to.x(), to.y());
   if (!ctx.cost->cellTraversable(goal) || !ctx.clearance.clear(itm.centroid[goal], goal_point, hw)) {
     return finish(PlanStatus::goal_not_traversable,
                   fmt::format("goal ({:.2f}, {:.2f}) lies on terrain the rover cannot stand on (slope, roughness or "
@@ -183,17 +174,18 @@ PlanResult plan(PlanningContext& ctx, const Point& from, const Point& to, const 
   return finish(PlanStatus::ok, "");
 }
 
+nlohmann::json pointsToJson(const std::vector<Point>& points) {
+  nlohmann::json a = nlohmann::json::array();
+  for (const Point& p : points) a.push_back({p.x(), p.y(), p.z()});
+  return a;
+}
+
 nlohmann::json planToJson(const PlanResult& r, const terrain::Itm& itm) {
-  auto pts = [](const std::vector<Point>& v) {
-    nlohmann::json a = nlohmann::json::array();
-    for (const Point& p : v) a.push_back({p.x(), p.y(), p.z()});
-    return a;
-  };
   nlohmann::json j = {{"status", statusName(r.status)},
                       {"message", r.message},
                       {"cells", r.cells},
-                      {"waypoints", pts(r.waypoints)},
-                      {"spline", pts(r.spline)},
+                      {"waypoints", pointsToJson(r.waypoints)},
+                      {"spline", pointsToJson(r.spline)},
                       {"smoothing", smoothingName(r.smoothing)},
                       {"length_m", r.stats.length_m},
                       {"euclidean_m", r.stats.euclidean_m},

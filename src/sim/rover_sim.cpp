@@ -12,11 +12,6 @@ namespace {
 constexpr double kGravity = 9.80665;
 constexpr double kDeg = M_PI / 180;
 
-Eigen::Matrix3d attitude(double yaw, double pitch, double roll) {
-  return (Eigen::AngleAxisd(yaw, Vector::UnitZ()) * Eigen::AngleAxisd(pitch, Vector::UnitY()) *
-          Eigen::AngleAxisd(roll, Vector::UnitX())).toRotationMatrix();
-}
-
 /// Distance from point (px, py) to the axis-aligned rectangle [-hx, hx] x [-hy, hy].
 double rectDistance(double px, double py, double hx, double hy) {
   const double dx = std::max(0.0, std::abs(px) - hx), dy = std::max(0.0, std::abs(py) - hy);
@@ -58,9 +53,7 @@ void SimulatedRover::settle(double x, double y, double yaw) {
   const double pitch = -std::atan2(front - rear, options_.length_m);  // nose up is negative about +y
   const double roll = std::atan2(left - right, options_.width_m);
   yaw_ = yaw;
-  pose_ = Pose::Identity();
-  pose_.linear() = attitude(yaw, pitch, roll);
-  pose_.translation() = Point(x, y, 0.25 * (h[0] + h[1] + h[2] + h[3]));
+  pose_ = makePose(Point(x, y, 0.25 * (h[0] + h[1] + h[2] + h[3])), yaw, pitch, roll);
 }
 
 Pose SimulatedRover::sensorMount() const {
@@ -148,8 +141,8 @@ void SimulatedRover::rest(double dt_s) {
 }
 
 void SimulatedRover::checkSafety() {
-  const Eigen::Matrix3d r = pose_.linear();
-  const double roll = std::atan2(r(2, 1), r(2, 2)), pitch = std::asin(std::clamp(-r(2, 0), -1.0, 1.0));
+  const Vector rpy = rollPitchYaw(pose_.linear());
+  const double roll = rpy.x(), pitch = rpy.y();
   if (std::abs(roll) > options_.tip_roll_deg * kDeg || std::abs(pitch) > options_.tip_pitch_deg * kDeg) {
     ++tipovers_;
     halted_ = "tip-over (roll " + std::to_string(roll / kDeg) + " deg, pitch " + std::to_string(pitch / kDeg) + " deg)";

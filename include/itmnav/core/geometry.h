@@ -22,5 +22,7 @@ Bounds scanBounds(const PolarScan& scan);
 
 /// Pose from translation and yaw/pitch/roll (Z-Y-X intrinsic), radians.
 Pose makePose(const Point& translation, double yaw, double pitch = 0, double roll = 0);
+/// (roll, pitch, yaw) of a rotation, Z-Y-X as makePose builds it; radians.
+Vector rollPitchYaw(const Eigen::Matrix3d& rotation);
 
 }  // namespace itmnav

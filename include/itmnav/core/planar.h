@@ -14,6 +14,9 @@ inline double cross2(const Point& a, const Point& b, const Point& c) {
   return (b.x() - a.x()) * (c.y() - a.y()) - (b.y() - a.y()) * (c.x() - a.x());
 }
 
+/// Distance between a and b seen from above.
+inline double xyDistance(const Point& a, const Point& b) { return std::hypot(a.x() - b.x(), a.y() - b.y()); }
+
 /// xy distance from p to the segment ab.
 inline double pointSegmentXy(const Point& p, const Point& a, const Point& b) {
   const double dx = b.x() - a.x(), dy = b.y() - a.y();

@@ -9,6 +9,9 @@
 
 namespace itmnav::planning {
 
+/// The point of cell `cell`'s plane above or below (x, y); the centroid's height for a vertical cell.
+Point pointOnCell(const terrain::Itm& itm, int cell, double x, double y);
+
 class CellLocator {
  public:
   explicit CellLocator(const terrain::Itm& itm);

@@ -75,6 +75,9 @@ struct PlanningContext {
 };
 PlanResult plan(PlanningContext& context, const Point& from, const Point& to, const std::function<bool()>& cancel = {});
 
+/// [[x, y, z], ...]
+nlohmann::json pointsToJson(const std::vector<Point>& points);
+
 /// PATH.json: status, message, cells, waypoints, spline, length_m, euclidean_m, n_points,
 /// n_triangles, max_slope_deg, weighted_slope_deg, cost, nodes_expanded, time_ms, ...
 nlohmann::json planToJson(const PlanResult& result, const terrain::Itm& itm);
