@@ -2,7 +2,7 @@
 //   A* against Dijkstra (the paper: A* 3-6x faster), binned footprints against the exact
 //   cell-by-cell definition (the straightforward implementation), on a full-resolution ITM
 //   (~220k triangles), our bounded ITM (1.5 cm both ways) and a coarse one (~11k triangles).
-// Usage: bench_planning [--queries N] [--exact-full] [--json FILE]
+// Usage: bench_planning [--queries N] [--exact-full] [--itm full|bounded|coarse] [--variant NAME] [--json FILE]
 //   Scans: sick360 on the MET preset (seed 1) at three positions; goals at 5 m and 10 m from
 //   the scan origin, drawn with a fixed seed and kept when A* reaches them.
 #include <algorithm>
@@ -47,13 +47,19 @@ struct Variant {
 int main(int argc, char** argv) {
   int queries = 8;
   bool exact_full = false;
-  std::string json_out;
+  std::string json_out, only, only_variant;
+  planning::AreaTerm area = planning::AreaTerm::shape;
+  double ka = 2.0;
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--queries") && i + 1 < argc) queries = std::atoi(argv[++i]);
     else if (!std::strcmp(argv[i], "--exact-full")) exact_full = true;
     else if (!std::strcmp(argv[i], "--json") && i + 1 < argc) json_out = argv[++i];
+    else if (!std::strcmp(argv[i], "--itm") && i + 1 < argc) only = argv[++i];
+    else if (!std::strcmp(argv[i], "--variant") && i + 1 < argc) only_variant = argv[++i];
+    else if (!std::strcmp(argv[i], "--area-term") && i + 1 < argc) area = planning::parseAreaTerm(argv[++i]);
+    else if (!std::strcmp(argv[i], "--ka") && i + 1 < argc) ka = std::atof(argv[++i]);
     else {
-      std::fprintf(stderr, "usage: bench_planning [--queries N] [--exact-full] [--json FILE]\n");
+      std::fprintf(stderr, "usage: bench_planning [--queries N] [--exact-full] [--itm full|bounded|coarse] [--variant NAME] [--json FILE]\n");
       return 2;
     }
   }
@@ -86,6 +92,7 @@ int main(int argc, char** argv) {
   nlohmann::json out = nlohmann::json::array();
   std::printf("%-14s %5s %8s %-16s %10s %10s %12s %8s\n", "ITM", "goal", "cells", "variant", "query ms", "setup ms", "expanded", "found");
   for (const std::string name : {"full", "bounded 1.5cm", "coarse 5cm"}) {
+    if (!only.empty() && name.rfind(only, 0) != 0) continue;
     for (double d : {5.0, 10.0}) {
       // The same goals for every variant: drawn per scan, kept when A* (binned) reaches them.
       std::vector<std::pair<const Case*, Point>> goals;
@@ -105,12 +112,15 @@ int main(int argc, char** argv) {
       double astar_ms = NAN, dijkstra_ms = NAN, astar_n = NAN, dijkstra_n = NAN, cells = 0;
       for (const Variant& v : variants) {
         if (v.exact && name == "full" && !exact_full) continue;
+        if (!only_variant.empty() && v.name != only_variant) continue;
         std::vector<double> q, s, n;
         int found = 0;
         for (const auto& [c, g] : goals) {
           planning::PlannerOptions o;
           o.algorithm = v.algorithm;
           o.rover.exact_footprint = v.exact;
+          o.area_term = area;
+          o.rover.ka = ka;
           const planning::PlanResult r = planning::plan(c->itm, c->origin, g, o);  // a fresh context: nothing cached
           q.push_back(r.stats.time_ms - r.stats.setup_ms);
           s.push_back(r.stats.setup_ms);

@@ -8,6 +8,94 @@
 #include "itmnav/core/errors.h"
 
 namespace itmnav::planning {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+struct Backward {
+  std::vector<double> g;  ///< cost from the cell to the goal
+  std::vector<int> next;  ///< the next cell towards the goal
+  SearchResult result;
+};
+
+/// Dijkstra / A* from the goal. Starts are entries into a virtual source: reaching start s
+/// offers the total g(s) + initial(s); the search ends when nothing left in the queue can beat
+/// the best offer (with starts), or when the queue is empty (without).
+Backward searchBackward(const terrain::Itm& itm, CostModel& cost, const SearchStarts* starts, int goal, SearchAlgorithm algorithm,
+                        const std::function<bool()>& cancel) {
+  const int n = static_cast<int>(itm.cellCount());
+  if (goal < 0 || goal >= n) throw InvalidArgument("searchCells: the goal is not a cell");
+  Backward b;
+  b.g.assign(n, kInf);
+  b.next.assign(n, -1);
+  std::vector<double> initial;  // a start's initial cost, or infinity
+  Point anchor = Point::Zero();
+  double offset = 0;
+  if (starts) {
+    if (starts->cells.empty()) throw InvalidArgument("searchCells: no start");
+    initial.assign(n, kInf);
+    for (const auto& [c, g0] : starts->cells) {
+      if (c < 0 || c >= n || !(g0 >= 0)) throw InvalidArgument("searchCells: a start is not a cell or has a negative cost");
+      initial[c] = std::min(initial[c], g0);
+    }
+    anchor = std::isnan(starts->anchor.x()) ? itm.centroid[starts->cells.front().first] : starts->anchor;
+    offset = starts->offset;
+  }
+  const bool astar = starts && algorithm == SearchAlgorithm::astar;
+  // Admissible and consistent: every edge costs at least the distance between the centroids,
+  // and every start's initial cost is at least its centroid's xy distance to the anchor plus
+  // the offset.
+  auto h = [&](int c) {
+    return astar ? std::hypot(itm.centroid[c].x() - anchor.x(), itm.centroid[c].y() - anchor.y()) + offset : 0.0;
+  };
+  std::vector<char> closed(n, 0);
+  using Entry = std::pair<double, int>;  // f, cell
+  std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> open;
+  b.g[goal] = 0;
+  open.emplace(h(goal), goal);
+  SearchResult& r = b.result;
+  r.start_accepted = !(starts && starts->check_traversable);
+  double best = kInf;
+  int best_start = -1;
+  while (!open.empty()) {
+    const auto [f, c] = open.top();
+    if (f >= best) break;  // the virtual source's entry would come first
+    open.pop();
+    if (closed[c]) continue;
+    closed[c] = 1;
+    ++r.nodes_expanded;
+    if (starts && std::isfinite(initial[c]) && b.g[c] + initial[c] < best) {
+      if (!starts->check_traversable || cost.cellTraversable(c)) {
+        r.start_accepted = true;
+        best = b.g[c] + initial[c];
+        best_start = c;
+      }
+    }
+    if (cancel && (r.nodes_expanded & 255) == 0 && cancel()) {
+      r.cancelled = true;
+      return b;
+    }
+    for (int k = 0; k < 3; ++k) {
+      const int nb = itm.neighbours[c][k];
+      if (nb < 0 || closed[nb]) continue;
+      const double step = cost.edgeCost(nb, c);  // the move nb -> c, towards the goal
+      if (!std::isfinite(step)) continue;
+      const double cand = b.g[c] + step;
+      if (cand < b.g[nb]) {
+        b.g[nb] = cand;
+        b.next[nb] = c;
+        open.emplace(cand + h(nb), nb);
+      }
+    }
+  }
+  if (best_start < 0) return b;
+  r.found = true;
+  r.cost = best;
+  for (int c = best_start; c != -1; c = b.next[c]) r.cells.push_back(c);
+  return b;
+}
+
+}  // namespace
 
 SearchAlgorithm parseSearchAlgorithm(const std::string& name) {
   if (name == "astar") return SearchAlgorithm::astar;
@@ -17,88 +105,18 @@ SearchAlgorithm parseSearchAlgorithm(const std::string& name) {
 
 SearchResult searchCells(const terrain::Itm& itm, CostModel& cost, int start, int goal, SearchAlgorithm algorithm,
                          const std::function<bool()>& cancel) {
-  return searchCells(itm, cost, std::vector<std::pair<int, double>>{{start, 0.0}}, goal, algorithm, cancel);
+  SearchStarts starts;
+  starts.cells = {{start, 0.0}};
+  return searchCells(itm, cost, starts, goal, algorithm, cancel);
 }
 
-SearchResult searchCells(const terrain::Itm& itm, CostModel& cost, const std::vector<std::pair<int, double>>& starts, int goal,
+SearchResult searchCells(const terrain::Itm& itm, CostModel& cost, const SearchStarts& starts, int goal,
                          SearchAlgorithm algorithm, const std::function<bool()>& cancel) {
-  SearchResult r;
-  const int n = static_cast<int>(itm.cellCount());
-  if (starts.empty() || goal < 0 || goal >= n) throw InvalidArgument("searchCells: no start, or the goal is not a cell");
-  for (const auto& [c, g0] : starts)
-    if (c < 0 || c >= n || !(g0 >= 0)) throw InvalidArgument("searchCells: a start is not a cell or has a negative cost");
-  constexpr double kInf = std::numeric_limits<double>::infinity();
-  // Per-search arrays sized to the mesh; a closed cell is never re-expanded (the heuristic is
-  // consistent: every edge costs at least the distance between the centroids).
-  std::vector<double> g(n, kInf);
-  std::vector<int> parent(n, -1);
-  std::vector<char> closed(n, 0);
-  const Point target = itm.centroid[goal];
-  auto h = [&](int c) { return algorithm == SearchAlgorithm::astar ? (itm.centroid[c] - target).norm() : 0.0; };
-  using Entry = std::pair<double, int>;  // f, cell
-  std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> open;
-  for (const auto& [c, g0] : starts) {
-    if (g0 >= g[c]) continue;
-    g[c] = g0;
-    open.emplace(g0 + h(c), c);
-  }
-  while (!open.empty()) {
-    const auto [f, c] = open.top();
-    open.pop();
-    if (closed[c]) continue;
-    closed[c] = 1;
-    ++r.nodes_expanded;
-    if (c == goal) break;
-    if (cancel && (r.nodes_expanded & 255) == 0 && cancel()) {
-      r.cancelled = true;
-      return r;
-    }
-    for (int k = 0; k < 3; ++k) {
-      const int nb = itm.neighbours[c][k];
-      if (nb < 0 || closed[nb]) continue;
-      const double step = cost.edgeCost(c, nb);
-      if (!std::isfinite(step)) continue;
-      const double cand = g[c] + step;
-      if (cand < g[nb]) {
-        g[nb] = cand;
-        parent[nb] = c;
-        open.emplace(cand + h(nb), nb);
-      }
-    }
-  }
-  if (!closed[goal]) return r;
-  r.found = true;
-  r.cost = g[goal];
-  for (int c = goal; c != -1; c = parent[c]) r.cells.push_back(c);
-  std::reverse(r.cells.begin(), r.cells.end());
-  return r;
+  return searchBackward(itm, cost, &starts, goal, algorithm, cancel).result;
 }
 
 std::vector<double> costToGoal(const terrain::Itm& itm, CostModel& cost, int goal) {
-  const int n = static_cast<int>(itm.cellCount());
-  if (goal < 0 || goal >= n) throw InvalidArgument("costToGoal: the goal is not a cell");
-  std::vector<double> g(n, std::numeric_limits<double>::infinity());
-  std::vector<char> closed(n, 0);
-  using Entry = std::pair<double, int>;
-  std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> open;
-  g[goal] = 0;
-  open.emplace(0.0, goal);
-  while (!open.empty()) {
-    const auto [d, c] = open.top();
-    open.pop();
-    if (closed[c]) continue;
-    closed[c] = 1;
-    for (int k = 0; k < 3; ++k) {
-      const int nb = itm.neighbours[c][k];
-      if (nb < 0 || closed[nb]) continue;
-      const double step = cost.edgeCost(nb, c);
-      if (std::isfinite(step) && d + step < g[nb]) {
-        g[nb] = d + step;
-        open.emplace(g[nb], nb);
-      }
-    }
-  }
-  return g;
+  return searchBackward(itm, cost, nullptr, goal, SearchAlgorithm::dijkstra, {}).g;
 }
 
 }  // namespace itmnav::planning

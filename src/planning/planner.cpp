@@ -1,5 +1,6 @@
 #include "itmnav/planning/planner.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -120,29 +121,34 @@ PlanResult plan(PlanningContext& ctx, const Point& from, const Point& to, const 
   int start = ctx.locator.locate(from.x(), from.y(), heightHint(from));
   Point start_point = start >= 0 ? pointOnCell(itm, start, from.x(), from.y()) : from;
   const bool start_ok = start >= 0 && ctx.cost->cellTraversable(start) && ctx.clearance.clear(start_point, itm.centroid[start], hw);
-  std::vector<std::pair<int, double>> starts;
+  SearchStarts starts;
   if (start_ok) {
-    starts.emplace_back(start, 0.0);
+    starts.cells = {{start, 0.0}};
   } else {
-    BinSet bins(0.1);
-    double first = -1;  // candidates up to 1 m beyond the nearest good cell: enough to leave a pocket
+    // Every cell near the start is a candidate, entered at ten times its distance (a snap must
+    // not become a free jump towards the goal): the search takes the nearest one that leads on,
+    // not a nearer one in an isolated pocket, and asks whether the rover may stand on a
+    // candidate only when it gets there. Each candidate costs at least 10 d >= its distance
+    // plus 9 times the nearest candidate's: the heuristic's anchor and offset.
+    starts.check_traversable = true;
+    starts.anchor = Point(from.x(), from.y(), 0);
     for (int c : ctx.locator.cellsNear(from.x(), from.y(), o.start_snap_radius_m)) {
       const Point& q = itm.centroid[c];
-      const double d = std::hypot(q.x() - from.x(), q.y() - from.y());
-      if (first >= 0 && d > first + 1.0) break;
       if (std::isfinite(from.z()) && std::abs(q.z() - from.z()) > o.start_snap_max_dz_m) continue;
-      if (bins.contains(q) || !ctx.cost->cellTraversable(c)) continue;
-      bins.insert(q);
-      if (first < 0) first = d;
-      starts.emplace_back(c, 10 * d);
+      const double d = std::hypot(q.x() - from.x(), q.y() - from.y());
+      if (starts.cells.empty()) starts.offset = 9 * d;
+      starts.cells.emplace_back(c, 10 * d);
     }
-    if (starts.empty()) {
-      return finish(start < 0 ? PlanStatus::start_outside_map : PlanStatus::start_not_traversable,
-                    fmt::format("start ({:.2f}, {:.2f}) is {} and no traversable cell lies within {:.1f} m", from.x(), from.y(),
-                                start < 0 ? "outside the map" : "not traversable", o.start_snap_radius_m));
-    }
+  }
+  auto startError = [&] {
+    return finish(start < 0 ? PlanStatus::start_outside_map : PlanStatus::start_not_traversable,
+                  fmt::format("start ({:.2f}, {:.2f}) is {} and no traversable cell lies within {:.1f} m", from.x(), from.y(),
+                              start < 0 ? "outside the map" : "not traversable", o.start_snap_radius_m));
+  };
+  if (starts.cells.empty()) return startError();
+  if (!start_ok) {
     r.start_requested = start_point;
-    if (!std::isfinite(r.start_requested->z())) r.start_requested->z() = itm.centroid[starts.front().first].z();
+    if (!std::isfinite(r.start_requested->z())) r.start_requested->z() = itm.centroid[starts.cells.front().first].z();
   }
   const int goal = ctx.locator.locate(to.x(), to.y(), heightHint(to));
   if (goal < 0) return finish(PlanStatus::goal_outside_map, fmt::format("goal ({:.2f}, {:.2f}) is outside the map", to.x(), to.y()));
@@ -160,6 +166,11 @@ PlanResult plan(PlanningContext& ctx, const Point& from, const Point& to, const 
   const SearchResult s = searchCells(itm, *ctx.cost, starts, goal, o.algorithm, stop);
   r.stats.nodes_expanded = s.nodes_expanded;
   if (s.cancelled) return finish(PlanStatus::cancelled, "search stopped by the cancel condition or time limit");
+  if (!s.found && starts.check_traversable && !s.start_accepted) {
+    // Failures can afford the full check: no candidate at all, or none the search could reach.
+    const bool any = std::any_of(starts.cells.begin(), starts.cells.end(), [&](const auto& c) { return ctx.cost->cellTraversable(c.first); });
+    if (!any) return startError();
+  }
   if (!s.found) return finish(PlanStatus::no_path, "no traversable path links the start to the goal");
   r.cells = s.cells;
   if (!start_ok) start_point = itm.centroid[r.cells.front()];

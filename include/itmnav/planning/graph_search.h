@@ -1,6 +1,14 @@
 // Generic best-first search over the cell graph (triangles are nodes, shared edges are graph
 // edges): A* with the Euclidean heuristic, or Dijkstra (heuristic zero). Binary heap with lazy
 // deletion; edge costs from a CostModel, looked up lazily.
+//
+// The search runs backwards, from the goal towards the start(s), pricing each edge as the move
+// towards the goal. The optimum is the same as forwards; what changes is where the work goes.
+// A scan ITM is densest around its own origin, where a rover's plans begin: ~40k of a
+// full-resolution sick360 ITM's ~190k cells lie within 2 m of the mast. Forwards, A* expands the
+// whole disk around its source whose g + h stays under the optimum, which with costs 1.5-2x the
+// distance is all of that dense field; backwards, the dense field is at the search's target,
+// where A* only expands a cone opening towards the goal.
 #pragma once
 
 #include <functional>
@@ -16,22 +24,35 @@ SearchAlgorithm parseSearchAlgorithm(const std::string& name);
 struct SearchResult {
   bool found = false;
   bool cancelled = false;
+  bool start_accepted = true;   ///< false when starts were checked and none the search reached passed
   std::vector<int> cells;       ///< start ... goal
-  double cost = 0;
+  double cost = 0;              ///< including the chosen start's initial cost
   std::size_t nodes_expanded = 0;
+};
+
+/// Where a path may begin: cells, each with an initial cost (>= 0).
+struct SearchStarts {
+  std::vector<std::pair<int, double>> cells;
+  /// The A* heuristic is the xy distance to `anchor` plus `offset`, so every start's initial
+  /// cost must be at least its centroid's xy distance to the anchor plus the offset.
+  /// NaN: the first start's centroid.
+  Point anchor = Point::Constant(std::numeric_limits<double>::quiet_NaN());
+  double offset = 0;
+  /// Use a start only if cost.cellTraversable says so, asked when the search reaches it (the
+  /// blind-spot candidates are hundreds; checking them all up front cost more than the search).
+  bool check_traversable = false;
 };
 
 /// Lowest-cost cell sequence from `start` to `goal`. `cancel` is polled every 256 expansions.
 SearchResult searchCells(const terrain::Itm& itm, CostModel& cost, int start, int goal, SearchAlgorithm algorithm,
                          const std::function<bool()>& cancel = {});
 
-/// The same from several start cells, each with an initial cost (>= 0); the path begins at
-/// whichever start gives the lowest total.
-SearchResult searchCells(const terrain::Itm& itm, CostModel& cost, const std::vector<std::pair<int, double>>& starts, int goal,
+/// The same from several start cells; the path begins at whichever start gives the lowest total.
+SearchResult searchCells(const terrain::Itm& itm, CostModel& cost, const SearchStarts& starts, int goal,
                          SearchAlgorithm algorithm, const std::function<bool()>& cancel = {});
 
-/// Cost of the cheapest way from every cell to `goal` (Dijkstra backwards: each edge priced as
-/// the move towards the goal); infinity where the goal cannot be reached.
+/// Cost of the cheapest way from every cell to `goal` (the same backward search, run to the
+/// end); infinity where the goal cannot be reached.
 std::vector<double> costToGoal(const terrain::Itm& itm, CostModel& cost, int goal);
 
 }  // namespace itmnav::planning
