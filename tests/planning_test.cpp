@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "itmnav/planning/footprint_grid.h"
+#include "itmnav/planning/cell_locator.h"
 #include "itmnav/planning/planner.h"
 #include "itmnav/sim/random.h"
 #include "planning_mesh.h"
@@ -152,6 +153,74 @@ TEST(PlanningSearch, AStarAndDijkstraReturnTheSameCost) {
   }
   EXPECT_EQ(compared, 6 * 3 * 8);
   EXPECT_GT(with_path, compared / 3);  // the oracle compared real paths, not only failures
+}
+
+TEST(PlanningSearch, SeveralStartsCheckedLazilyMatchTheBestSingleStart) {
+  // The planner's blind-spot start: every cell within a radius is a start at 10x its distance,
+  // checked for traversability when reached. Oracle: the best of the single-start searches.
+  const std::uint64_t seed = 4242;
+  std::printf("seed %llu\n", static_cast<unsigned long long>(seed));
+  int with_path = 0;
+  for (int m = 0; m < 4; ++m) {
+    const terrain::Itm itm = randomTerrain(sim::hashCombine(seed, m));
+    const planning::CellLocator locator(itm);
+    sim::Rng rng(sim::hashCombine(seed, 50 + m));
+    for (int q = 0; q < 12; ++q) {
+      auto cost = planning::makeCostModel(CostKind::footprint, itm, {});
+      const Point from(rng.uniform(0.5, 5.5), rng.uniform(0.5, 5.5), 0);
+      int goal = rng.uniformInt(0, static_cast<int>(itm.cellCount()) - 1);
+      for (int tries = 0; tries < 50 && !cost->cellTraversable(goal); ++tries) goal = rng.uniformInt(0, static_cast<int>(itm.cellCount()) - 1);
+      planning::SearchStarts starts;
+      starts.check_traversable = true;
+      starts.anchor = from;
+      auto initial = [&](int c) {
+        const double d = std::hypot(itm.centroid[c].x() - from.x(), itm.centroid[c].y() - from.y());
+        return d <= 0.8 ? 10 * d : std::numeric_limits<double>::infinity();
+      };
+      const auto nearest = locator.nearestCell(from.x(), from.y(), 0.8, [&](int c) { return std::isfinite(initial(c)); });
+      ASSERT_GE(nearest.first, 0);
+      starts.initial_cost = initial;
+      starts.offset = 9 * nearest.second;
+      double oracle = std::numeric_limits<double>::infinity();
+      for (int c : locator.cellsNear(from.x(), from.y(), 0.8)) {
+        if (!cost->cellTraversable(c)) continue;
+        const auto one = planning::searchCells(itm, *cost, c, goal, planning::SearchAlgorithm::dijkstra);
+        if (one.found) oracle = std::min(oracle, one.cost + initial(c));
+      }
+      for (auto algorithm : {planning::SearchAlgorithm::astar, planning::SearchAlgorithm::dijkstra}) {
+        const auto r = planning::searchCells(itm, *cost, starts, goal, algorithm);
+        ASSERT_EQ(r.found, std::isfinite(oracle)) << "mesh " << m << " query " << q;
+        if (!r.found) continue;
+        EXPECT_NEAR(r.cost, oracle, 1e-9 * oracle) << "mesh " << m << " query " << q;
+        EXPECT_TRUE(cost->cellTraversable(r.cells.front()));
+        EXPECT_EQ(r.cells.back(), goal);
+        with_path += algorithm == planning::SearchAlgorithm::astar;
+      }
+    }
+  }
+  std::printf("%d of 48 queries found a path\n", with_path);
+  EXPECT_GE(with_path, 12);  // the oracle compared real paths, not only failures
+}
+
+TEST(PlanningLocator, NearestCellIsTheBruteForceNearest) {
+  const terrain::Itm itm = randomTerrain(99);
+  const planning::CellLocator locator(itm);
+  sim::Rng rng(5);
+  for (int q = 0; q < 200; ++q) {
+    const double x = rng.uniform(-1, 7), y = rng.uniform(-1, 7), radius = rng.uniform(0.05, 2);
+    auto accept = [&](int c) { return c % 3 != 0; };
+    int best = -1;
+    double best_d = std::numeric_limits<double>::infinity();
+    for (std::size_t c = 0; c < itm.cellCount(); ++c) {
+      const double d = std::hypot(itm.centroid[c].x() - x, itm.centroid[c].y() - y);
+      if (d <= radius && d < best_d && accept(static_cast<int>(c))) best = static_cast<int>(c), best_d = d;
+    }
+    const auto found = locator.nearestCell(x, y, radius, accept);
+    ASSERT_EQ(found.first >= 0, best >= 0) << "query " << q;
+    if (best >= 0) {
+      EXPECT_DOUBLE_EQ(found.second, best_d) << "query " << q;
+    }
+  }
 }
 
 TEST(PlanningPlan, CorridorSegmentsAreInsideWithClearance) {

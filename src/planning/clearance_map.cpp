@@ -86,17 +86,24 @@ ClearanceMap::ClearanceMap(const terrain::Itm& itm, const RoverModel& rover)
 
 double ClearanceMap::clearance(const Point& a, const Point& b, double limit, double stop_below) const {
   if (edges_.empty()) return limit;
-  const int i0 = std::max(0, static_cast<int>(std::floor((std::min(a.x(), b.x()) - limit - x0_) / bin_)));
-  const int i1 = std::min(nx_ - 1, static_cast<int>(std::floor((std::max(a.x(), b.x()) + limit - x0_) / bin_)));
-  const int j0 = std::max(0, static_cast<int>(std::floor((std::min(a.y(), b.y()) - limit - y0_) / bin_)));
-  const int j1 = std::min(ny_ - 1, static_cast<int>(std::floor((std::max(a.y(), b.y()) + limit - y0_) / bin_)));
+  const double qx0 = std::min(a.x(), b.x()), qx1 = std::max(a.x(), b.x());
+  const double qy0 = std::min(a.y(), b.y()), qy1 = std::max(a.y(), b.y());
+  const int i0 = std::max(0, static_cast<int>(std::floor((qx0 - limit - x0_) / bin_)));
+  const int i1 = std::min(nx_ - 1, static_cast<int>(std::floor((qx1 + limit - x0_) / bin_)));
+  const int j0 = std::max(0, static_cast<int>(std::floor((qy0 - limit - y0_) / bin_)));
+  const int j1 = std::min(ny_ - 1, static_cast<int>(std::floor((qy1 + limit - y0_) / bin_)));
+  const bool point = qx0 == qx1 && qy0 == qy1;
   double best = limit;
   for (int j = j0; j <= j1; ++j)
     for (int i = i0; i <= i1; ++i) {
       const int bin = j * nx_ + i;
       for (int k = start_[bin]; k < start_[bin + 1]; ++k) {
         const auto& e = edges_[items_[k]];
-        best = std::min(best, segmentSegmentXy(a, b, e[0], e[1]));
+        // The gap between the two boxes bounds the distance from below.
+        const double dx = std::max({0.0, std::min(e[0].x(), e[1].x()) - qx1, qx0 - std::max(e[0].x(), e[1].x())});
+        const double dy = std::max({0.0, std::min(e[0].y(), e[1].y()) - qy1, qy0 - std::max(e[0].y(), e[1].y())});
+        if (dx * dx + dy * dy >= best * best) continue;
+        best = std::min(best, point ? pointSegmentXy(a, e[0], e[1]) : segmentSegmentXy(a, b, e[0], e[1]));
         if (best == 0 || best < stop_below) return best;
       }
     }

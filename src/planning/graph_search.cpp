@@ -32,15 +32,19 @@ Backward searchBackward(const terrain::Itm& itm, CostModel& cost, const SearchSt
   Point anchor = Point::Zero();
   double offset = 0;
   if (starts) {
-    if (starts->cells.empty()) throw InvalidArgument("searchCells: no start");
-    initial.assign(n, kInf);
-    for (const auto& [c, g0] : starts->cells) {
-      if (c < 0 || c >= n || !(g0 >= 0)) throw InvalidArgument("searchCells: a start is not a cell or has a negative cost");
-      initial[c] = std::min(initial[c], g0);
+    if (starts->cells.empty() && !starts->initial_cost) throw InvalidArgument("searchCells: no start");
+    if (!starts->initial_cost) {
+      initial.assign(n, kInf);
+      for (const auto& [c, g0] : starts->cells) {
+        if (c < 0 || c >= n || !(g0 >= 0)) throw InvalidArgument("searchCells: a start is not a cell or has a negative cost");
+        initial[c] = std::min(initial[c], g0);
+      }
     }
+    if (std::isnan(starts->anchor.x()) && starts->cells.empty()) throw InvalidArgument("searchCells: starts without an anchor");
     anchor = std::isnan(starts->anchor.x()) ? itm.centroid[starts->cells.front().first] : starts->anchor;
     offset = starts->offset;
   }
+  auto initialCost = [&](int c) { return starts->initial_cost ? starts->initial_cost(c) : initial[c]; };
   const bool astar = starts && algorithm == SearchAlgorithm::astar;
   // Admissible and consistent: every edge costs at least the distance between the centroids,
   // and every start's initial cost is at least its centroid's xy distance to the anchor plus
@@ -64,10 +68,11 @@ Backward searchBackward(const terrain::Itm& itm, CostModel& cost, const SearchSt
     if (closed[c]) continue;
     closed[c] = 1;
     ++r.nodes_expanded;
-    if (starts && std::isfinite(initial[c]) && b.g[c] + initial[c] < best) {
-      if (!starts->check_traversable || cost.cellTraversable(c)) {
+    if (starts) {
+      const double g0 = initialCost(c);
+      if (b.g[c] + g0 < best && (!starts->check_traversable || cost.cellTraversable(c))) {
         r.start_accepted = true;
-        best = b.g[c] + initial[c];
+        best = b.g[c] + g0;
         best_start = c;
       }
     }

@@ -22,11 +22,13 @@ class ClearedCost : public CostModel {
   ClearedCost(std::unique_ptr<CostModel> inner, const terrain::Itm& itm, const ClearanceMap& clearance, double half_width)
       : inner_(std::move(inner)), itm_(itm), clearance_(clearance), half_width_(half_width) {}
   double edgeCost(int i, int j) override {
+    const double ci = centroidClearance(i), cj = centroidClearance(j);
+    if (ci < half_width_ || cj < half_width_) return kInf;  // both segments end at a centroid
     const Point m = portalMidpoint(itm_, i, j);
     // Clearance is 1-Lipschitz: a centroid with margin to spare clears any segment shorter than
     // the margin without a query.
-    const bool quick = centroidClearance(i) >= half_width_ + (m - itm_.centroid[i]).head<2>().norm() &&
-                       centroidClearance(j) >= half_width_ + (m - itm_.centroid[j]).head<2>().norm();
+    const bool quick = ci >= half_width_ + (m - itm_.centroid[i]).head<2>().norm() &&
+                       cj >= half_width_ + (m - itm_.centroid[j]).head<2>().norm();
     if (!quick && (!clearance_.clear(itm_.centroid[i], m, half_width_) || !clearance_.clear(m, itm_.centroid[j], half_width_)))
       return kInf;
     return inner_->edgeCost(i, j);
@@ -114,14 +116,12 @@ PlanResult plan(PlanningContext& ctx, const Point& from, const Point& to, const 
   r.stats.euclidean_m = std::hypot(to.x() - from.x(), to.y() - from.y());
 
   // Start: on a good cell, or moved to a good cell within the snap radius (the scan origin
-  // usually sits in the sensor's blind spot under the mast). Every good cell near the start is
-  // a candidate, one per 10 cm bin, entered at ten times its distance (a snap must not become a
-  // free jump towards the goal): the search picks the nearest one that leads on, not a nearer
-  // one in an isolated pocket.
+  // usually sits in the sensor's blind spot under the mast).
   int start = ctx.locator.locate(from.x(), from.y(), heightHint(from));
   Point start_point = start >= 0 ? pointOnCell(itm, start, from.x(), from.y()) : from;
   const bool start_ok = start >= 0 && ctx.cost->cellTraversable(start) && ctx.clearance.clear(start_point, itm.centroid[start], hw);
   SearchStarts starts;
+  std::pair<int, double> nearest(-1, kInf);  // the nearest candidate when the start is snapped
   if (start_ok) {
     starts.cells = {{start, 0.0}};
   } else {
@@ -132,12 +132,17 @@ PlanResult plan(PlanningContext& ctx, const Point& from, const Point& to, const 
     // plus 9 times the nearest candidate's: the heuristic's anchor and offset.
     starts.check_traversable = true;
     starts.anchor = Point(from.x(), from.y(), 0);
-    for (int c : ctx.locator.cellsNear(from.x(), from.y(), o.start_snap_radius_m)) {
+    const double radius = o.start_snap_radius_m, max_dz = o.start_snap_max_dz_m;
+    const auto initial = [&itm, from, radius, max_dz](int c) {
       const Point& q = itm.centroid[c];
-      if (std::isfinite(from.z()) && std::abs(q.z() - from.z()) > o.start_snap_max_dz_m) continue;
       const double d = std::hypot(q.x() - from.x(), q.y() - from.y());
-      if (starts.cells.empty()) starts.offset = 9 * d;
-      starts.cells.emplace_back(c, 10 * d);
+      if (d > radius || (std::isfinite(from.z()) && std::abs(q.z() - from.z()) > max_dz)) return kInf;
+      return 10 * d;
+    };
+    nearest = ctx.locator.nearestCell(from.x(), from.y(), radius, [&](int c) { return std::isfinite(initial(c)); });
+    if (nearest.first >= 0) {
+      starts.initial_cost = initial;
+      starts.offset = 9 * nearest.second;
     }
   }
   auto startError = [&] {
@@ -145,10 +150,10 @@ PlanResult plan(PlanningContext& ctx, const Point& from, const Point& to, const 
                   fmt::format("start ({:.2f}, {:.2f}) is {} and no traversable cell lies within {:.1f} m", from.x(), from.y(),
                               start < 0 ? "outside the map" : "not traversable", o.start_snap_radius_m));
   };
-  if (starts.cells.empty()) return startError();
+  if (starts.cells.empty() && !starts.initial_cost) return startError();
   if (!start_ok) {
     r.start_requested = start_point;
-    if (!std::isfinite(r.start_requested->z())) r.start_requested->z() = itm.centroid[starts.cells.front().first].z();
+    if (!std::isfinite(r.start_requested->z())) r.start_requested->z() = itm.centroid[nearest.first].z();
   }
   const int goal = ctx.locator.locate(to.x(), to.y(), heightHint(to));
   if (goal < 0) return finish(PlanStatus::goal_outside_map, fmt::format("goal ({:.2f}, {:.2f}) is outside the map", to.x(), to.y()));
@@ -168,7 +173,8 @@ PlanResult plan(PlanningContext& ctx, const Point& from, const Point& to, const 
   if (s.cancelled) return finish(PlanStatus::cancelled, "search stopped by the cancel condition or time limit");
   if (!s.found && starts.check_traversable && !s.start_accepted) {
     // Failures can afford the full check: no candidate at all, or none the search could reach.
-    const bool any = std::any_of(starts.cells.begin(), starts.cells.end(), [&](const auto& c) { return ctx.cost->cellTraversable(c.first); });
+    const std::vector<int> near = ctx.locator.cellsNear(from.x(), from.y(), o.start_snap_radius_m);
+    const bool any = std::any_of(near.begin(), near.end(), [&](int c) { return std::isfinite(starts.initial_cost(c)) && ctx.cost->cellTraversable(c); });
     if (!any) return startError();
   }
   if (!s.found) return finish(PlanStatus::no_path, "no traversable path links the start to the goal");

@@ -2,6 +2,7 @@
 // centroid lies near a point. A uniform grid of triangle bounding boxes in the xy-plane.
 #pragma once
 
+#include <functional>
 #include <optional>
 #include <vector>
 
@@ -22,6 +23,10 @@ class CellLocator {
 
   /// Cells whose centroid lies within `radius` (xy distance) of (x, y), nearest first.
   std::vector<int> cellsNear(double x, double y, double radius) const;
+
+  /// The cell with the nearest centroid (xy) within `radius` that `accept` takes, and its
+  /// distance; {-1, infinity} when none. Bins are visited ring by ring, nearest first.
+  std::pair<int, double> nearestCell(double x, double y, double radius, const std::function<bool(int)>& accept) const;
 
  private:
   template <class F>

@@ -33,6 +33,9 @@ struct SearchResult {
 /// Where a path may begin: cells, each with an initial cost (>= 0).
 struct SearchStarts {
   std::vector<std::pair<int, double>> cells;
+  /// Instead of `cells`: any cell's initial cost (infinity: not a start), asked when the
+  /// search reaches the cell. Near a sick360's mast 2 m hold ~130k cells of a full ITM.
+  std::function<double(int)> initial_cost;
   /// The A* heuristic is the xy distance to `anchor` plus `offset`, so every start's initial
   /// cost must be at least its centroid's xy distance to the anchor plus the offset.
   /// NaN: the first start's centroid.
