@@ -117,22 +117,31 @@ std::pair<int, double> CellLocator::nearestCell(double x, double y, double radiu
   if (items_.empty()) return best;
   const int ci = static_cast<int>(std::floor((x - x0_) / bin_)), cj = static_cast<int>(std::floor((y - y0_) / bin_));
   const int rings = static_cast<int>(std::ceil(radius / bin_)) + 1;
+  std::vector<std::pair<double, int>> ring;
   for (int k = 0; k <= rings; ++k) {
     // Bins of ring k are at least (k - 1) bins away from (x, y).
     if (best.first >= 0 && best.second <= (k - 1) * bin_) break;
+    ring.clear();
     for (int j = cj - k; j <= cj + k; ++j) {
       if (j < 0 || j >= ny_) continue;
       const bool edge_row = j == cj - k || j == cj + k;
-      for (int i = ci - k; i <= ci + k; i += edge_row ? 1 : 2 * k) {
-        if (i >= 0 && i < nx_) {
-          const int b = j * nx_ + i;
-          for (int q = start_[b]; q < start_[b + 1]; ++q) {
-            const int t = items_[q];
-            const double d = std::hypot(itm_.centroid[t].x() - x, itm_.centroid[t].y() - y);
-            if (d <= radius && d < best.second && accept(t)) best = {t, d};
-          }
+      for (int i = ci - k; i <= ci + k; i += (edge_row || k == 0) ? 1 : 2 * k) {
+        if (i < 0 || i >= nx_) continue;
+        const int b = j * nx_ + i;
+        for (int q = start_[b]; q < start_[b + 1]; ++q) {
+          const int t = items_[q];
+          const double d = std::hypot(itm_.centroid[t].x() - x, itm_.centroid[t].y() - y);
+          if (d <= radius && d < best.second) ring.emplace_back(d, t);
         }
-        if (k == 0) break;
+      }
+    }
+    // Nearest first, so `accept` (which may be costly) is asked as few times as possible.
+    std::sort(ring.begin(), ring.end());
+    for (const auto& [d, t] : ring) {
+      if (d >= best.second) break;
+      if (accept(t)) {
+        best = {t, d};
+        break;
       }
     }
   }

@@ -128,29 +128,27 @@ PlanResult plan(PlanningContext& ctx, const Point& from, const Point& to, const 
     // Every cell near the start is a candidate, entered at ten times its distance (a snap must
     // not become a free jump towards the goal): the search takes the nearest one that leads on,
     // not a nearer one in an isolated pocket, and asks whether the rover may stand on a
-    // candidate only when it gets there. Each candidate costs at least 10 d >= its distance
-    // plus 9 times the nearest candidate's: the heuristic's anchor and offset.
+    // candidate only when it gets there. A usable candidate lies no nearer than the nearest
+    // traversable one, at d0, so it costs 10 d >= d + 9 d0: the heuristic's anchor and offset.
     starts.check_traversable = true;
     starts.anchor = Point(from.x(), from.y(), 0);
     const double radius = o.start_snap_radius_m, max_dz = o.start_snap_max_dz_m;
-    const auto initial = [&itm, from, radius, max_dz](int c) {
+    starts.initial_cost = [&itm, from, radius, max_dz](int c) {
       const Point& q = itm.centroid[c];
       const double d = std::hypot(q.x() - from.x(), q.y() - from.y());
       if (d > radius || (std::isfinite(from.z()) && std::abs(q.z() - from.z()) > max_dz)) return kInf;
       return 10 * d;
     };
-    nearest = ctx.locator.nearestCell(from.x(), from.y(), radius, [&](int c) { return std::isfinite(initial(c)); });
-    if (nearest.first >= 0) {
-      starts.initial_cost = initial;
-      starts.offset = 9 * nearest.second;
-    }
+    nearest = ctx.locator.nearestCell(from.x(), from.y(), radius,
+                                      [&](int c) { return std::isfinite(starts.initial_cost(c)) && ctx.cost->cellTraversable(c); });
+    starts.offset = 9 * nearest.second;
   }
   auto startError = [&] {
     return finish(start < 0 ? PlanStatus::start_outside_map : PlanStatus::start_not_traversable,
                   fmt::format("start ({:.2f}, {:.2f}) is {} and no traversable cell lies within {:.1f} m", from.x(), from.y(),
                               start < 0 ? "outside the map" : "not traversable", o.start_snap_radius_m));
   };
-  if (starts.cells.empty() && !starts.initial_cost) return startError();
+  if (!start_ok && nearest.first < 0) return startError();
   if (!start_ok) {
     r.start_requested = start_point;
     if (!std::isfinite(r.start_requested->z())) r.start_requested->z() = itm.centroid[nearest.first].z();
@@ -171,12 +169,6 @@ PlanResult plan(PlanningContext& ctx, const Point& from, const Point& to, const 
   const SearchResult s = searchCells(itm, *ctx.cost, starts, goal, o.algorithm, stop);
   r.stats.nodes_expanded = s.nodes_expanded;
   if (s.cancelled) return finish(PlanStatus::cancelled, "search stopped by the cancel condition or time limit");
-  if (!s.found && starts.check_traversable && !s.start_accepted) {
-    // Failures can afford the full check: no candidate at all, or none the search could reach.
-    const std::vector<int> near = ctx.locator.cellsNear(from.x(), from.y(), o.start_snap_radius_m);
-    const bool any = std::any_of(near.begin(), near.end(), [&](int c) { return std::isfinite(starts.initial_cost(c)) && ctx.cost->cellTraversable(c); });
-    if (!any) return startError();
-  }
   if (!s.found) return finish(PlanStatus::no_path, "no traversable path links the start to the goal");
   r.cells = s.cells;
   if (!start_ok) start_point = itm.centroid[r.cells.front()];
