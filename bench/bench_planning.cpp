@@ -2,7 +2,7 @@
 //   A* against Dijkstra (the paper: A* 3-6x faster), binned footprints against the exact
 //   cell-by-cell definition (the straightforward implementation), on a full-resolution ITM
 //   (~220k triangles), our bounded ITM (1.5 cm both ways) and a coarse one (~11k triangles).
-// Usage: bench_planning [--queries N] [--exact-full] [--itm full|bounded|coarse] [--variant NAME] [--json FILE]
+// Usage: bench_planning [--queries N] [--exact-full] [--itm full|bounded|coarse] [--variant NAME] [--area-term F] [--ka K] [--repeat N] [--json FILE]
 //   Scans: sick360 on the MET preset (seed 1) at three positions; goals at 5 m and 10 m from
 //   the scan origin, drawn with a fixed seed and kept when A* reaches them.
 #include <algorithm>
@@ -50,6 +50,7 @@ int main(int argc, char** argv) {
   std::string json_out, only, only_variant;
   planning::AreaTerm area = planning::AreaTerm::shape;
   double ka = 2.0;
+  int repeat = 1;
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--queries") && i + 1 < argc) queries = std::atoi(argv[++i]);
     else if (!std::strcmp(argv[i], "--exact-full")) exact_full = true;
@@ -58,8 +59,9 @@ int main(int argc, char** argv) {
     else if (!std::strcmp(argv[i], "--variant") && i + 1 < argc) only_variant = argv[++i];
     else if (!std::strcmp(argv[i], "--area-term") && i + 1 < argc) area = planning::parseAreaTerm(argv[++i]);
     else if (!std::strcmp(argv[i], "--ka") && i + 1 < argc) ka = std::atof(argv[++i]);
+    else if (!std::strcmp(argv[i], "--repeat") && i + 1 < argc) repeat = std::atoi(argv[++i]);
     else {
-      std::fprintf(stderr, "usage: bench_planning [--queries N] [--exact-full] [--itm full|bounded|coarse] [--variant NAME] [--json FILE]\n");
+      std::fprintf(stderr, "usage: bench_planning [--queries N] [--exact-full] [--itm full|bounded|coarse] [--variant NAME] [--area-term F] [--ka K] [--repeat N] [--json FILE]\n");
       return 2;
     }
   }
@@ -121,8 +123,11 @@ int main(int argc, char** argv) {
           o.rover.exact_footprint = v.exact;
           o.area_term = area;
           o.rover.ka = ka;
-          const planning::PlanResult r = planning::plan(c->itm, c->origin, g, o);  // a fresh context: nothing cached
-          q.push_back(r.stats.time_ms - r.stats.setup_ms);
+          planning::PlanResult r;
+          for (int k = 0; k < repeat; ++k) {
+            r = planning::plan(c->itm, c->origin, g, o);  // a fresh context: nothing cached
+            q.push_back(r.stats.time_ms - r.stats.setup_ms);
+          }
           s.push_back(r.stats.setup_ms);
           n.push_back(double(r.stats.nodes_expanded));
           found += r.status == planning::PlanStatus::ok;

@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "itmnav/core/planar.h"
 #include "itmnav/planning/footprint_grid.h"
 #include "itmnav/planning/cell_locator.h"
 #include "itmnav/planning/planner.h"
@@ -219,6 +220,45 @@ TEST(PlanningLocator, NearestCellIsTheBruteForceNearest) {
     ASSERT_EQ(found.first >= 0, best >= 0) << "query " << q;
     if (best >= 0) {
       EXPECT_DOUBLE_EQ(found.second, best_d) << "query " << q;
+    }
+  }
+}
+
+TEST(PlanningClearance, QueriesMatchTheBruteForceDistanceToHardEdges) {
+  // Hard edges of a holed terrain, listed independently: every boundary edge of a hole wider
+  // than min_hole_m (all the holes here are), and no wall cells (the terrain is gentle).
+  const terrain::Itm itm = randomTerrain(31);
+  planning::RoverModel rover;
+  rover.hard_cell_slope_deg = 89;
+  const planning::ClearanceMap map(itm, rover);
+  std::vector<std::array<Point, 2>> edges;
+  for (std::size_t t = 0; t < itm.cellCount(); ++t)
+    for (int k = 0; k < 3; ++k)
+      if (itm.neighbours[t][k] < 0) edges.push_back({itm.mesh.vertices[itm.mesh.triangles[t][k]], itm.mesh.vertices[itm.mesh.triangles[t][(k + 1) % 3]]});
+  ASSERT_EQ(map.hardEdgeCount(), edges.size());
+  auto brute = [&](const Point& a, const Point& b, double limit) {
+    double best = limit;
+    for (const auto& e : edges) {
+      // Dense sampling of ab against the exact point-segment distance: an upper bound within 1 mm.
+      for (int s = 0; s <= 200; ++s) best = std::min(best, pointSegmentXy(a + (b - a) * (s / 200.0), e[0], e[1]));
+    }
+    return best;
+  };
+  sim::Rng rng(12);
+  for (int q = 0; q < 150; ++q) {
+    const Point a(rng.uniform(-0.5, 6.5), rng.uniform(-0.5, 6.5), 0);
+    const Point b = q % 2 ? a : Point(a.x() + rng.uniform(-0.6, 0.6), a.y() + rng.uniform(-0.6, 0.6), 0);
+    const double limit = rng.uniform(0.1, 0.8);
+    const double got = map.clearance(a, b, limit), want = brute(a, b, limit);
+    EXPECT_LE(got, want + 1e-9) << "query " << q;
+    EXPECT_GE(got, want - 2e-3) << "query " << q;
+    // With stop_below the answer may stop early below it, and is the same above it.
+    const double early = map.clearance(a, b, limit, 0.5 * limit);
+    if (want < 0.5 * limit - 2e-3) {
+      EXPECT_LT(early, 0.5 * limit) << "query " << q;
+    }
+    if (got >= 0.5 * limit) {
+      EXPECT_EQ(early, got) << "query " << q;
     }
   }
 }

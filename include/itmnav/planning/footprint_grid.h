@@ -33,7 +33,13 @@ class FootprintGrid {
   double radius_, bin_ = 1, x0_ = 0, y0_ = 0;
   int nx_ = 0, ny_ = 0;
   std::vector<float> area_x_, area_y_, area_z_, zmin_, zmax_;
-  std::vector<std::pair<int, int>> disk_;  ///< (di, dj) offsets of the digital disk
+  struct Row {
+    int dj, half;  ///< the digital disk's row dj spans columns -half..half
+  };
+  std::vector<Row> rows_;
+  const float* prefixRow(int j);
+  std::vector<std::vector<float>> prefix_;  ///< per row, running sums of the area vectors (x, y, z interleaved)
+  std::vector<char> occupied_;   ///< the bin holds a vertex
   struct DiskSums {
     Vector normal;
     double hi, lo;  ///< bounds of normal . (p - (bin low corner, z = 0)) over the disk's vertices
