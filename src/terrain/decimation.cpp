@@ -12,7 +12,7 @@
 #include "itmnav/core/distance.h"
 #include "itmnav/core/errors.h"
 #include "itmnav/core/geometry.h"
-#include "edge_index.h"
+#include "segment_walk.h"
 
 namespace itmnav::terrain {
 namespace {
@@ -66,9 +66,9 @@ class Decimator {
     for (std::size_t h = 0; h < v_.size(); ++h) {
       const int a = v_[h], b = v_[nextHalf(static_cast<int>(h))];
       if (opp_[h] == kNone) on_boundary_[a] = on_boundary_[b] = 1;
-      if (a < b || opp_[h] == kNone) original_edges_.emplace_back(a, b);
     }
-    edge_index_ = std::make_unique<detail::EdgeIndex>(m_, original_edges_);
+    original_opp_ = opp_;
+    walk_ = std::make_unique<detail::SegmentWalk>(m_, original_opp_);
   }
 
   PolarMesh run(DecimationStats& st) {
@@ -296,8 +296,8 @@ class Decimator {
   /// The reverse direction. Between original vertices the original surface is linear, so it
   /// stays within the bound of a new triangle if its original vertices inside do (the forward
   /// check) and so do the points where original edges cross the new triangles' edges. Those
-  /// crossings are listed exactly through the edge index and measured against both triangles
-  /// sharing the crossed new edge.
+  /// crossings are listed exactly by walking the original mesh along each new edge and
+  /// measured against both triangles sharing the crossed new edge.
   double crossingError(const std::vector<std::array<int, 3>>& tris, const std::vector<int>& outer, double az, double bound) {
     edges_.clear();
     for (std::size_t i = 0; i < tris.size(); ++i) {
@@ -325,22 +325,20 @@ class Decimator {
     double worst = 0;
     for (const auto& e : edges_) {
       const Eigen::Vector2d A = param(e.a, az), B = param(e.b, az), ab = B - A;
-      edge_index_->alongSegment(A, B, [&](int id) {
-        if (worst > bound) return;
-        const auto [p, q] = original_edges_[static_cast<std::size_t>(id)];
-        if (p == e.a || p == e.b || q == e.a || q == e.b) return;
+      const bool inside = walk_->crossings(e.a, e.b, az, [&](int p, int q) {
         const Eigen::Vector2d P = param(p, az), d = param(q, az) - P;
         const double denom = cross2(d, ab);
-        if (std::abs(denom) < 1e-18) return;
-        const double t = cross2(A - P, ab) / denom, u = cross2(A - P, d) / denom;
-        if (t <= 0 || t >= 1 || u <= 0 || u >= 1) return;
+        if (std::abs(denom) < 1e-18) return true;
+        const double t = std::clamp(cross2(A - P, ab) / denom, 0.0, 1.0);
         const Point x = m_.mesh.vertices[p] + t * (m_.mesh.vertices[q] - m_.mesh.vertices[p]);
         // The original surface at x bounds both triangles on the new edge: each one's region
         // ends there, and linearity only holds with every corner of the overlay checked.
         double dist = errorAgainst(x, e.left);
         if (e.has_right) dist = std::max(dist, errorAgainst(x, e.right));
         worst = std::max(worst, dist);
+        return worst <= bound;
       });
+      if (!inside) return std::numeric_limits<double>::infinity();  // off the original mesh
       if (worst > bound) return worst;
     }
     return worst;
@@ -471,8 +469,8 @@ class Decimator {
   const DecimationOptions& o_;
   std::vector<int> v_, opp_, head_, next_point_, vhe_;
   std::vector<char> alive_, removed_, locked_, on_boundary_, outside_;
-  std::vector<std::pair<int, int>> original_edges_;
-  std::unique_ptr<detail::EdgeIndex> edge_index_;
+  std::vector<int> original_opp_;
+  std::unique_ptr<detail::SegmentWalk> walk_;
   std::vector<CrossEdge> edges_;
   std::vector<int> fan_outer_, point_fan_, ring_v_, ring_w_;
   static constexpr unsigned char kMaxFailures = 4;

@@ -1,0 +1,109 @@
+// Internal to decimation: the original mesh's edges that a segment between two of its vertices
+// crosses, found by walking the original triangles along the segment in the (azimuth,
+// elevation) plane. The work is the number of edges crossed; the binned edge index this
+// replaced visited every edge of every bin the segment passed (~45 % of decimation time).
+#pragma once
+
+#include <Eigen/Core>
+#include <vector>
+
+#include "itmnav/terrain/polar_mesh.h"
+
+namespace itmnav::terrain::detail {
+
+class SegmentWalk {
+ public:
+  /// `triangles` of the original mesh; `opposite` its half-edge twins (half-edge 3t + k runs
+  /// from corner k to corner k + 1 of triangle t; -1 on the boundary).
+  SegmentWalk(const PolarMesh& m, const std::vector<int>& opposite) : m_(m), opp_(opposite) {
+    const std::size_t nv = m.vertexCount(), nt = m.triangleCount();
+    first_.assign(nv + 1, 0);
+    for (const auto& t : m.mesh.triangles)
+      for (int k = 0; k < 3; ++k) ++first_[t[k] + 1];
+    for (std::size_t v = 0; v < nv; ++v) first_[v + 1] += first_[v];
+    corners_.resize(first_.back());
+    std::vector<int> fill(first_.begin(), first_.end() - 1);
+    for (std::size_t t = 0; t < nt; ++t)
+      for (int k = 0; k < 3; ++k) corners_[fill[m.mesh.triangles[t][k]]++] = static_cast<int>(3 * t + k);
+    if (nt > 0) {
+      const double az = m.azimuth[m.mesh.triangles[0][0]];
+      sign_ = orient(param(m.mesh.triangles[0][0], az), param(m.mesh.triangles[0][1], az), param(m.mesh.triangles[0][2], az)) > 0 ? 1 : -1;
+    }
+  }
+
+  /// Calls f(p, q) for each original edge (p, q) crossing the open segment a -> b (azimuths
+  /// unwrapped around `az`) until f returns false. Returns false when the walk cannot follow
+  /// the segment inside the original mesh (it leaves the mesh, or round-off), which the caller
+  /// treats as a refusal.
+  template <class F>
+  bool crossings(int a, int b, double az, F&& f) const {
+    const Eigen::Vector2d A = param(a, az), B = param(b, az), d = B - A;
+    auto side = [&](int v) { return sign_ * orient(A, B, param(v, az)); };
+    int u = a;  // a vertex on the segment, when the walk stands on one
+    int o = -1;  // else the half-edge it entered the current triangle through (left -> right)
+    for (int guard = 0; guard < 100000; ++guard) {
+      if (u >= 0) {
+        if (u == b) return true;
+        // Leave vertex u: the triangle whose corner at u contains the direction to b.
+        const Eigen::Vector2d U = param(u, az);
+        int next_u = -1, enter = -1;
+        for (int c = first_[u]; c < first_[u + 1] && next_u < 0 && enter < 0; ++c) {
+          const int h = corners_[c], t = h / 3, k = h % 3;
+          const int p = m_.mesh.triangles[t][(k + 1) % 3], q = m_.mesh.triangles[t][(k + 2) % 3];
+          const double sp = side(p), sq = side(q);
+          auto forward = [&](int v) { return (param(v, az) - U).dot(d) > 0; };
+          if (sp == 0 && forward(p)) next_u = p;
+          else if (sq == 0 && forward(q)) next_u = q;
+          else if (sp < 0 && sq > 0) enter = 3 * t + (k + 1) % 3;  // the half-edge p -> q
+        }
+        if (next_u >= 0) {
+          u = next_u;
+          continue;
+        }
+        if (enter < 0) return false;
+        const int p = m_.mesh.triangles[enter / 3][enter % 3], q = m_.mesh.triangles[enter / 3][(enter % 3 + 1) % 3];
+        if (!f(p, q)) return true;
+        o = opp_[enter];
+        u = -1;
+        if (o < 0) return false;
+        continue;
+      }
+      const int t = o / 3, k = o % 3;
+      const int left = m_.mesh.triangles[t][k], right = m_.mesh.triangles[t][(k + 1) % 3], r = m_.mesh.triangles[t][(k + 2) % 3];
+      if (r == b) return true;
+      const double sr = side(r);
+      int leave;
+      if (sr == 0) {
+        u = r;
+        continue;
+      } else if (sr < 0) {
+        if (!f(r, left)) return true;
+        leave = 3 * t + (k + 2) % 3;  // r -> left
+      } else {
+        if (!f(right, r)) return true;
+        leave = 3 * t + (k + 1) % 3;  // right -> r
+      }
+      o = opp_[leave];
+      if (o < 0) return false;
+    }
+    return false;
+  }
+
+  Eigen::Vector2d param(int v, double az_ref) const {
+    double d = m_.azimuth[v] - az_ref;
+    if (d > M_PI) d -= 2 * M_PI;
+    else if (d <= -M_PI) d += 2 * M_PI;
+    return {az_ref + d, m_.elevation[v]};
+  }
+
+ private:
+  static double orient(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const Eigen::Vector2d& c) {
+    return (b - a).x() * (c - a).y() - (b - a).y() * (c - a).x();
+  }
+  const PolarMesh& m_;
+  const std::vector<int>& opp_;
+  std::vector<int> first_, corners_;  ///< CSR: vertex -> its corners (half-edges leaving it)
+  double sign_ = 1;
+};
+
+}  // namespace itmnav::terrain::detail
