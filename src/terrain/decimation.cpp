@@ -194,14 +194,16 @@ class Decimator {
     const std::size_t k = star(v);
     if (k == 0) return {};
     const bool boundary = boundary_;
-    std::vector<int> hs(star_.begin(), star_.end());
+    std::vector<int>& hs = star_v_;
+    hs.assign(star_.begin(), star_.end());
     ring_.clear();
     for (int h : hs) ring_.push_back(v_[nextHalf(h)]);
     if (boundary) ring_.push_back(v_[prevHalf(hs.back())]);
     gatherPoints(v, hs);
     const double sign = meshSign(hs[0] / 3);
     // Nearest neighbour first; the first collapse within the bound is taken.
-    std::vector<std::pair<double, int>> order;
+    std::vector<std::pair<double, int>>& order = order_;
+    order.clear();
     auto offer = [&](int w) { order.emplace_back((m_.mesh.vertices[w] - m_.mesh.vertices[v]).squaredNorm(), w); };
     if (boundary) {
       offer(ring_.front());
@@ -273,12 +275,10 @@ class Decimator {
   double collapseError(int v, int w, const std::vector<int>& hs, bool boundary, double sign, double limit) {
     if (locked_[w]) return std::numeric_limits<double>::infinity();
     if (!fan(v, w, hs, boundary, sign, fan_)) return std::numeric_limits<double>::infinity();
-    std::vector<std::array<int, 3>> fan_copy = fan_;
-    const std::vector<int> ring_copy = ring_;
-    const bool ok = linkOk(w, boundary);
-    ring_ = ring_copy;
-    if (!ok) return std::numeric_limits<double>::infinity();
-    const std::vector<int> outer_copy = fan_outer_;
+    // linkOk walks w's star but leaves fan_, fan_outer_ and ring_ alone.
+    if (!linkOk(w, boundary)) return std::numeric_limits<double>::infinity();
+    const std::vector<std::array<int, 3>>& fan_copy = fan_;
+    const std::vector<int>& outer_copy = fan_outer_;
     const double bound = std::min(limit, o_.max_error_m);
     double worst = 0;
     const double az = m_.azimuth[w];
@@ -479,7 +479,8 @@ class Decimator {
   std::size_t live_triangles_ = 0;
   double max_assigned_ = 0;
   // Scratch.
-  std::vector<int> star_, ring_, points_, touched_;
+  std::vector<int> star_, ring_, points_, touched_, star_v_;
+  std::vector<std::pair<double, int>> order_;
   std::vector<std::array<int, 3>> fan_;
   bool boundary_ = false;
 };
