@@ -7,7 +7,8 @@
 #include <limits>
 #include <queue>
 #include <tuple>
-#include <unordered_map>
+
+#include <tbb/parallel_for.h>
 
 #include "itmnav/core/distance.h"
 #include "itmnav/core/errors.h"
@@ -42,9 +43,24 @@ struct CrossEdge {
   bool has_right;
 };
 
+/// Per-thread working storage of the evaluation and the collapse.
+struct Scratch {
+  std::vector<int> star, ring, points, touched, star_v, fan_outer, ring_v, ring_w, frontier, next_frontier;
+  std::vector<std::pair<double, int>> order;
+  std::vector<std::array<int, 3>> fan;
+  std::vector<CrossEdge> edges;
+  bool boundary = false;
+};
+
+/// What one greedy run achieved.
+struct Progress {
+  std::size_t removed = 0;  ///< triangles
+  double max_assigned = 0;
+};
+
 class Decimator {
  public:
-  Decimator(const PolarMesh& m, const DecimationOptions& o) : m_(m), o_(o) {
+  Decimator(const PolarMesh& m, const DecimationOptions& o) : m_(m), o_(o), corners_(m) {
     const std::size_t nv = m.vertexCount(), nt = m.triangleCount();
     v_.resize(3 * nt);
     opp_.assign(3 * nt, kNone);
@@ -59,7 +75,6 @@ class Decimator {
       for (int k = 0; k < 3; ++k) v_[3 * t + k] = m.mesh.triangles[t][k];
     }
     linkOpposites();
-    live_triangles_ = nt;
     on_boundary_.assign(nv, 0);
     outside_.assign(nv, 0);
     failures_.assign(nv, 0);
@@ -68,80 +83,159 @@ class Decimator {
       if (opp_[h] == kNone) on_boundary_[a] = on_boundary_[b] = 1;
     }
     original_opp_ = opp_;
-    walk_ = std::make_unique<detail::SegmentWalk>(m_, original_opp_);
+    walk_ = std::make_unique<detail::SegmentWalk>(m_, corners_, original_opp_);
   }
 
   PolarMesh run(DecimationStats& st) {
-    const std::size_t nt = m_.triangleCount();
+    const std::size_t nt = m_.triangleCount(), nv = m_.vertexCount();
     const auto target = static_cast<std::size_t>(std::ceil((1.0 - o_.target_ratio) * static_cast<double>(nt)));
-    // Nearly coplanar first (paper §4): the key is v's distance to the plane of its ring. The
-    // exact bound check runs when a vertex is popped; a vertex that fails waits until one of
-    // its neighbours changes.
+    const std::size_t to_remove = nt - std::min(nt, target);
+    // Phase 1: azimuth sectors in parallel, each trying only the vertices whose 2-ring lies in
+    // the sector. Such a collapse reads and writes only triangles with a corner in the sector
+    // and a sector's collapses never touch another's triangles, so the sectors share the mesh
+    // without locks and the result does not depend on the threads (the sectors are fixed).
+    // Phase 2: the rest (the vertices along the sector edges), in one greedy run.
+    const int sectors = nt >= kMinTrianglesPerSector * kSectors ? kSectors : 1;
+    assignSectors(sectors);
+    deferred_.assign(nv, 0);
+    Progress total;
+    if (sectors > 1) {
+      std::vector<std::vector<int>> seeds(sectors);
+      for (std::size_t v = 0; v < nv; ++v)
+        if (sector_of_[v] >= 0) seeds[sector_of_[v]].push_back(static_cast<int>(v));
+      std::vector<Progress> done(sectors);
+      tbb::parallel_for(0, sectors, [&](int k) {
+        Scratch s;
+        const std::size_t quota = to_remove * seeds[k].size() / std::max<std::size_t>(1, nv);
+        greedy(seeds[k], k, quota, s, done[k]);
+      });
+      for (const Progress& p : done) total.removed += p.removed, total.max_assigned = std::max(total.max_assigned, p.max_assigned);
+    } else {
+      std::fill(deferred_.begin(), deferred_.end(), 1);
+    }
+    std::vector<int> rest;
+    for (std::size_t v = 0; v < nv; ++v)
+      if (deferred_[v] && !removed_[v]) rest.push_back(static_cast<int>(v));
+    Progress last;
+    if (total.removed < to_remove) greedy(rest, -1, to_remove - total.removed, scratch_, last);
+    max_assigned_ = std::max(total.max_assigned, last.max_assigned);
+    st.reached_target = total.removed + last.removed >= to_remove;
+    return output(st);
+  }
+
+ private:
+  static constexpr int kSectors = 8;
+  static constexpr std::size_t kMinTrianglesPerSector = 5000;
+
+  /// Sectors of equal vertex count by azimuth (sector -1: none, all in phase 2).
+  void assignSectors(int sectors) {
+    const std::size_t nv = m_.vertexCount();
+    sector_of_.assign(nv, -1);
+    if (sectors <= 1) return;
+    std::vector<int> order;
+    for (std::size_t v = 0; v < nv; ++v)
+      if (vhe_[v] != kNone) order.push_back(static_cast<int>(v));
+    std::sort(order.begin(), order.end(), [&](int a, int b) { return m_.azimuth[a] < m_.azimuth[b]; });
+    for (std::size_t i = 0; i < order.size(); ++i) sector_of_[order[i]] = static_cast<int>(i * sectors / order.size());
+  }
+
+  /// Whether v's 2-ring lies in `sector` (always, for sector -1). Read ring by ring, so only
+  /// triangles with a corner in the sector are read.
+  bool owned(int v, int sector, Scratch& s) {
+    if (sector < 0) return true;
+    s.frontier.assign(1, v);
+    for (int level = 0; level < 2; ++level) {
+      s.next_frontier.clear();
+      for (int x : s.frontier) {
+        star(x, s);
+        for (int h : s.star) {
+          for (int y : {v_[nextHalf(h)], v_[prevHalf(h)]}) {
+            if (sector_of_[y] != sector) return false;
+            if (level == 0) s.next_frontier.push_back(y);
+          }
+        }
+      }
+      std::swap(s.frontier, s.next_frontier);
+    }
+    return true;
+  }
+
+  /// Nearly coplanar first (paper §4): the key is v's distance to the plane of its ring. The
+  /// exact bound check runs when a vertex is popped; a vertex that fails waits until one of
+  /// its neighbours changes. Stops once `quota` triangles are removed. In a sector, a vertex
+  /// it may not change (or left in the queue at the end) is deferred to phase 2.
+  void greedy(const std::vector<int>& seeds, int sector, std::size_t quota, Scratch& s, Progress& progress) {
     using Entry = std::tuple<double, int, unsigned>;
     std::priority_queue<Entry, std::vector<Entry>, std::greater<>> queue;
-    for (std::size_t v = 0; v < m_.vertexCount(); ++v) {
-      if (vhe_[v] == kNone || locked_[v]) continue;
-      queue.emplace(planarity(static_cast<int>(v)), static_cast<int>(v), version_[v]);
+    for (int v : seeds) {
+      if (vhe_[v] == kNone || locked_[v] || removed_[v]) continue;
+      if (!owned(v, sector, s)) {
+        deferred_[v] = 1;
+        continue;
+      }
+      queue.emplace(planarity(v, s), v, version_[v]);
     }
-    while (live_triangles_ > target && !queue.empty()) {
+    while (progress.removed < quota && !queue.empty()) {
       const auto [key, v, version] = queue.top();
       queue.pop();
       if (removed_[v] || version != version_[v] || key > o_.max_error_m) continue;
-      const Candidate c = evaluate(v);
+      if (!owned(v, sector, s)) {
+        deferred_[v] = 1;
+        continue;
+      }
+      const Candidate c = evaluate(v, s);
       if (c.error > o_.max_error_m) {
         // A vertex refused this often rarely succeeds later: stop trying (bounds the work).
         if (++failures_[v] >= kMaxFailures) locked_[v] = 1;
         continue;
       }
-      collapse(v, c.w);
-      for (int x : touched_) {
+      collapse(v, c.w, s, progress);
+      for (int x : s.touched) {
         if (removed_[x] || locked_[x]) continue;
         ++version_[x];
-        queue.emplace(planarity(x), x, version_[x]);
+        queue.emplace(planarity(x, s), x, version_[x]);
       }
     }
-    st.reached_target = live_triangles_ <= target;
-    return output(st);
+    if (sector < 0) return;
+    for (; !queue.empty(); queue.pop()) {
+      const auto [key, v, version] = queue.top();
+      if (!removed_[v] && version == version_[v]) deferred_[v] = 1;
+    }
   }
 
- private:
   void linkOpposites() {
-    std::unordered_map<std::uint64_t, int> half;
-    half.reserve(v_.size() * 2);
-    auto key = [](int a, int b) { return (static_cast<std::uint64_t>(a) << 32) | static_cast<std::uint32_t>(b); };
-    std::vector<int> incident(m_.vertexCount(), 0);
-    for (std::size_t h = 0; h < v_.size(); ++h) {
-      const int a = v_[h], b = v_[nextHalf(static_cast<int>(h))];
-      ++incident[a];
-      if (!half.emplace(key(a, b), static_cast<int>(h)).second) {
-        locked_[a] = locked_[b] = 1;  // the same directed edge twice: not a manifold, keep still
+    for (std::size_t v = 0; v < m_.vertexCount(); ++v) {
+      const int* c = corners_.corners.data();
+      const int begin = corners_.first[v], end = corners_.first[v + 1];
+      if (begin == end) continue;
+      vhe_[v] = c[begin];
+      for (int i = begin; i < end; ++i) {
+        const int h = c[i], b = v_[nextHalf(h)];
+        for (int j = i + 1; j < end; ++j)
+          if (v_[nextHalf(c[j])] == b) locked_[v] = locked_[b] = 1;  // the same directed edge twice: not a manifold, keep still
+        for (int j = corners_.first[b]; j < corners_.first[b + 1]; ++j)
+          if (v_[nextHalf(c[j])] == static_cast<int>(v)) opp_[h] = c[j];
       }
-      vhe_[a] = static_cast<int>(h);
-    }
-    for (std::size_t h = 0; h < v_.size(); ++h) {
-      const int a = v_[h], b = v_[nextHalf(static_cast<int>(h))];
-      const auto it = half.find(key(b, a));
-      if (it != half.end() && v_[nextHalf(it->second)] == a) opp_[h] = it->second;
     }
     // A vertex whose triangles do not form one fan (a "bow tie") is locked.
     for (std::size_t v = 0; v < m_.vertexCount(); ++v) {
       if (vhe_[v] == kNone || locked_[v]) continue;
-      if (static_cast<int>(star(static_cast<int>(v))) != incident[v]) locked_[v] = 1;
+      if (static_cast<int>(star(static_cast<int>(v), scratch_)) != corners_.first[v + 1] - corners_.first[v]) locked_[v] = 1;
     }
   }
 
-  /// Outgoing half-edges of v in fan order into star_; returns their count. boundary_ tells
-  /// whether the fan is open (then star_.front() is v's first boundary edge).
-  std::size_t star(int v) {
-    star_.clear();
+  /// Outgoing half-edges of v in fan order into s.star; returns their count. s.boundary tells
+  /// whether the fan is open (then s.star.front() is v's first boundary edge).
+  std::size_t star(int v, Scratch& s) {
+    s.star.clear();
     int h = vhe_[v];
     // Rotate one way until the boundary or back to the start...
     int start = h;
-    boundary_ = false;
+    s.boundary = false;
     while (true) {
       const int o = opp_[h];
       if (o == kNone) {
-        boundary_ = true;
+        s.boundary = true;
         break;
       }
       h = nextHalf(o);
@@ -150,29 +244,29 @@ class Decimator {
     // ...then collect the other way.
     start = h;
     while (true) {
-      star_.push_back(h);
+      s.star.push_back(h);
       const int o = opp_[prevHalf(h)];
       if (o == kNone || o == start) break;
       h = o;
-      if (star_.size() > 1000) break;  // cannot happen on a manifold fan
+      if (s.star.size() > 1000) break;  // cannot happen on a manifold fan
     }
-    return star_.size();
+    return s.star.size();
   }
 
   /// Distance from v to the plane through its ring's centroid with the star's area-weighted
   /// normal: not an error bound, just the order in which vertices are tried.
-  double planarity(int v) {
-    star(v);
+  double planarity(int v, Scratch& s) {
+    star(v, s);
     Point centre = Point::Zero();
     Vector normal = Vector::Zero();
     const Point& pv = m_.mesh.vertices[v];
-    for (int h : star_) {
+    for (int h : s.star) {
       const Point& a = m_.mesh.vertices[v_[nextHalf(h)]];
       const Point& b = m_.mesh.vertices[v_[prevHalf(h)]];
       normal += (a - pv).cross(b - pv);
       centre += a + b;
     }
-    centre /= 2.0 * static_cast<double>(star_.size());
+    centre /= 2.0 * static_cast<double>(s.star.size());
     const double n = normal.norm();
     return n > 0 ? std::abs(normal.dot(pv - centre)) / n : 0.0;
   }
@@ -190,53 +284,53 @@ class Decimator {
   }
 
   /// Worst error of collapsing v into each admissible neighbour; the best of them.
-  Candidate evaluate(int v) {
-    const std::size_t k = star(v);
+  Candidate evaluate(int v, Scratch& s) {
+    const std::size_t k = star(v, s);
     if (k == 0) return {};
-    const bool boundary = boundary_;
-    std::vector<int>& hs = star_v_;
-    hs.assign(star_.begin(), star_.end());
-    ring_.clear();
-    for (int h : hs) ring_.push_back(v_[nextHalf(h)]);
-    if (boundary) ring_.push_back(v_[prevHalf(hs.back())]);
-    gatherPoints(v, hs);
+    const bool boundary = s.boundary;
+    std::vector<int>& hs = s.star_v;
+    hs.assign(s.star.begin(), s.star.end());
+    s.ring.clear();
+    for (int h : hs) s.ring.push_back(v_[nextHalf(h)]);
+    if (boundary) s.ring.push_back(v_[prevHalf(hs.back())]);
+    gatherPoints(v, hs, s);
     const double sign = meshSign(hs[0] / 3);
     // Nearest neighbour first; the first collapse within the bound is taken.
-    std::vector<std::pair<double, int>>& order = order_;
+    std::vector<std::pair<double, int>>& order = s.order;
     order.clear();
     auto offer = [&](int w) { order.emplace_back((m_.mesh.vertices[w] - m_.mesh.vertices[v]).squaredNorm(), w); };
     if (boundary) {
-      offer(ring_.front());
-      offer(ring_.back());
+      offer(s.ring.front());
+      offer(s.ring.back());
     } else {
-      for (int w : ring_) offer(w);
+      for (int w : s.ring) offer(w);
     }
     std::sort(order.begin(), order.end());
     for (const auto& [d2, w] : order) {
-      const double e = collapseError(v, w, hs, boundary, sign, o_.max_error_m);
+      const double e = collapseError(v, w, hs, boundary, sign, o_.max_error_m, s);
       if (e <= o_.max_error_m) return {w, e};
     }
     return {};
   }
 
-  void gatherPoints(int v, const std::vector<int>& hs) {
-    points_.clear();
-    points_.push_back(v);
+  void gatherPoints(int v, const std::vector<int>& hs, Scratch& s) {
+    s.points.clear();
+    s.points.push_back(v);
     for (int h : hs) {
-      for (int p = head_[h / 3]; p != kNone; p = next_point_[p]) points_.push_back(p);
+      for (int p = head_[h / 3]; p != kNone; p = next_point_[p]) s.points.push_back(p);
     }
   }
 
   /// New fan triangles of collapse v -> w (corner order kept), or false if invalid.
-  bool fan(int v, int w, const std::vector<int>& hs, bool boundary, double sign, std::vector<std::array<int, 3>>& out) {
+  bool fan(int v, int w, const std::vector<int>& hs, bool boundary, double sign, std::vector<std::array<int, 3>>& out, Scratch& s) {
     out.clear();
-    fan_outer_.clear();
+    s.fan_outer.clear();
     for (int h : hs) {
       const int t = h / 3;
       const int a = v_[nextHalf(h)], b = v_[prevHalf(h)];
       if (a == w || b == w) continue;
       const int across = opp_[nextHalf(h)];  // the triangle beyond the edge a -> b
-      fan_outer_.push_back(across == kNone ? kNone : across / 3);
+      s.fan_outer.push_back(across == kNone ? kNone : across / 3);
       std::array<int, 3> tri = {v_[3 * t], v_[3 * t + 1], v_[3 * t + 2]};
       for (int& x : tri) x = x == v ? w : x;
       const double az = m_.azimuth[w];
@@ -250,39 +344,39 @@ class Decimator {
       // The new boundary edge must not leave the old region: v's boundary corner is convex
       // or straight (the triangle (v, first, last) has the mesh's orientation or none).
       const double az = m_.azimuth[v];
-      const double o = orient(param(v, az), param(ring_.front(), az), param(ring_.back(), az)) * sign;
-      const double scale = (param(ring_.front(), az) - param(v, az)).squaredNorm() + (param(ring_.back(), az) - param(v, az)).squaredNorm();
-      if (ring_.size() == 2 ? false : o < -1e-9 * scale) return false;
+      const double o = orient(param(v, az), param(s.ring.front(), az), param(s.ring.back(), az)) * sign;
+      const double scale = (param(s.ring.front(), az) - param(v, az)).squaredNorm() + (param(s.ring.back(), az) - param(v, az)).squaredNorm();
+      if (s.ring.size() == 2 ? false : o < -1e-9 * scale) return false;
     }
     return true;
   }
 
   /// Link condition: v and w share exactly the vertices of the triangles on edge v-w.
-  bool linkOk(int w, bool boundary) {
-    ring_v_.assign(ring_.begin(), ring_.end());
-    star(w);
-    const bool w_boundary = boundary_;
-    ring_w_.clear();
-    for (int h : star_) ring_w_.push_back(v_[nextHalf(h)]);
-    if (w_boundary && !star_.empty()) ring_w_.push_back(v_[prevHalf(star_.back())]);
+  bool linkOk(int w, bool boundary, Scratch& s) {
+    s.ring_v.assign(s.ring.begin(), s.ring.end());
+    star(w, s);
+    const bool w_boundary = s.boundary;
+    s.ring_w.clear();
+    for (int h : s.star) s.ring_w.push_back(v_[nextHalf(h)]);
+    if (w_boundary && !s.star.empty()) s.ring_w.push_back(v_[prevHalf(s.star.back())]);
     int shared = 0;
-    for (int a : ring_v_) {
-      if (a != w && std::find(ring_w_.begin(), ring_w_.end(), a) != ring_w_.end()) ++shared;
+    for (int a : s.ring_v) {
+      if (a != w && std::find(s.ring_w.begin(), s.ring_w.end(), a) != s.ring_w.end()) ++shared;
     }
     return shared == (boundary ? 1 : 2);
   }
 
-  double collapseError(int v, int w, const std::vector<int>& hs, bool boundary, double sign, double limit) {
+  double collapseError(int v, int w, const std::vector<int>& hs, bool boundary, double sign, double limit, Scratch& s) {
     if (locked_[w]) return std::numeric_limits<double>::infinity();
-    if (!fan(v, w, hs, boundary, sign, fan_)) return std::numeric_limits<double>::infinity();
-    // linkOk walks w's star but leaves fan_, fan_outer_ and ring_ alone.
-    if (!linkOk(w, boundary)) return std::numeric_limits<double>::infinity();
-    const std::vector<std::array<int, 3>>& fan_copy = fan_;
-    const std::vector<int>& outer_copy = fan_outer_;
+    if (!fan(v, w, hs, boundary, sign, s.fan, s)) return std::numeric_limits<double>::infinity();
+    // linkOk walks w's star but leaves s.fan, s.fan_outer and s.ring alone.
+    if (!linkOk(w, boundary, s)) return std::numeric_limits<double>::infinity();
+    const std::vector<std::array<int, 3>>& fan_copy = s.fan;
+    const std::vector<int>& outer_copy = s.fan_outer;
     const double bound = std::min(limit, o_.max_error_m);
     double worst = 0;
     const double az = m_.azimuth[w];
-    for (int p : points_) {
+    for (int p : s.points) {
       int which = -1;
       const double e = pointError(p, fan_copy, az, &which);
       // Only points cut off by a boundary collapse may lie outside every new triangle.
@@ -290,7 +384,7 @@ class Decimator {
       worst = std::max(worst, e);
       if (worst > bound) return worst;
     }
-    return std::max(worst, crossingError(fan_copy, outer_copy, az, bound));
+    return std::max(worst, crossingError(fan_copy, outer_copy, az, bound, s));
   }
 
   /// The reverse direction. Between original vertices the original surface is linear, so it
@@ -298,13 +392,13 @@ class Decimator {
   /// check) and so do the points where original edges cross the new triangles' edges. Those
   /// crossings are listed exactly by walking the original mesh along each new edge and
   /// measured against both triangles sharing the crossed new edge.
-  double crossingError(const std::vector<std::array<int, 3>>& tris, const std::vector<int>& outer, double az, double bound) {
-    edges_.clear();
+  double crossingError(const std::vector<std::array<int, 3>>& tris, const std::vector<int>& outer, double az, double bound, Scratch& s) {
+    s.edges.clear();
     for (std::size_t i = 0; i < tris.size(); ++i) {
       for (int k = 0; k < 3; ++k) {
         const int a = tris[i][k], b = tris[i][(k + 1) % 3];
         bool seen = false;
-        for (auto& e : edges_) {
+        for (auto& e : s.edges) {
           if ((e.a == b && e.b == a) || (e.a == a && e.b == b)) {
             e.right = tris[i];
             e.has_right = seen = true;
@@ -318,12 +412,12 @@ class Decimator {
           const bool has_a = u[0] == a || u[1] == a || u[2] == a, has_b = u[0] == b || u[1] == b || u[2] == b;
           if (has_a && has_b) e.right = {u[0], u[1], u[2]}, e.has_right = true;
         }
-        edges_.push_back(e);
+        s.edges.push_back(e);
       }
     }
     auto cross2 = [](const Eigen::Vector2d& a, const Eigen::Vector2d& b) { return a.x() * b.y() - a.y() * b.x(); };
     double worst = 0;
-    for (const auto& e : edges_) {
+    for (const auto& e : s.edges) {
       const Eigen::Vector2d A = param(e.a, az), B = param(e.b, az), ab = B - A;
       const bool inside = walk_->crossings(e.a, e.b, az, [&](int p, int q) {
         const Eigen::Vector2d P = param(p, az), d = param(q, az) - P;
@@ -389,16 +483,16 @@ class Decimator {
     if (b != kNone) opp_[b] = a;
   }
 
-  void collapse(int v, int w) {
-    star(v);
-    const bool boundary = boundary_;
-    const std::vector<int> hs(star_.begin(), star_.end());
-    ring_.clear();
-    for (int h : hs) ring_.push_back(v_[nextHalf(h)]);
-    if (boundary) ring_.push_back(v_[prevHalf(hs.back())]);
-    gatherPoints(v, hs);
+  void collapse(int v, int w, Scratch& s, Progress& progress) {
+    star(v, s);
+    const bool boundary = s.boundary;
+    const std::vector<int> hs(s.star.begin(), s.star.end());
+    s.ring.clear();
+    for (int h : hs) s.ring.push_back(v_[nextHalf(h)]);
+    if (boundary) s.ring.push_back(v_[prevHalf(hs.back())]);
+    gatherPoints(v, hs, s);
     const double sign = meshSign(hs[0] / 3);
-    fan(v, w, hs, boundary, sign, fan_);
+    fan(v, w, hs, boundary, sign, s.fan, s);
     // Triangles on edge v-w disappear; their two other edges are glued together.
     std::vector<int> live;
     for (int h : hs) {
@@ -415,7 +509,7 @@ class Decimator {
         for (int k = 0; k < 3; ++k) opp_[3 * t + k] = kNone;
         alive_[t] = 0;
         head_[t] = kNone;
-        --live_triangles_;
+        ++progress.removed;
       } else {
         for (int k = 0; k < 3; ++k) {
           if (v_[3 * t + k] == v) v_[3 * t + k] = w;
@@ -425,22 +519,22 @@ class Decimator {
     }
     removed_[v] = 1;
     vhe_[v] = kNone;
-    touched_.clear();
+    s.touched.clear();
     for (int t : live) {
       for (int k = 0; k < 3; ++k) {
         vhe_[v_[3 * t + k]] = 3 * t + k;
-        touched_.push_back(v_[3 * t + k]);
+        s.touched.push_back(v_[3 * t + k]);
       }
     }
-    std::sort(touched_.begin(), touched_.end());
-    touched_.erase(std::unique(touched_.begin(), touched_.end()), touched_.end());
+    std::sort(s.touched.begin(), s.touched.end());
+    s.touched.erase(std::unique(s.touched.begin(), s.touched.end()), s.touched.end());
     // Reassign the points of the old star to the fan (same order as `live`).
     for (int t : live) head_[t] = kNone;
     const double az = m_.azimuth[w];
-    for (int p : points_) {
+    for (int p : s.points) {
       int which = -1;
-      const double e = pointError(p, fan_, az, &which);
-      max_assigned_ = std::max(max_assigned_, e);
+      const double e = pointError(p, s.fan, az, &which);
+      progress.max_assigned = std::max(progress.max_assigned, e);
       if (which < 0) {
         which = -1 - which;
         outside_[p] = 1;  // in the sliver a boundary collapse gave up
@@ -469,20 +563,16 @@ class Decimator {
   const DecimationOptions& o_;
   std::vector<int> v_, opp_, head_, next_point_, vhe_;
   std::vector<char> alive_, removed_, locked_, on_boundary_, outside_;
+  detail::VertexCorners corners_;  ///< of the original mesh
   std::vector<int> original_opp_;
   std::unique_ptr<detail::SegmentWalk> walk_;
-  std::vector<CrossEdge> edges_;
-  std::vector<int> fan_outer_, point_fan_, ring_v_, ring_w_;
   static constexpr unsigned char kMaxFailures = 4;
   std::vector<unsigned char> failures_;
   std::vector<unsigned> version_;
-  std::size_t live_triangles_ = 0;
+  std::vector<int> sector_of_;  ///< the azimuth sector of each vertex (phase 1)
+  std::vector<char> deferred_;  ///< left for phase 2
   double max_assigned_ = 0;
-  // Scratch.
-  std::vector<int> star_, ring_, points_, touched_, star_v_;
-  std::vector<std::pair<double, int>> order_;
-  std::vector<std::array<int, 3>> fan_;
-  bool boundary_ = false;
+  Scratch scratch_;  ///< the sequential parts'
 };
 
 }  // namespace

@@ -11,20 +11,29 @@
 
 namespace itmnav::terrain::detail {
 
+/// Each vertex's corners, i.e. the half-edges leaving it (half-edge 3t + k runs from corner k
+/// to corner k + 1 of triangle t), as CSR.
+struct VertexCorners {
+  explicit VertexCorners(const PolarMesh& m) {
+    const std::size_t nv = m.vertexCount(), nt = m.triangleCount();
+    first.assign(nv + 1, 0);
+    for (const auto& t : m.mesh.triangles)
+      for (int k = 0; k < 3; ++k) ++first[t[k] + 1];
+    for (std::size_t v = 0; v < nv; ++v) first[v + 1] += first[v];
+    corners.resize(first.back());
+    std::vector<int> fill(first.begin(), first.end() - 1);
+    for (std::size_t t = 0; t < nt; ++t)
+      for (int k = 0; k < 3; ++k) corners[fill[m.mesh.triangles[t][k]]++] = static_cast<int>(3 * t + k);
+  }
+  std::vector<int> first, corners;
+};
+
 class SegmentWalk {
  public:
-  /// `triangles` of the original mesh; `opposite` its half-edge twins (half-edge 3t + k runs
-  /// from corner k to corner k + 1 of triangle t; -1 on the boundary).
-  SegmentWalk(const PolarMesh& m, const std::vector<int>& opposite) : m_(m), opp_(opposite) {
-    const std::size_t nv = m.vertexCount(), nt = m.triangleCount();
-    first_.assign(nv + 1, 0);
-    for (const auto& t : m.mesh.triangles)
-      for (int k = 0; k < 3; ++k) ++first_[t[k] + 1];
-    for (std::size_t v = 0; v < nv; ++v) first_[v + 1] += first_[v];
-    corners_.resize(first_.back());
-    std::vector<int> fill(first_.begin(), first_.end() - 1);
-    for (std::size_t t = 0; t < nt; ++t)
-      for (int k = 0; k < 3; ++k) corners_[fill[m.mesh.triangles[t][k]]++] = static_cast<int>(3 * t + k);
+  /// The original mesh, its corners and its half-edge twins (-1 on the boundary).
+  SegmentWalk(const PolarMesh& m, const VertexCorners& corners, const std::vector<int>& opposite)
+      : m_(m), first_(corners.first), corners_(corners.corners), opp_(opposite) {
+    const std::size_t nt = m.triangleCount();
     if (nt > 0) {
       const double az = m.azimuth[m.mesh.triangles[0][0]];
       sign_ = orient(param(m.mesh.triangles[0][0], az), param(m.mesh.triangles[0][1], az), param(m.mesh.triangles[0][2], az)) > 0 ? 1 : -1;
@@ -101,8 +110,7 @@ class SegmentWalk {
     return (b - a).x() * (c - a).y() - (b - a).y() * (c - a).x();
   }
   const PolarMesh& m_;
-  const std::vector<int>& opp_;
-  std::vector<int> first_, corners_;  ///< CSR: vertex -> its corners (half-edges leaving it)
+  const std::vector<int>&first_, &corners_, &opp_;
   double sign_ = 1;
 };
 
