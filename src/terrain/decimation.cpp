@@ -45,7 +45,7 @@ struct CrossEdge {
 
 /// Per-thread working storage of the evaluation and the collapse.
 struct Scratch {
-  std::vector<int> star, ring, points, touched, star_v, fan_outer, ring_v, ring_w, frontier, next_frontier;
+  std::vector<int> star, star_back, ring, points, touched, star_v, fan_outer, ring_v, ring_w, frontier, next_frontier;
   std::vector<std::pair<double, int>> order;
   std::vector<std::array<int, 3>> fan;
   std::vector<CrossEdge> edges;
@@ -169,10 +169,6 @@ class Decimator {
     std::priority_queue<Entry, std::vector<Entry>, std::greater<>> queue;
     for (int v : seeds) {
       if (vhe_[v] == kNone || locked_[v] || removed_[v]) continue;
-      if (!owned(v, sector, s)) {
-        deferred_[v] = 1;
-        continue;
-      }
       queue.emplace(planarity(v, s), v, version_[v]);
     }
     while (progress.removed < quota && !queue.empty()) {
@@ -228,28 +224,29 @@ class Decimator {
   /// whether the fan is open (then s.star.front() is v's first boundary edge).
   std::size_t star(int v, Scratch& s) {
     s.star.clear();
-    int h = vhe_[v];
-    // Rotate one way until the boundary or back to the start...
-    int start = h;
     s.boundary = false;
-    while (true) {
-      const int o = opp_[h];
-      if (o == kNone) {
-        s.boundary = true;
-        break;
-      }
-      h = nextHalf(o);
-      if (h == start) break;
-    }
-    // ...then collect the other way.
-    start = h;
-    while (true) {
+    // Collect one way round; an interior vertex is done when the walk is back at the start.
+    const int start = vhe_[v];
+    for (int h = start;;) {
       s.star.push_back(h);
       const int o = opp_[prevHalf(h)];
-      if (o == kNone || o == start) break;
+      if (o == start) return s.star.size();
+      if (o == kNone) break;
       h = o;
-      if (s.star.size() > 1000) break;  // cannot happen on a manifold fan
+      if (s.star.size() > 1000) return s.star.size();  // cannot happen on a manifold fan
     }
+    // On the boundary: the part the other way round from the start goes first, so that
+    // s.star.front() is v's first boundary edge.
+    s.boundary = true;
+    s.star_back.clear();
+    for (int h = start;;) {
+      const int o = opp_[h];
+      if (o == kNone) break;
+      h = nextHalf(o);
+      s.star_back.push_back(h);
+      if (s.star_back.size() > 1000) break;
+    }
+    s.star.insert(s.star.begin(), s.star_back.rbegin(), s.star_back.rend());
     return s.star.size();
   }
 
