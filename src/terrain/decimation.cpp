@@ -366,8 +366,6 @@ class Decimator {
   double collapseError(int v, int w, const std::vector<int>& hs, bool boundary, double sign, double limit, Scratch& s) {
     if (locked_[w]) return std::numeric_limits<double>::infinity();
     if (!fan(v, w, hs, boundary, sign, s.fan, s)) return std::numeric_limits<double>::infinity();
-    // linkOk walks w's star but leaves s.fan, s.fan_outer and s.ring alone.
-    if (!linkOk(w, boundary, s)) return std::numeric_limits<double>::infinity();
     const std::vector<std::array<int, 3>>& fan_copy = s.fan;
     const std::vector<int>& outer_copy = s.fan_outer;
     const double bound = std::min(limit, o_.max_error_m);
@@ -375,12 +373,15 @@ class Decimator {
     const double az = m_.azimuth[w];
     for (int p : s.points) {
       int which = -1;
-      const double e = pointError(p, fan_copy, az, &which);
+      const double e = pointError(p, fan_copy, az, &which, bound);
       // Only points cut off by a boundary collapse may lie outside every new triangle.
       if (which < 0 && !boundary && !outside_[p]) return std::numeric_limits<double>::infinity();
       worst = std::max(worst, e);
       if (worst > bound) return worst;
     }
+    // The link condition (topology) after the cheap geometric refusals; it walks w's star but
+    // leaves s.fan, s.fan_outer and s.ring alone.
+    if (!linkOk(w, boundary, s)) return std::numeric_limits<double>::infinity();
     return std::max(worst, crossingError(fan_copy, outer_copy, az, bound, s));
   }
 
@@ -424,8 +425,8 @@ class Decimator {
         const Point x = m_.mesh.vertices[p] + t * (m_.mesh.vertices[q] - m_.mesh.vertices[p]);
         // The original surface at x bounds both triangles on the new edge: each one's region
         // ends there, and linearity only holds with every corner of the overlay checked.
-        double dist = errorAgainst(x, e.left);
-        if (e.has_right) dist = std::max(dist, errorAgainst(x, e.right));
+        double dist = errorAgainst(x, e.left, bound);
+        if (e.has_right && dist <= bound) dist = std::max(dist, errorAgainst(x, e.right, bound));
         worst = std::max(worst, dist);
         return worst <= bound;
       });
@@ -439,20 +440,23 @@ class Decimator {
   /// along the line of sight: there the surface ends, and on grazing terrain a small offset
   /// normal to the surface is a large one along it, which would leave the new triangle
   /// overhanging the measured surface (the reverse bound).
-  double errorAgainst(const Point& x, const std::array<int, 3>& t) const {
+  /// Above `bound`, any value above it may be returned (the caller only refuses).
+  double errorAgainst(const Point& x, const std::array<int, 3>& t, double bound = std::numeric_limits<double>::infinity()) const {
     const Point &a = m_.mesh.vertices[t[0]], &b = m_.mesh.vertices[t[1]], &c = m_.mesh.vertices[t[2]];
-    const double d = pointTriangleDistance(x, a, b, c);
-    if (!o_.along_line_of_sight && !(on_boundary_[t[0]] || on_boundary_[t[1]] || on_boundary_[t[2]])) return d;
+    if (!o_.along_line_of_sight && !(on_boundary_[t[0]] || on_boundary_[t[1]] || on_boundary_[t[2]])) return pointTriangleDistance(x, a, b, c);
     const Vector n = (b - a).cross(c - a);
     const double range = x.norm();
     const double along = n.dot(x) / range;  // n . line-of-sight direction
     if (std::abs(along) < 1e-12 * n.norm()) return std::numeric_limits<double>::infinity();
-    return std::max(d, std::abs(n.dot(a) / along - range));
+    const double on_ray = std::abs(n.dot(a) / along - range);
+    if (on_ray > bound) return on_ray;
+    return std::max(pointTriangleDistance(x, a, b, c), on_ray);
   }
 
   /// Distance from point p to the fan triangle covering it in the parameter plane (the
   /// nearest fan triangle when none covers it, as for points of a boundary sliver).
-  double pointError(int p, const std::vector<std::array<int, 3>>& tris, double az, int* which) {
+  double pointError(int p, const std::vector<std::array<int, 3>>& tris, double az, int* which,
+                    double bound = std::numeric_limits<double>::infinity()) {
     const Eigen::Vector2d q = param(p, az);
     const Point& x = m_.mesh.vertices[p];
     int best = -1;
@@ -464,7 +468,7 @@ class Decimator {
       const double l0 = orient(b, c, q) / area, l1 = orient(c, a, q) / area, l2 = 1 - l0 - l1;
       if (l0 >= -1e-9 && l1 >= -1e-9 && l2 >= -1e-9) {
         if (which) *which = static_cast<int>(i);
-        return errorAgainst(x, t);
+        return errorAgainst(x, t, bound);
       }
     }
     for (std::size_t i = 0; i < tris.size(); ++i) {
