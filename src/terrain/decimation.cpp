@@ -45,7 +45,7 @@ struct CrossEdge {
 
 /// Per-thread working storage of the evaluation and the collapse.
 struct Scratch {
-  std::vector<int> star, star_back, ring, points, touched, star_v, fan_outer, ring_v, ring_w, frontier, next_frontier;
+  std::vector<int> star, star_back, ring, points, touched, star_v, ring_v, ring_w, frontier, next_frontier;
   std::vector<std::pair<double, int>> order;
   std::vector<std::array<int, 3>> fan;
   std::vector<CrossEdge> edges;
@@ -321,13 +321,10 @@ class Decimator {
   /// New fan triangles of collapse v -> w (corner order kept), or false if invalid.
   bool fan(int v, int w, const std::vector<int>& hs, bool boundary, double sign, std::vector<std::array<int, 3>>& out, Scratch& s) {
     out.clear();
-    s.fan_outer.clear();
     for (int h : hs) {
       const int t = h / 3;
       const int a = v_[nextHalf(h)], b = v_[prevHalf(h)];
       if (a == w || b == w) continue;
-      const int across = opp_[nextHalf(h)];  // the triangle beyond the edge a -> b
-      s.fan_outer.push_back(across == kNone ? kNone : across / 3);
       std::array<int, 3> tri = {v_[3 * t], v_[3 * t + 1], v_[3 * t + 2]};
       for (int& x : tri) x = x == v ? w : x;
       const double az = m_.azimuth[w];
@@ -367,7 +364,6 @@ class Decimator {
     if (locked_[w]) return std::numeric_limits<double>::infinity();
     if (!fan(v, w, hs, boundary, sign, s.fan, s)) return std::numeric_limits<double>::infinity();
     const std::vector<std::array<int, 3>>& fan_copy = s.fan;
-    const std::vector<int>& outer_copy = s.fan_outer;
     const double bound = std::min(limit, o_.max_error_m);
     double worst = 0;
     const double az = m_.azimuth[w];
@@ -380,9 +376,9 @@ class Decimator {
       if (worst > bound) return worst;
     }
     // The link condition (topology) after the cheap geometric refusals; it walks w's star but
-    // leaves s.fan, s.fan_outer and s.ring alone.
+    // leaves s.fan and s.ring alone.
     if (!linkOk(w, boundary, s)) return std::numeric_limits<double>::infinity();
-    return std::max(worst, crossingError(fan_copy, outer_copy, az, bound, s));
+    return std::max(worst, crossingError(fan_copy, az, bound, s));
   }
 
   /// The reverse direction. Between original vertices the original surface is linear, so it
@@ -390,7 +386,7 @@ class Decimator {
   /// check) and so do the points where original edges cross the new triangles' edges. Those
   /// crossings are listed exactly by walking the original mesh along each new edge and
   /// measured against both triangles sharing the crossed new edge.
-  double crossingError(const std::vector<std::array<int, 3>>& tris, const std::vector<int>& outer, double az, double bound, Scratch& s) {
+  double crossingError(const std::vector<std::array<int, 3>>& tris, double az, double bound, Scratch& s) {
     s.edges.clear();
     for (std::size_t i = 0; i < tris.size(); ++i) {
       for (int k = 0; k < 3; ++k) {
@@ -403,14 +399,10 @@ class Decimator {
           }
         }
         if (seen) continue;
-        CrossEdge e{a, b, tris[i], {}, false};
-        const int o = outer[i];
-        if (o != kNone && alive_[o]) {
-          const int* u = &v_[3 * o];
-          const bool has_a = u[0] == a || u[1] == a || u[2] == a, has_b = u[0] == b || u[1] == b || u[2] == b;
-          if (has_a && has_b) e.right = {u[0], u[1], u[2]}, e.has_right = true;
-        }
-        s.edges.push_back(e);
+        // An edge on the star's rim also borders an outer triangle the collapse leaves alone:
+        // the crossings were checked against it when it was made (an original triangle's
+        // edges cross no original edge), so only the fan side is measured.
+        s.edges.push_back(CrossEdge{a, b, tris[i], {}, false});
       }
     }
     auto cross2 = [](const Eigen::Vector2d& a, const Eigen::Vector2d& b) { return a.x() * b.y() - a.y() * b.x(); };
