@@ -35,6 +35,8 @@
 #include "itmnav/terrain/decimation.h"
 #include "itmnav/terrain/mesh_distance.h"
 #include "itmnav/terrain/polar_triangulation.h"
+#include "itmnav/terrain/itm.h"
+#include "itmnav/terrain/scan_to_itm.h"
 
 using namespace itmnav;
 
@@ -228,6 +230,18 @@ int main(int argc, char** argv) {
            om_out = fromOpenMesh(om);
          }), om_out);
   out["decimation"] = dec;
+  // The whole pipeline as `itmnav mesh` and the missions run it: triangulation, filters,
+  // decimation to the target under the bound both ways, and the Itm the planner reads.
+  terrain::ItmPipelineOptions pipeline;
+  pipeline.verify = false;
+  pipeline.decimation.target_ratio = target;
+  std::size_t itm_cells = 0;
+  const double scan_to_itm = medianMs(runs, [&] {
+    const auto r = terrain::buildItmFromScan(scan, pipeline);
+    itm_cells = terrain::buildItm(r.decimated.mesh).cellCount();
+  });
+  std::printf("\nscan -> ITM (triangulate, filter, decimate, Itm): %.1f ms median, %zu cells (goal: under 500 ms)\n", scan_to_itm, itm_cells);
+  out["scan_to_itm_ms"] = scan_to_itm;
   if (!json_path.empty()) std::ofstream(json_path) << out.dump(2) << "\n";
   return 0;
 }

@@ -127,16 +127,17 @@ class Decimator {
   static constexpr int kSectors = 8;
   static constexpr std::size_t kMinTrianglesPerSector = 5000;
 
-  /// Sectors of equal vertex count by azimuth (sector -1: none, all in phase 2).
+  /// Sectors of equal azimuth span over the scan's azimuths (sector -1: none, all in phase 2).
   void assignSectors(int sectors) {
     const std::size_t nv = m_.vertexCount();
     sector_of_.assign(nv, -1);
     if (sectors <= 1) return;
-    std::vector<int> order;
+    double lo = std::numeric_limits<double>::infinity(), hi = -lo;
     for (std::size_t v = 0; v < nv; ++v)
-      if (vhe_[v] != kNone) order.push_back(static_cast<int>(v));
-    std::sort(order.begin(), order.end(), [&](int a, int b) { return m_.azimuth[a] < m_.azimuth[b]; });
-    for (std::size_t i = 0; i < order.size(); ++i) sector_of_[order[i]] = static_cast<int>(i * sectors / order.size());
+      if (vhe_[v] != kNone) lo = std::min(lo, m_.azimuth[v]), hi = std::max(hi, m_.azimuth[v]);
+    const double span = std::max(hi - lo, 1e-12);
+    for (std::size_t v = 0; v < nv; ++v)
+      if (vhe_[v] != kNone) sector_of_[v] = std::min(sectors - 1, static_cast<int>((m_.azimuth[v] - lo) / span * sectors));
   }
 
   /// Whether v's 2-ring lies in `sector` (always, for sector -1). Read ring by ring, so only
@@ -200,18 +201,28 @@ class Decimator {
   }
 
   void linkOpposites() {
-    for (std::size_t v = 0; v < m_.vertexCount(); ++v) {
+    // Each vertex sets the twins of the half-edges leaving it (in parallel: nothing shared is
+    // written); the same directed edge twice marks a non-manifold vertex, locked afterwards.
+    std::vector<char> repeated(m_.vertexCount(), 0);
+    tbb::parallel_for(std::size_t(0), m_.vertexCount(), [&](std::size_t v) {
       const int* c = corners_.corners.data();
       const int begin = corners_.first[v], end = corners_.first[v + 1];
-      if (begin == end) continue;
+      if (begin == end) return;
       vhe_[v] = c[begin];
       for (int i = begin; i < end; ++i) {
         const int h = c[i], b = v_[nextHalf(h)];
         for (int j = i + 1; j < end; ++j)
-          if (v_[nextHalf(c[j])] == b) locked_[v] = locked_[b] = 1;  // the same directed edge twice: not a manifold, keep still
+          if (v_[nextHalf(c[j])] == b) repeated[v] = 1;
         for (int j = corners_.first[b]; j < corners_.first[b + 1]; ++j)
           if (v_[nextHalf(c[j])] == static_cast<int>(v)) opp_[h] = c[j];
       }
+    });
+    for (std::size_t v = 0; v < m_.vertexCount(); ++v) {
+      if (!repeated[v]) continue;
+      const int* c = corners_.corners.data();
+      for (int i = corners_.first[v]; i < corners_.first[v + 1]; ++i)
+        for (int j = i + 1; j < corners_.first[v + 1]; ++j)
+          if (v_[nextHalf(c[i])] == v_[nextHalf(c[j])]) locked_[v] = locked_[v_[nextHalf(c[i])]] = 1;  // both ends
     }
     // A vertex whose triangles do not form one fan (a "bow tie") is locked.
     for (std::size_t v = 0; v < m_.vertexCount(); ++v) {
