@@ -90,33 +90,35 @@ class Decimator {
     const std::size_t nt = m_.triangleCount(), nv = m_.vertexCount();
     const auto target = static_cast<std::size_t>(std::ceil((1.0 - o_.target_ratio) * static_cast<double>(nt)));
     const std::size_t to_remove = nt - std::min(nt, target);
-    // Phase 1: azimuth sectors in parallel, each trying only the vertices whose 2-ring lies in
-    // the sector. Such a collapse reads and writes only triangles with a corner in the sector
-    // and a sector's collapses never touch another's triangles, so the sectors share the mesh
-    // without locks and the result does not depend on the threads (the sectors are fixed).
-    // Phase 2: the rest (the vertices along the sector edges), in one greedy run.
+    // Two rounds of azimuth sectors in parallel, each sector trying only the vertices whose
+    // 2-ring lies in it. Such a collapse reads and writes only triangles with a corner in the
+    // sector and a sector's collapses never touch another's triangles, so the sectors share
+    // the mesh without locks and the result does not depend on the threads (the sectors are
+    // fixed). The second round's sectors are shifted by half a sector, so that the vertices the
+    // first left along its sector edges lie inside them; what is left then goes in one greedy run.
     const int sectors = nt >= kMinTrianglesPerSector * kSectors ? kSectors : 1;
-    assignSectors(sectors);
-    deferred_.assign(nv, 0);
+    std::vector<int> rest;
+    for (std::size_t v = 0; v < nv; ++v) rest.push_back(static_cast<int>(v));
     Progress total;
-    if (sectors > 1) {
+    for (int round = 0; round < 2 && sectors > 1 && total.removed < to_remove; ++round) {
+      assignSectors(sectors, 0.5 * round);
       std::vector<std::vector<int>> seeds(sectors);
-      for (std::size_t v = 0; v < nv; ++v)
-        if (sector_of_[v] >= 0) seeds[sector_of_[v]].push_back(static_cast<int>(v));
+      for (int v : rest)
+        if (sector_of_[v] >= 0) seeds[sector_of_[v]].push_back(v);
+      deferred_.assign(nv, 0);
       std::vector<Progress> done(sectors);
+      const std::size_t quota = to_remove - total.removed;
       tbb::parallel_for(0, sectors, [&](int k) {
         Scratch s;
-        const std::size_t quota = to_remove * seeds[k].size() / std::max<std::size_t>(1, nv);
-        greedy(seeds[k], k, quota, s, done[k]);
+        greedy(seeds[k], k, quota * seeds[k].size() / std::max<std::size_t>(1, rest.size()), s, done[k]);
       });
       for (const Progress& p : done) total.removed += p.removed, total.max_assigned = std::max(total.max_assigned, p.max_assigned);
-    } else {
-      std::fill(deferred_.begin(), deferred_.end(), 1);
+      rest.clear();
+      for (std::size_t v = 0; v < nv; ++v)
+        if (deferred_[v] && !removed_[v]) rest.push_back(static_cast<int>(v));
     }
-    std::vector<int> rest;
-    for (std::size_t v = 0; v < nv; ++v)
-      if (deferred_[v] && !removed_[v]) rest.push_back(static_cast<int>(v));
     Progress last;
+    assignSectors(1, 0);
     if (total.removed < to_remove) greedy(rest, -1, to_remove - total.removed, scratch_, last);
     max_assigned_ = std::max(total.max_assigned, last.max_assigned);
     st.reached_target = total.removed + last.removed >= to_remove;
@@ -127,8 +129,9 @@ class Decimator {
   static constexpr int kSectors = 8;
   static constexpr std::size_t kMinTrianglesPerSector = 5000;
 
-  /// Sectors of equal azimuth span over the scan's azimuths (sector -1: none, all in phase 2).
-  void assignSectors(int sectors) {
+  /// Sectors of equal azimuth span over the scan's azimuths, starting `shift` sectors in (the
+  /// sector straddling the start and end is one). One sector: none, every vertex is free.
+  void assignSectors(int sectors, double shift) {
     const std::size_t nv = m_.vertexCount();
     sector_of_.assign(nv, -1);
     if (sectors <= 1) return;
@@ -137,7 +140,8 @@ class Decimator {
       if (vhe_[v] != kNone) lo = std::min(lo, m_.azimuth[v]), hi = std::max(hi, m_.azimuth[v]);
     const double span = std::max(hi - lo, 1e-12);
     for (std::size_t v = 0; v < nv; ++v)
-      if (vhe_[v] != kNone) sector_of_[v] = std::min(sectors - 1, static_cast<int>((m_.azimuth[v] - lo) / span * sectors));
+      if (vhe_[v] != kNone)
+        sector_of_[v] = static_cast<int>(std::floor((m_.azimuth[v] - lo) / span * sectors + shift)) % sectors;
   }
 
   /// Whether v's 2-ring lies in `sector` (always, for sector -1). Read ring by ring, so only
