@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 
+#include "itmnav/core/planar.h"
+
 namespace itmnav::planning {
 namespace {
 
@@ -99,7 +101,7 @@ std::vector<int> CellLocator::cellsNear(double x, double y, double radius) const
     forBins(x - radius, y - radius, x + radius, y + radius, [&](int b) {
       for (int k = start_[b]; k < start_[b + 1]; ++k) {
         const int t = items_[k];
-        const double d = std::hypot(itm_.centroid[t].x() - x, itm_.centroid[t].y() - y);
+        const double d = xyDistance(itm_.centroid[t], Point(x, y, 0));
         if (d <= radius) found.emplace_back(d, t);
       }
     });
@@ -130,7 +132,7 @@ std::pair<int, double> CellLocator::nearestCell(double x, double y, double radiu
         const int b = j * nx_ + i;
         for (int q = start_[b]; q < start_[b + 1]; ++q) {
           const int t = items_[q];
-          const double d = std::hypot(itm_.centroid[t].x() - x, itm_.centroid[t].y() - y);
+          const double d = xyDistance(itm_.centroid[t], Point(x, y, 0));
           if (d <= radius && d < best.second) ring.emplace_back(d, t);
         }
       }

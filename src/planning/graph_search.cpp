@@ -6,6 +6,7 @@
 #include <queue>
 
 #include "itmnav/core/errors.h"
+#include "itmnav/core/planar.h"
 
 namespace itmnav::planning {
 namespace {
@@ -50,7 +51,7 @@ Backward searchBackward(const terrain::Itm& itm, CostModel& cost, const SearchSt
   // and every start's initial cost is at least its centroid's xy distance to the anchor plus
   // the offset.
   auto h = [&](int c) {
-    return astar ? std::hypot(itm.centroid[c].x() - anchor.x(), itm.centroid[c].y() - anchor.y()) + offset : 0.0;
+    return astar ? xyDistance(itm.centroid[c], anchor) + offset : 0.0;
   };
   std::vector<char> closed(n, 0);
   using Entry = std::pair<double, int>;  // f, cell

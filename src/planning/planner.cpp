@@ -135,7 +135,7 @@ PlanResult plan(PlanningContext& ctx, const Point& from, const Point& to, const 
     const double radius = o.start_snap_radius_m, max_dz = o.start_snap_max_dz_m;
     starts.initial_cost = [&itm, from, radius, max_dz](int c) {
       const Point& q = itm.centroid[c];
-      const double d = std::hypot(q.x() - from.x(), q.y() - from.y());
+      const double d = xyDistance(q, from);
       if (d > radius || (std::isfinite(from.z()) && std::abs(q.z() - from.z()) > max_dz)) return kInf;
       return 10 * d;
     };

@@ -15,7 +15,11 @@ inline double cross2(const Point& a, const Point& b, const Point& c) {
 }
 
 /// Distance between a and b seen from above.
-inline double xyDistance(const Point& a, const Point& b) { return std::hypot(a.x() - b.x(), a.y() - b.y()); }
+/// (sqrt, not hypot: metre-scale coordinates cannot overflow, and hypot cost 4 % of a plan.)
+inline double xyDistance(const Point& a, const Point& b) {
+  const double dx = a.x() - b.x(), dy = a.y() - b.y();
+  return std::sqrt(dx * dx + dy * dy);
+}
 
 /// xy distance from p to the segment ab.
 inline double pointSegmentXy(const Point& p, const Point& a, const Point& b) {
