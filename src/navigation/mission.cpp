@@ -114,8 +114,17 @@ MissionResult runMission(RoverInterface& rover, const Dem& global_map, const Pos
       if (on_leg) on_leg(m.legs.back());
       break;
     }
-    // Drive the spline, open loop between scans (odometry only).
-    PathFollower follower(leg.choice.plan.spline, o.controller);
+    // Drive the spline, open loop between scans (odometry only). A start snapped out of the
+    // blind spot is driven to first: following the spline from afar cuts the corner towards the
+    // look-ahead target, off the cells whose footprints the plan checked (a rover 0.9 m from its
+    // snapped start clipped a rock 0.5 m beside the path that way).
+    std::vector<Point> route = leg.choice.plan.spline;
+    if (!route.empty() && xyDistance(est.translation(), route.front()) > 0.05) {
+      const Point from = est.translation(), to = route.front();
+      const int steps = static_cast<int>(std::ceil(xyDistance(from, to) / o.local.spline_spacing_m));
+      for (int k = steps - 1; k >= 0; --k) route.insert(route.begin(), from + (to - from) * (double(k) / steps));
+    }
+    PathFollower follower(route, o.controller);
     leg.outcome = "timeout";
     const double distance_at_start = odometry.distance();
     const double path_length = leg.choice.plan.stats.length_m;

@@ -132,16 +132,20 @@ PlanResult plan(PlanningContext& ctx, const Point& from, const Point& to, const 
     // traversable one, at d0, so it costs 10 d >= d + 9 d0: the heuristic's anchor and offset.
     starts.check_traversable = true;
     starts.anchor = Point(from.x(), from.y(), 0);
+    // Candidates reach 1 m beyond the nearest traversable one (enough to leave a pocket; farther
+    // starts mean a longer blind drive to them).
     const double radius = o.start_snap_radius_m, max_dz = o.start_snap_max_dz_m;
-    starts.initial_cost = [&itm, from, radius, max_dz](int c) {
+    double reach = radius;
+    starts.initial_cost = [&itm, from, &reach, max_dz](int c) {
       const Point& q = itm.centroid[c];
       const double d = xyDistance(q, from);
-      if (d > radius || (std::isfinite(from.z()) && std::abs(q.z() - from.z()) > max_dz)) return kInf;
+      if (d > reach || (std::isfinite(from.z()) && std::abs(q.z() - from.z()) > max_dz)) return kInf;
       return 10 * d;
     };
     nearest = ctx.locator.nearestCell(from.x(), from.y(), radius,
                                       [&](int c) { return std::isfinite(starts.initial_cost(c)) && ctx.cost->cellTraversable(c); });
     starts.offset = 9 * nearest.second;
+    reach = std::min(radius, nearest.second + 1.0);
   }
   auto startError = [&] {
     return finish(start < 0 ? PlanStatus::start_outside_map : PlanStatus::start_not_traversable,
