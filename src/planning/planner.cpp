@@ -40,6 +40,13 @@ class ClearedCost : public CostModel {
   double centroidClearance(int c) {
     if (std::isnan(centroid_clearance_[c])) {
       const Point& p = itm_.centroid[c];
+      // A corner on a hard edge closer than half the width settles it without a query (the
+      // clearance is at most that distance); every cell on the blind spot's rim is such a cell.
+      for (int k = 0; k < 3; ++k) {
+        const int v = itm_.mesh.triangles[c][k];
+        const double d = xyDistance(p, itm_.mesh.vertices[v]);
+        if (clearance_.hardVertex(v) && d < half_width_) return centroid_clearance_[c] = d;
+      }
       const double bound = clearance_.binClearance(p.x(), p.y(), half_width_ + kMargin);
       centroid_clearance_[c] = bound >= half_width_ + kMargin ? bound : clearance_.clearance(p, p, half_width_ + kMargin, half_width_);
     }
