@@ -554,13 +554,10 @@ class Decimator {
   }
 
   PolarMesh output(DecimationStats& st) {
-    std::vector<int> keep;
-    for (std::size_t t = 0; t < alive_.size(); ++t) {
-      if (alive_[t]) keep.push_back(static_cast<int>(t));
-    }
-    PolarMesh current = m_;
-    for (int t : keep) current.mesh.triangles[t] = Triangle(v_[3 * t], v_[3 * t + 1], v_[3 * t + 2]);
-    PolarMesh out = subsetTriangles(current, keep);
+    std::vector<Triangle> triangles;
+    for (std::size_t t = 0; t < alive_.size(); ++t)
+      if (alive_[t]) triangles.emplace_back(v_[3 * t], v_[3 * t + 1], v_[3 * t + 2]);
+    PolarMesh out = withTriangles(m_, std::move(triangles));
     st.vertices_out = out.vertexCount();
     st.triangles_out = out.triangleCount();
     st.max_assigned_error_m = max_assigned_;

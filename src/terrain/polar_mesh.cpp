@@ -2,29 +2,41 @@
 
 namespace itmnav::terrain {
 
-PolarMesh subsetTriangles(const PolarMesh& in, const std::vector<int>& keep) {
+PolarMesh withTriangles(const PolarMesh& in, std::vector<Triangle> triangles) {
   PolarMesh out;
   out.full_turn = in.full_turn;
   out.sensor_pose = in.sensor_pose;
   std::vector<int> remap(in.vertexCount(), -1);
-  out.mesh.triangles.reserve(keep.size());
-  for (int t : keep) {
-    Triangle tri = in.mesh.triangles[t];
+  int used = 0;
+  for (Triangle& tri : triangles)
     for (int k = 0; k < 3; ++k) {
       int& r = remap[tri[k]];
-      if (r < 0) {
-        r = static_cast<int>(out.mesh.vertices.size());
-        out.mesh.vertices.push_back(in.mesh.vertices[tri[k]]);
-        out.azimuth.push_back(in.azimuth[tri[k]]);
-        out.elevation.push_back(in.elevation[tri[k]]);
-        out.range.push_back(in.range[tri[k]]);
-        out.sample.push_back(in.sample[tri[k]]);
-      }
+      if (r < 0) r = used++;
       tri[k] = r;
     }
-    out.mesh.triangles.push_back(tri);
+  out.mesh.vertices.resize(used);
+  out.azimuth.resize(used);
+  out.elevation.resize(used);
+  out.range.resize(used);
+  out.sample.resize(used);
+  for (std::size_t v = 0; v < remap.size(); ++v) {
+    const int r = remap[v];
+    if (r < 0) continue;
+    out.mesh.vertices[r] = in.mesh.vertices[v];
+    out.azimuth[r] = in.azimuth[v];
+    out.elevation[r] = in.elevation[v];
+    out.range[r] = in.range[v];
+    out.sample[r] = in.sample[v];
   }
+  out.mesh.triangles = std::move(triangles);
   return out;
+}
+
+PolarMesh subsetTriangles(const PolarMesh& in, const std::vector<int>& keep) {
+  std::vector<Triangle> triangles;
+  triangles.reserve(keep.size());
+  for (int t : keep) triangles.push_back(in.mesh.triangles[t]);
+  return withTriangles(in, std::move(triangles));
 }
 
 TriangleMesh worldFrameMesh(const PolarMesh& m) {

@@ -24,6 +24,10 @@ struct PolarMesh {
 /// A copy with only the listed triangles and the vertices they use (renumbered).
 PolarMesh subsetTriangles(const PolarMesh& in, const std::vector<int>& keep);
 
+/// `in`'s vertices under new triangles (indices into `in`); unused vertices are dropped, the
+/// rest renumbered in their original order.
+PolarMesh withTriangles(const PolarMesh& in, std::vector<Triangle> triangles);
+
 /// Vertices moved into the world frame (`sensor_pose` applied), normals unchanged in sense.
 TriangleMesh worldFrameMesh(const PolarMesh& m);
 
