@@ -126,8 +126,8 @@ class Decimator {
   }
 
  private:
-  static constexpr int kSectors = 8;
-  static constexpr std::size_t kMinTrianglesPerSector = 5000;
+  static constexpr int kSectors = 16;
+  static constexpr std::size_t kMinTrianglesPerSector = 2500;
 
   /// Sectors of equal azimuth span over the scan's azimuths, starting `shift` sectors in (the
   /// sector straddling the start and end is one). One sector: none, every vertex is free.
@@ -228,11 +228,18 @@ class Decimator {
         for (int j = i + 1; j < corners_.first[v + 1]; ++j)
           if (v_[nextHalf(c[i])] == v_[nextHalf(c[j])]) locked_[v] = locked_[v_[nextHalf(c[i])]] = 1;  // both ends
     }
-    // A vertex whose triangles do not form one fan (a "bow tie") is locked.
-    for (std::size_t v = 0; v < m_.vertexCount(); ++v) {
-      if (vhe_[v] == kNone || locked_[v]) continue;
-      if (static_cast<int>(star(static_cast<int>(v), scratch_)) != corners_.first[v + 1] - corners_.first[v]) locked_[v] = 1;
-    }
+    // A vertex whose triangles do not form one fan (a "bow tie") is locked: rotating from one
+    // corner meets fewer corners than the vertex has.
+    tbb::parallel_for(std::size_t(0), m_.vertexCount(), [&](std::size_t v) {
+      if (vhe_[v] == kNone || locked_[v]) return;
+      const int corners = corners_.first[v + 1] - corners_.first[v];
+      int seen = 1;
+      for (int h = opp_[prevHalf(vhe_[v])]; h != kNone && h != vhe_[v] && seen <= corners; h = opp_[prevHalf(h)]) ++seen;
+      if (seen < corners) {
+        for (int h = opp_[vhe_[v]]; h != kNone && seen <= corners; h = opp_[nextHalf(h)]) ++seen;  // the other way, on a boundary
+      }
+      if (seen != corners) locked_[v] = 1;
+    });
   }
 
   /// Outgoing half-edges of v in fan order into s.star; returns their count. s.boundary tells
