@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include <tbb/global_control.h>
+
 #include "itmnav/core/distance.h"
 #include "itmnav/core/geometry.h"
 #include "itmnav/io/scan_io.h"
@@ -107,6 +109,35 @@ TEST(Decimation, BoundHoldsOnEveryOriginalPointAndShadowStaysOpen) {
       EXPECT_TRUE(dec_caster.heightAt(x, 3.5).has_value()) << x;
     }
   }
+}
+
+TEST(Decimation, SectorsInParallelGiveTheSameMeshOnAnyThreadCount) {
+  // Large enough for the sector rounds (16 sectors of >= 2,500 triangles).
+  TriangleMesh world = test::makePlane(30, 6, 0.0);
+  test::appendBox(world, Point(4.0, -0.6, -0.1), Point(4.5, 0.6, 0.4));
+  const sim::RayCaster caster(world);
+  sim::LidarOptions lidar = sim::sensorPreset("sick360");
+  lidar.range_noise_m = 0.005;
+  lidar.azimuth_step_deg = 1.0;
+  lidar.max_range_m = 12;
+  const auto filtered = terrain::filterArtifacts(terrain::triangulatePolar(sim::simulateScan(caster, sim::sensorPoseAt(caster, 0, 0, 0, 0.8), lidar)));
+  ASSERT_GE(filtered.triangleCount(), 40000u);
+  auto run = [&](int threads) {
+    tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
+    return terrain::decimate(filtered, {});
+  };
+  const auto one = run(1), two = run(2), four = run(4);
+  ASSERT_EQ(one.triangleCount(), two.triangleCount());
+  ASSERT_EQ(one.triangleCount(), four.triangleCount());
+  for (std::size_t t = 0; t < one.triangleCount(); ++t) {
+    ASSERT_EQ(one.mesh.triangles[t], two.mesh.triangles[t]) << t;
+    ASSERT_EQ(one.mesh.triangles[t], four.mesh.triangles[t]) << t;
+  }
+  EXPECT_LT(two.triangleCount(), filtered.triangleCount() / 3);
+  EXPECT_EQ(test::checkEmbedding(two).total(), 0u);
+  const terrain::BoundCheck both = terrain::measureBound(filtered.mesh, two.mesh, 0.02);
+  EXPECT_LE(both.forward_max_m, 0.015 + 1e-6);
+  EXPECT_LE(both.reverse_max_m, 0.015 + 1e-6) << both.reverse_samples << " samples";
 }
 
 TEST(Decimation, BoundBothWaysOnRealScan) {
