@@ -26,6 +26,10 @@ planning::PlannerOptions globalPlannerOptions(const MissionOptions& o) {
 MissionResult runMission(RoverInterface& rover, const Dem& global_map, const Pose& initial, const Point& goal,
                          const MissionOptions& o, const std::function<void(const Leg&)>& on_leg) {
   MissionResult m;
+  // Local plans are made in the frame of the leg's scan and driven on odometry, which drifts
+  // ~2 % of the way before the next scan: the footprint is widened by that much.
+  planning::PlannerOptions local = o.local;
+  local.rover.footprint_radius_m += o.drift_margin_m;
   estimation::OdometryOptions odo_options = o.odometry;
   odo_options.track_m = rover.trackWidth();
   estimation::Odometry odometry(initial, rover.read(), odo_options);
@@ -88,11 +92,11 @@ MissionResult runMission(RoverInterface& rover, const Dem& global_map, const Pos
     leg.itm_triangles = itm.cellCount();
     // Way-point and local plan. When this scan offers none (the goal or the way ahead in the
     // blind spot under the mast, say), the previous scan, which saw this spot from afar, may.
-    planning::PlanningContext context(itm, o.local);
+    planning::PlanningContext context(itm, local);
     std::size_t progress_before = progress;
     leg.choice = chooseWaypoint(context, global_path, est.translation(), goal, o.segmentation, &progress, knowledge);
     if (!leg.choice.found && previous_itm) {
-      planning::PlanningContext earlier(*previous_itm, o.local);
+      planning::PlanningContext earlier(*previous_itm, local);
       std::size_t p = progress_before;
       WaypointChoice again = chooseWaypoint(earlier, global_path, est.translation(), goal, o.segmentation, &p, knowledge);
       if (again.found) {
@@ -121,7 +125,7 @@ MissionResult runMission(RoverInterface& rover, const Dem& global_map, const Pos
     std::vector<Point> route = leg.choice.plan.spline;
     if (!route.empty() && xyDistance(est.translation(), route.front()) > 0.05) {
       const Point from = est.translation(), to = route.front();
-      const int steps = static_cast<int>(std::ceil(xyDistance(from, to) / o.local.spline_spacing_m));
+      const int steps = static_cast<int>(std::ceil(xyDistance(from, to) / local.spline_spacing_m));
       for (int k = steps - 1; k >= 0; --k) route.insert(route.begin(), from + (to - from) * (double(k) / steps));
     }
     PathFollower follower(route, o.controller);

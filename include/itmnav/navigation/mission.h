@@ -31,6 +31,10 @@ struct MissionOptions {
   /// Stop and scan again after this much of a local path: far returns are sparse, so a rock
   /// 9 cm tall seen from 8 m can show only 6 cm of itself; seen again from closer, it is whole.
   double max_drive_m = 5.0;
+  /// Added to the local planner's footprint radius: odometry drifts between scans (~2 % of
+  /// `max_drive_m`), and a rover turning in place at a re-scan stop 0.6 m from a 26 cm rock,
+  /// 0.75 m away in its plan, clipped it (its body reaches 0.42 m from its centre).
+  double drift_margin_m = 0.1;
   bool keep_itms = true;                    ///< keep each leg's ITM (world frame) in the result
 
   MissionOptions();
