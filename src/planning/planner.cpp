@@ -129,6 +129,7 @@ PlanResult plan(PlanningContext& ctx, const Point& from, const Point& to, const 
   const bool start_ok = start >= 0 && ctx.cost->cellTraversable(start) && ctx.clearance.clear(start_point, itm.centroid[start], hw);
   SearchStarts starts;
   std::pair<int, double> nearest(-1, kInf);  // the nearest candidate when the start is snapped
+  double reach = o.start_snap_radius_m;      // how far candidates go (read by the search below)
   if (start_ok) {
     starts.cells = {{start, 0.0}};
   } else {
@@ -142,7 +143,6 @@ PlanResult plan(PlanningContext& ctx, const Point& from, const Point& to, const 
     // Candidates reach 1 m beyond the nearest traversable one (enough to leave a pocket; farther
     // starts mean a longer blind drive to them).
     const double radius = o.start_snap_radius_m, max_dz = o.start_snap_max_dz_m;
-    double reach = radius;
     starts.initial_cost = [&itm, from, &reach, max_dz](int c) {
       const Point& q = itm.centroid[c];
       const double d = xyDistance(q, from);
