@@ -59,7 +59,6 @@ Backward searchBackward(const terrain::Itm& itm, CostModel& cost, const SearchSt
   b.g[goal] = 0;
   open.emplace(h(goal), goal);
   SearchResult& r = b.result;
-  r.start_accepted = !(starts && starts->check_traversable);
   double best = kInf;
   int best_start = -1;
   while (!open.empty()) {
@@ -72,7 +71,6 @@ Backward searchBackward(const terrain::Itm& itm, CostModel& cost, const SearchSt
     if (starts) {
       const double g0 = initialCost(c);
       if (b.g[c] + g0 < best && (!starts->check_traversable || cost.cellTraversable(c))) {
-        r.start_accepted = true;
         best = b.g[c] + g0;
         best_start = c;
       }

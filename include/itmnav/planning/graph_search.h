@@ -24,7 +24,6 @@ SearchAlgorithm parseSearchAlgorithm(const std::string& name);
 struct SearchResult {
   bool found = false;
   bool cancelled = false;
-  bool start_accepted = true;   ///< false when starts were checked and none the search reached passed
   std::vector<int> cells;       ///< start ... goal
   double cost = 0;              ///< including the chosen start's initial cost
   std::size_t nodes_expanded = 0;
