@@ -59,11 +59,16 @@ target_sources(itmnav_lib PRIVATE
   planning/cell_locator.cpp
   planning/cost_models.cpp
   planning/footprint_grid.cpp
+  planning/footprint_row_kernel.cpp
   planning/graph_search.cpp
   planning/clearance_map.cpp
   planning/corridor.cpp
   planning/planner.cpp
 )
+# Finite inputs, any summation order (see the file): the row loops then vectorize.
+if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+  set_source_files_properties(planning/footprint_row_kernel.cpp PROPERTIES COMPILE_OPTIONS "-ffinite-math-only;-fno-signed-zeros;-fassociative-math;-fno-trapping-math")
+endif()
 target_sources(itmnav_lib PRIVATE
   estimation/odometry.cpp
   navigation/path_follower.cpp

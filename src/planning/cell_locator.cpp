@@ -1,6 +1,8 @@
 #include "itmnav/planning/cell_locator.h"
 
 #include <algorithm>
+#include <cstdint>
+#include <cstring>
 #include <cmath>
 #include <limits>
 
@@ -119,11 +121,32 @@ std::pair<int, double> CellLocator::nearestCell(double x, double y, double radiu
   if (items_.empty()) return best;
   const int ci = static_cast<int>(std::floor((x - x0_) / bin_)), cj = static_cast<int>(std::floor((y - y0_) / bin_));
   const int rings = static_cast<int>(std::ceil(radius / bin_)) + 1;
-  std::vector<std::pair<double, int>> ring;
+  // A ring's candidates as 64-bit keys, the float distance's bits above the cell, put into
+  // shells of distance by a counting pass, and each shell sorted only when the walk outwards
+  // reaches it: on a coarse ITM thousands of blind-spot rim cells lie nearer than the first
+  // good one, and sorting whole rings of (double, int) pairs was half the time of a snapped
+  // start. Float rounding is monotone, so an exactly nearer cell never sorts later; cells of
+  // equal key share a shell, are all asked, and the exactly nearest accepted one is kept.
+  std::vector<std::uint64_t> ring, shelled;
+  std::vector<int> shell_start;
+  auto keyOf = [](double d, int t) {
+    const float f = static_cast<float>(d);
+    std::uint32_t bits;
+    std::memcpy(&bits, &f, sizeof bits);  // non-negative floats order as their bits
+    return (std::uint64_t(bits) << 32) | std::uint32_t(t);
+  };
+  auto distanceOf = [](std::uint64_t key) {
+    const auto bits = static_cast<std::uint32_t>(key >> 32);
+    float f;
+    std::memcpy(&f, &bits, sizeof f);
+    return f;
+  };
+  const Point at(x, y, 0);
   for (int k = 0; k <= rings; ++k) {
     // Bins of ring k are at least (k - 1) bins away from (x, y).
     if (best.first >= 0 && best.second <= (k - 1) * bin_) break;
     ring.clear();
+    float nearest = std::numeric_limits<float>::infinity(), farthest = 0;
     for (int j = cj - k; j <= cj + k; ++j) {
       if (j < 0 || j >= ny_) continue;
       const bool edge_row = j == cj - k || j == cj + k;
@@ -132,19 +155,49 @@ std::pair<int, double> CellLocator::nearestCell(double x, double y, double radiu
         const int b = j * nx_ + i;
         for (int q = start_[b]; q < start_[b + 1]; ++q) {
           const int t = items_[q];
-          const double d = xyDistance(itm_.centroid[t], Point(x, y, 0));
-          if (d <= radius && d < best.second) ring.emplace_back(d, t);
+          const double d = xyDistance(itm_.centroid[t], at);
+          if (d > radius || d >= best.second) continue;
+          ring.push_back(keyOf(d, t));
+          nearest = std::min(nearest, static_cast<float>(d));
+          farthest = std::max(farthest, static_cast<float>(d));
         }
       }
     }
+    if (ring.empty()) continue;
+    const int shells = static_cast<int>(std::clamp<std::size_t>(ring.size() / 32, 1, 1024));
+    const float scale = farthest > nearest ? float(shells) / (farthest - nearest) : 0.0f;
+    auto shellOf = [&](std::uint64_t key) { return std::min(shells - 1, static_cast<int>((distanceOf(key) - nearest) * scale)); };
+    shell_start.assign(shells + 1, 0);
+    for (const std::uint64_t key : ring) ++shell_start[shellOf(key) + 1];
+    for (int s = 0; s < shells; ++s) shell_start[s + 1] += shell_start[s];
+    shelled.resize(ring.size());
+    {
+      std::vector<int> fill(shell_start.begin(), shell_start.end() - 1);
+      for (const std::uint64_t key : ring) shelled[fill[shellOf(key)]++] = key;
+    }
     // Nearest first, so `accept` (which may be costly) is asked as few times as possible.
-    std::sort(ring.begin(), ring.end());
-    for (const auto& [d, t] : ring) {
-      if (d >= best.second) break;
-      if (accept(t)) {
-        best = {t, d};
-        break;
+    for (int s = 0; s < shells; ++s) {
+      const auto first = shelled.begin() + shell_start[s], last = shelled.begin() + shell_start[s + 1];
+      std::sort(first, last);
+      bool accepted = false;
+      for (auto it = first; it != last; ++it) {
+        if (it != first && *it == *(it - 1)) continue;  // a cell listed in two bins of the ring
+        const int t = static_cast<int>(*it & 0xffffffffu);
+        const double d = xyDistance(itm_.centroid[t], at);
+        if (d < best.second && accept(t)) {
+          best = {t, d};
+          accepted = true;
+          // Only cells of the same float distance can still be exactly nearer.
+          while (it + 1 != last && (*(it + 1) >> 32) == (*it >> 32)) {
+            ++it;
+            const int u = static_cast<int>(*it & 0xffffffffu);
+            const double du = xyDistance(itm_.centroid[u], at);
+            if (du < best.second && accept(u)) best = {u, du};
+          }
+          break;
+        }
       }
+      if (accepted) break;
     }
   }
   return best;

@@ -135,13 +135,16 @@ double ClearanceMap::binClearance(double x, double y, double limit) const {
   if (edges_.empty()) return limit;
   const int i = static_cast<int>(std::floor((x - x0_) / bin_)), j = static_cast<int>(std::floor((y - y0_) / bin_));
   if (i < 0 || j < 0 || i >= nx_ || j >= ny_) return clearance(Point(x, y, 0), Point(x, y, 0), limit);
-  if (bin_clearance_.empty()) bin_clearance_.assign(std::size_t(nx_) * ny_, std::nanf(""));
-  float& cached = bin_clearance_[std::size_t(j) * nx_ + i];
+  if (bin_clearance_.empty()) bin_clearance_.assign(std::size_t(nx_) * ny_, std::nan(""));
+  double& cached = bin_clearance_[std::size_t(j) * nx_ + i];
   if (std::isnan(cached)) {
     // Distance from the bin's centre, less its half diagonal: a bound for every point inside.
+    // No edge within reach gives the limit itself (subtracting the half diagonal back could
+    // round below it, and a caller asking for `limit` would then never be answered here).
     const Point c(x0_ + (i + 0.5) * bin_, y0_ + (j + 0.5) * bin_, 0);
     const double half_diagonal = bin_ * M_SQRT1_2;
-    cached = static_cast<float>(std::max(0.0, clearance(c, c, limit + half_diagonal) - half_diagonal));
+    const double reach = limit + half_diagonal, d = clearance(c, c, reach);
+    cached = d >= reach ? limit : std::max(0.0, d - half_diagonal);
   }
   return cached;
 }

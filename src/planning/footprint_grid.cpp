@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 
+#include "footprint_row_kernel.h"
+
 namespace itmnav::planning {
 
 FootprintGrid::FootprintGrid(const terrain::Itm& itm, double radius, std::size_t max_bins) : itm_(itm), radius_(radius) {
@@ -20,8 +22,12 @@ FootprintGrid::FootprintGrid(const terrain::Itm& itm, double radius, std::size_t
   area_x_.assign(n, 0);
   area_y_.assign(n, 0);
   area_z_.assign(n, 0);
-  zmin_.assign(n, std::numeric_limits<float>::infinity());
-  zmax_.assign(n, -std::numeric_limits<float>::infinity());
+  // Heights relative to the lowest vertex (float keeps sub-millimetre steps even on a DEM at
+  // -4,000 m); empty bins hold finite sentinels far outside any height, so the row kernel
+  // needs no test for them.
+  z0_ = box.min.z();
+  zmin_.assign(n, kNoMin);
+  zmax_.assign(n, kNoMax);
   for (const auto& t : itm.mesh.triangles) {
     const Point &a = itm.mesh.vertices[t[0]], &b = itm.mesh.vertices[t[1]], &c = itm.mesh.vertices[t[2]];
     const Point centroid = (a + b + c) / 3;
@@ -31,10 +37,14 @@ FootprintGrid::FootprintGrid(const terrain::Itm& itm, double radius, std::size_t
     area_y_[k] += static_cast<float>(av.y());
     area_z_[k] += static_cast<float>(av.z());
   }
+  std::vector<char> occupied(n, 0);
   for (const Point& p : itm.mesh.vertices) {
     const int k = binOf(p.x(), p.y());
-    zmin_[k] = std::min(zmin_[k], static_cast<float>(p.z()));
-    zmax_[k] = std::max(zmax_[k], static_cast<float>(p.z()));
+    const auto z = static_cast<float>(p.z() - z0_);
+    if (!occupied[k]) zmin_[k] = zmax_[k] = z;
+    zmin_[k] = std::min(zmin_[k], z);
+    zmax_[k] = std::max(zmax_[k], z);
+    occupied[k] = 1;
   }
   // The digital disk as one span of columns per row.
   const int reach = static_cast<int>(std::ceil(radius / bin_));
@@ -44,26 +54,44 @@ FootprintGrid::FootprintGrid(const terrain::Itm& itm, double radius, std::size_t
       if (std::hypot(di, dj) * bin_ <= radius) w = di;
     if (w >= 0) rows_.push_back({dj, w});
   }
-  // Row prefix sums of the area vectors, made when a footprint first needs the row: a disk's
-  // Eq. 2 sum is then two look-ups per row.
-  prefix_.resize(ny_);
-  occupied_.assign(n, 0);
-  for (std::size_t k = 0; k < n; ++k) occupied_[k] = zmax_[k] >= zmin_[k];
+  // The planar offset of column di from the disk's centre column, as the row kernel reads it.
+  for (int di = -reach; di <= reach; ++di) column_offset_.push_back(static_cast<float>(di * bin_));
+  // Float rounding in the kernel, bounded from above and added so delta stays an upper bound.
+  rounding_ = 8 * std::numeric_limits<float>::epsilon() * ((box.max.z() - box.min.z()) + 2 * (reach + 1) * bin_);
 }
 
-const float* FootprintGrid::prefixRow(int j) {
-  std::vector<float>& row = prefix_[j];
-  if (row.empty()) {
-    row.assign(3 * std::size_t(nx_ + 1), 0);
-    float* p = row.data();
-    for (int i = 0; i < nx_; ++i) {
-      const std::size_t k = std::size_t(j) * nx_ + i;
-      p[3 * i + 3] = p[3 * i] + area_x_[k];
-      p[3 * i + 4] = p[3 * i + 1] + area_y_[k];
-      p[3 * i + 5] = p[3 * i + 2] + area_z_[k];
-    }
+namespace {
+std::size_t slotOf(int bin, std::size_t mask) { return (static_cast<std::size_t>(bin) * 0x9E3779B97F4A7C15ull >> 20) & mask; }
+}  // namespace
+
+const FootprintGrid::DiskSums* FootprintGrid::findDisk(int bin) const {
+  if (slot_bin_.empty()) return nullptr;
+  const std::size_t mask = slot_bin_.size() - 1;
+  for (std::size_t s = slotOf(bin, mask);; s = (s + 1) & mask) {
+    if (slot_bin_[s] == bin) return &disks_[slot_disk_[s]];
+    if (slot_bin_[s] < 0) return nullptr;
   }
-  return row.data();
+}
+
+void FootprintGrid::addDisk(int bin, const DiskSums& disk) {
+  disks_.push_back(disk);
+  disk_bin_.push_back(bin);
+  if (2 * disks_.size() > slot_bin_.size()) {  // rebuilt at half full, to a quarter
+    std::size_t size = 1024;
+    while (size < 4 * disks_.size()) size *= 2;
+    slot_bin_.assign(size, -1);
+    slot_disk_.assign(slot_bin_.size(), -1);
+    for (std::size_t i = 0; i + 1 < disks_.size(); ++i) addSlot(disk_bin_[i], static_cast<int>(i));
+  }
+  addSlot(bin, static_cast<int>(disks_.size() - 1));
+}
+
+void FootprintGrid::addSlot(int bin, int disk) {
+  const std::size_t mask = slot_bin_.size() - 1;
+  std::size_t s = slotOf(bin, mask);
+  while (slot_bin_[s] >= 0) s = (s + 1) & mask;
+  slot_bin_[s] = bin;
+  slot_disk_[s] = disk;
 }
 
 int FootprintGrid::binOf(double x, double y) const {
@@ -76,52 +104,60 @@ FootprintTerms FootprintGrid::terms(int cell) {
   const Point& xj = itm_.centroid[cell];
   const int k0 = binOf(xj.x(), xj.y());
   const int i0 = k0 % nx_, j0 = k0 / nx_;
-  const Point ref(x0_ + i0 * bin_, y0_ + j0 * bin_, 0);
-  auto found = disks_.find(k0);
-  if (found == disks_.end()) {
+  const Point ref(x0_ + i0 * bin_, y0_ + j0 * bin_, z0_);
+  const DiskSums* found = findDisk(k0);
+  if (!found) {
     // Pass 1, Eq. 2: the summed area vectors, and the count of bins holding a vertex.
-    double sx = 0, sy = 0, sz = 0;
-    int bins = 0;
+    double sx = 0, sy = 0, sz = 0, bins = 0;
     for (const Row& row : rows_) {
       const int j = j0 + row.dj;
       if (j < 0 || j >= ny_) continue;
       const int ia = std::max(0, i0 - row.half), ib = std::min(nx_ - 1, i0 + row.half);
       if (ia > ib) continue;
-      const float* row_prefix = prefixRow(j);
-      const float* pa = row_prefix + 3 * ia;
-      const float* pb = row_prefix + 3 * (ib + 1);
-      sx += pb[0] - pa[0];
-      sy += pb[1] - pa[1];
-      sz += pb[2] - pa[2];
-      const char* occ = &occupied_[std::size_t(j) * nx_];
-      for (int i = ia; i <= ib; ++i) bins += occ[i];
+      const std::size_t k = std::size_t(j) * nx_ + ia;
+      float sums[4];
+      rowSums(&area_x_[k], &area_y_[k], &area_z_[k], &zmax_[k], &zmin_[k], ib - ia + 1, sums);
+      sx += sums[0];
+      sy += sums[1];
+      sz += sums[2];
+      bins += sums[3];
     }
     Vector n(sx, sy, sz);
     if (n.dot(itm_.up) < 0) n = -n;
     DiskSums d{n.norm() > 0 ? Vector(n.normalized()) : itm_.normal[cell], -std::numeric_limits<double>::infinity(),
-               std::numeric_limits<double>::infinity(), bins};
+               std::numeric_limits<double>::infinity(), static_cast<int>(bins)};
     // Pass 2, Eq. 9 bounded per bin: n.(p - ref) over a bin's vertices lies between the values
     // at its lowest/highest vertex height combined with its nearest/farthest corner.
     const Vector& u = d.normal;
     const double span = (std::abs(u.x()) + std::abs(u.y())) * bin_;
     const double corner = std::min(0.0, u.x() * bin_) + std::min(0.0, u.y() * bin_);
+    const int reach = static_cast<int>(column_offset_.size() / 2);
     for (const Row& row : rows_) {
       const int j = j0 + row.dj;
       if (j < 0 || j >= ny_) continue;
       const int ia = std::max(0, i0 - row.half), ib = std::min(nx_ - 1, i0 + row.half);
+      if (ia > ib) continue;
       const std::size_t base = std::size_t(j) * nx_;
       const double row_term = u.y() * row.dj * bin_ + corner;
-      for (int i = ia; i <= ib; ++i) {
-        const std::size_t k = base + i;
-        if (!occupied_[k]) continue;
-        const double planar_lo = u.x() * (i - i0) * bin_ + row_term;
-        d.hi = std::max(d.hi, u.z() * zmax_[k] + planar_lo + span);
-        d.lo = std::min(d.lo, u.z() * zmin_[k] + planar_lo);
+      float hi = kNoMax, lo = kNoMin;
+      if (u.z() > kMinUp) {
+        rowHeightBounds(&zmax_[base + ia], &zmin_[base + ia], &column_offset_[ia - i0 + reach], ib - ia + 1,
+                        static_cast<float>(u.x()), static_cast<float>(u.z()), hi, lo);
+      } else {  // a near-vertical mean normal: heights barely count, the sentinels would
+        for (int i = ia; i <= ib; ++i) {
+          if (zmax_[base + i] < zmin_[base + i]) continue;
+          const float planar = static_cast<float>(u.x()) * column_offset_[i - i0 + reach];
+          hi = std::max(hi, static_cast<float>(u.z()) * zmax_[base + i] + planar);
+          lo = std::min(lo, static_cast<float>(u.z()) * zmin_[base + i] + planar);
+        }
       }
+      if (hi > -kSeen) d.hi = std::max(d.hi, hi + row_term + span + rounding_);
+      if (lo < kSeen) d.lo = std::min(d.lo, lo + row_term - rounding_);
     }
-    found = disks_.emplace(k0, d).first;
+    addDisk(k0, d);
+    found = &disks_.back();
   }
-  const DiskSums& d = found->second;
+  const DiskSums& d = *found;
   FootprintTerms f;
   f.mean_normal = d.normal;
   f.cells = d.bins;

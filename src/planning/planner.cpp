@@ -47,6 +47,16 @@ class ClearedCost : public CostModel {
         const double d = xyDistance(p, itm_.mesh.vertices[v]);
         if (clearance_.hardVertex(v) && d < half_width_) return centroid_clearance_[c] = d;
       }
+      // Clearance is 1-Lipschitz: a neighbour known to lie closer than half the width to a hard
+      // edge (values below it are distances to an edge found, upper bounds) settles this cell
+      // when the step between the centroids does not make up the difference. The blind spot's
+      // rim band, asked outwards from the mast when a start is snapped, falls this way.
+      for (int k = 0; k < 3; ++k) {
+        const int nb = itm_.neighbours[c][k];
+        if (nb < 0 || !(centroid_clearance_[nb] < half_width_)) continue;
+        const double bound = centroid_clearance_[nb] + xyDistance(p, itm_.centroid[nb]);
+        if (bound < half_width_) return centroid_clearance_[c] = bound;
+      }
       const double bound = clearance_.binClearance(p.x(), p.y(), half_width_ + kMargin);
       centroid_clearance_[c] = bound >= half_width_ + kMargin ? bound : clearance_.clearance(p, p, half_width_ + kMargin, half_width_);
     }

@@ -32,7 +32,7 @@ class ClearanceMap {
   double x0_ = 0, y0_ = 0, bin_ = 1;
   int nx_ = 0, ny_ = 0;
   std::vector<int> start_, items_;
-  mutable std::vector<float> bin_clearance_;  // NaN until asked
+  mutable std::vector<double> bin_clearance_;  // NaN until asked
 };
 
 /// Whether segment ab (xy) lies inside the union of the given cells, up to `eps` metres.

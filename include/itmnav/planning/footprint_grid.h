@@ -11,7 +11,6 @@
 // conservative, never optimistic.
 #pragma once
 
-#include <unordered_map>
 #include <vector>
 
 #include "itmnav/planning/cost_models.h"
@@ -32,20 +31,31 @@ class FootprintGrid {
   const terrain::Itm& itm_;
   double radius_, bin_ = 1, x0_ = 0, y0_ = 0;
   int nx_ = 0, ny_ = 0;
-  std::vector<float> area_x_, area_y_, area_z_, zmin_, zmax_;
+  std::vector<float> area_x_, area_y_, area_z_;
+  std::vector<float> zmin_, zmax_;     ///< per bin, relative to z0_; kNoMin / kNoMax when empty (zmax < zmin)
+  double z0_ = 0;                      ///< the lowest vertex height
+  std::vector<float> column_offset_;   ///< di * bin for di = -reach..reach
+  double rounding_ = 0;                ///< added to the bounds: the row kernel's float rounding
+  static constexpr float kNoMax = -1e30f, kNoMin = 1e30f;  ///< an empty bin's zmax and zmin
+  static constexpr float kSeen = 1e20f;  ///< |bounds| below this came from an occupied bin
+  static constexpr double kMinUp = 1e-3;  ///< mean normals with less z take the guarded loop
   struct Row {
     int dj, half;  ///< the digital disk's row dj spans columns -half..half
   };
   std::vector<Row> rows_;
-  const float* prefixRow(int j);
-  std::vector<std::vector<float>> prefix_;  ///< per row, running sums of the area vectors (x, y, z interleaved)
-  std::vector<char> occupied_;   ///< the bin holds a vertex
   struct DiskSums {
     Vector normal;
     double hi, lo;  ///< bounds of normal . (p - (bin low corner, z = 0)) over the disk's vertices
     int bins;
   };
-  std::unordered_map<int, DiskSums> disks_;
+  /// The disks computed so far, found by bin through an open-addressing table (a node-based
+  /// map cost an allocation per disk, a fifth of a coarse ITM's footprint time).
+  std::vector<DiskSums> disks_;
+  std::vector<int> disk_bin_;              ///< the bin of each disk
+  std::vector<int> slot_bin_, slot_disk_;  ///< power-of-two size; bin -1: empty
+  const DiskSums* findDisk(int bin) const;
+  void addDisk(int bin, const DiskSums& disk);
+  void addSlot(int bin, int disk);
 };
 
 }  // namespace itmnav::planning
