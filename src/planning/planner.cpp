@@ -51,12 +51,20 @@ class ClearedCost : public CostModel {
       // edge (values below it are distances to an edge found, upper bounds) settles this cell
       // when the step between the centroids does not make up the difference. The blind spot's
       // rim band, asked outwards from the mast when a start is snapped, falls this way.
+      // Values from half the width up are lower bounds, and one less the step settles this cell
+      // the other way when it stays above half the width.
+      double lower = 0;
       for (int k = 0; k < 3; ++k) {
         const int nb = itm_.neighbours[c][k];
-        if (nb < 0 || !(centroid_clearance_[nb] < half_width_)) continue;
-        const double bound = centroid_clearance_[nb] + xyDistance(p, itm_.centroid[nb]);
-        if (bound < half_width_) return centroid_clearance_[c] = bound;
+        if (nb < 0 || std::isnan(centroid_clearance_[nb])) continue;
+        const double step = xyDistance(p, itm_.centroid[nb]);
+        if (centroid_clearance_[nb] < half_width_) {
+          if (centroid_clearance_[nb] + step < half_width_) return centroid_clearance_[c] = centroid_clearance_[nb] + step;
+        } else {
+          lower = std::max(lower, centroid_clearance_[nb] - step);
+        }
       }
+      if (lower >= half_width_) return centroid_clearance_[c] = lower;
       const double bound = clearance_.binClearance(p.x(), p.y(), half_width_ + kMargin);
       centroid_clearance_[c] = bound >= half_width_ + kMargin ? bound : clearance_.clearance(p, p, half_width_ + kMargin, half_width_);
     }
