@@ -19,6 +19,7 @@ add_executable(itmnav_tests
   experiments_test.cpp
   planning_mesh.cpp
   planning_test.cpp
+  planning_shortcuts_test.cpp
   planning_cli_test.cpp
   navigation_test.cpp
 )

@@ -2,7 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <array>
 #include <limits>
+#include <vector>
+
+#include "itmnav/sim/random.h"
 
 namespace itmnav::test {
 namespace {
@@ -18,6 +22,25 @@ double pointSegment(const Point& p, const Point& a, const Point& b) {
 }
 
 }  // namespace
+
+terrain::Itm randomTerrain(std::uint64_t seed) {
+  sim::Rng rng(seed);
+  const double a = rng.uniform(0.05, 0.3), k = rng.uniform(0.5, 2.0), ph = rng.uniform(0, 6);
+  std::vector<std::array<double, 3>> holes;
+  for (int h = 0; h < 6; ++h) holes.push_back({rng.uniform(0.5, 5.5), rng.uniform(0.5, 5.5), rng.uniform(0.2, 0.6)});
+  const std::uint64_t noise = rng.next();
+  return heightFieldItm(
+      30, 0.2,
+      [=](double x, double y) {
+        return a * std::sin(k * x + ph) * std::cos(k * y) +
+               0.02 * sim::hashedNormal(sim::hashCombine(noise, static_cast<std::uint64_t>(x * 1000 + 7 * y * 1000)));
+      },
+      [holes](double x, double y) {
+        for (const auto& h : holes)
+          if (std::hypot(x - h[0], y - h[1]) < h[2]) return true;
+        return false;
+      });
+}
 
 terrain::Itm heightFieldItm(int n, double cell, const std::function<double(double, double)>& height,
                             const std::function<bool(double, double)>& cut) {

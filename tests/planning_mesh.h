@@ -13,6 +13,9 @@ namespace itmnav::test {
 terrain::Itm heightFieldItm(int n, double cell, const std::function<double(double, double)>& height,
                             const std::function<bool(double, double)>& cut = {});
 
+/// A rough random height field (6 m across, 0.2 m quads) with six random round holes.
+terrain::Itm randomTerrain(std::uint64_t seed);
+
 /// Segment ab (xy) inside the union of `cells`: the segment is split at every crossing with a
 /// cell edge and the midpoint of each piece must lie in some cell. Exact up to `eps`.
 bool segmentCoveredBruteForce(const terrain::Itm& itm, const Point& a, const Point& b, const std::vector<int>& cells);

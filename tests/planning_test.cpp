@@ -102,25 +102,7 @@ TEST(PlanningCost, RoughnessOfAStep) {
   EXPECT_NEAR(planning::computeFootprint(itm, cov, away, 0.4).roughness_m, 0.0, 1e-12);
 }
 
-/// A rough random height field with random holes.
-terrain::Itm randomTerrain(std::uint64_t seed) {
-  sim::Rng rng(seed);
-  const double a = rng.uniform(0.05, 0.3), k = rng.uniform(0.5, 2.0), ph = rng.uniform(0, 6);
-  std::vector<std::array<double, 3>> holes;
-  for (int h = 0; h < 6; ++h) holes.push_back({rng.uniform(0.5, 5.5), rng.uniform(0.5, 5.5), rng.uniform(0.2, 0.6)});
-  const std::uint64_t noise = rng.next();
-  return test::heightFieldItm(
-      30, 0.2,
-      [=](double x, double y) {
-        return a * std::sin(k * x + ph) * std::cos(k * y) +
-               0.02 * sim::hashedNormal(sim::hashCombine(noise, static_cast<std::uint64_t>(x * 1000 + 7 * y * 1000)));
-      },
-      [holes](double x, double y) {
-        for (const auto& h : holes)
-          if (std::hypot(x - h[0], y - h[1]) < h[2]) return true;
-        return false;
-      });
-}
+using test::randomTerrain;
 
 TEST(PlanningSearch, AStarAndDijkstraReturnTheSameCost) {
   const std::uint64_t seed = 20261212;
