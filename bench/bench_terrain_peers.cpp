@@ -2,9 +2,11 @@
 //   triangulation: ours (polar grid / Delaunay) vs vtkDelaunay2D on (az, el) vs CGAL Delaunay_triangulation_2
 //   decimation to the target: ours (bounded) vs vtkDecimatePro vs meshoptimizer vs OpenMesh (Hausdorff)
 // Every decimation's error is measured the same way (terrain::measureBound, both directions).
-// Usage: bench_terrain_peers [SCAN] [--runs N] [--target R] [--json FILE]
+// Usage: bench_terrain_peers [SCAN] [--runs N] [--target R] [--json FILE] [--ours-only]
+//   --ours-only: skip the peers (our stages timed alone, e.g. for profiling)
 //        (no SCAN: a sick360 scan of the MET preset at (30, 15), seed 1)
 // GPL peers (CGAL) are linked here only, never into the library or the CLI.
+#include <cmath>
 #include <CGAL/Delaunay_triangulation_2.h>
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <OpenMesh/Core/Mesh/TriMesh_ArrayKernelT.hh>
@@ -113,12 +115,14 @@ TriangleMesh fromOpenMesh(OMesh& om) {
 int main(int argc, char** argv) {
   std::string scan_path, json_path;
   int runs = 5;
+  bool ours_only = false;
   double target = 0.95;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--runs" && i + 1 < argc) runs = std::stoi(argv[++i]);
     else if (a == "--target" && i + 1 < argc) target = std::stod(argv[++i]);
     else if (a == "--json" && i + 1 < argc) json_path = argv[++i];
+    else if (a == "--ours-only") ours_only = true;
     else scan_path = a;
   }
   PolarScan scan;
@@ -142,7 +146,8 @@ int main(int argc, char** argv) {
   std::size_t ours_general_tris = 0;
   const double ours_general = medianMs(runs, [&] { ours_general_tris = terrain::triangulatePolar(scan, dopt).triangleCount(); });
   std::size_t vtk_tris = 0, cgal_tris = 0;
-  const double vtk_tri = medianMs(runs, [&] {
+  auto peerMs = [&](int n, const std::function<void()>& f) { return ours_only ? NAN : medianMs(n, f); };
+  const double vtk_tri = peerMs(runs, [&] {
     vtkNew<vtkPoints> pts;
     for (std::size_t i = 0; i < full.vertexCount(); ++i) pts->InsertNextPoint(full.azimuth[i], full.elevation[i], 0);
     vtkNew<vtkPolyData> in;
@@ -152,7 +157,7 @@ int main(int argc, char** argv) {
     del->Update();
     vtk_tris = static_cast<std::size_t>(del->GetOutput()->GetNumberOfCells());
   });
-  const double cgal_tri = medianMs(runs, [&] {
+  const double cgal_tri = peerMs(runs, [&] {
     using K = CGAL::Exact_predicates_inexact_constructions_kernel;
     std::vector<K::Point_2> pts;
     pts.reserve(full.vertexCount());
@@ -193,7 +198,7 @@ int main(int argc, char** argv) {
   op.along_line_of_sight = false;
   report("ours (points-to-mesh bound)", medianMs(runs, [&] { ours_points = terrain::decimate(filtered, op); }), ours_points.mesh);
   TriangleMesh vtk_out;
-  report("vtkDecimatePro", medianMs(runs, [&] {
+  if (!ours_only) report("vtkDecimatePro", medianMs(runs, [&] {
            auto poly = toVtk(ref);
            vtkNew<vtkDecimatePro> d;
            d->SetInputData(poly);
@@ -203,7 +208,7 @@ int main(int argc, char** argv) {
            vtk_out = fromVtk(d->GetOutput());
          }), vtk_out);
   TriangleMesh mo_out;
-  report("meshoptimizer simplify", medianMs(runs, [&] {
+  if (!ours_only) report("meshoptimizer simplify", medianMs(runs, [&] {
            std::vector<unsigned> idx;
            for (const auto& t : ref.triangles) idx.insert(idx.end(), {unsigned(t[0]), unsigned(t[1]), unsigned(t[2])});
            std::vector<float> pos;
@@ -216,7 +221,7 @@ int main(int argc, char** argv) {
            for (std::size_t i = 0; i + 2 < n; i += 3) mo_out.triangles.emplace_back(int(dst[i]), int(dst[i + 1]), int(dst[i + 2]));
          }), mo_out);
   TriangleMesh om_out;
-  report("OpenMesh Hausdorff (0.015) + quadric", medianMs(std::min(runs, 3), [&] {
+  if (!ours_only) report("OpenMesh Hausdorff (0.015) + quadric", medianMs(std::min(runs, 3), [&] {
            OMesh om = toOpenMesh(ref);
            OpenMesh::Decimater::DecimaterT<OMesh> d(om);
            OpenMesh::Decimater::ModQuadricT<OMesh>::Handle quadric;

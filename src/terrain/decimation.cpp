@@ -71,6 +71,8 @@ class Decimator {
     removed_.assign(nv, 0);
     locked_.assign(nv, 0);
     version_.assign(nv, 0);
+    star_changes_.assign(nv, 0);
+    ring_in_sector_.assign(nv, 0);
     for (std::size_t t = 0; t < nt; ++t) {
       for (int k = 0; k < 3; ++k) v_[3 * t + k] = m.mesh.triangles[t][k];
     }
@@ -134,6 +136,7 @@ class Decimator {
   void assignSectors(int sectors, double shift) {
     const std::size_t nv = m_.vertexCount();
     sector_of_.assign(nv, -1);
+    ring_checked_at_.assign(nv, kNeverChecked);
     if (sectors <= 1) return;
     double lo = std::numeric_limits<double>::infinity(), hi = -lo;
     for (std::size_t v = 0; v < nv; ++v)
@@ -144,25 +147,33 @@ class Decimator {
         sector_of_[v] = static_cast<int>(std::floor((m_.azimuth[v] - lo) / span * sectors + shift)) % sectors;
   }
 
-  /// Whether v's 2-ring lies in `sector` (always, for sector -1). Read ring by ring, so only
-  /// triangles with a corner in the sector are read.
+  /// Whether v's 2-ring lies in `sector` (always, for sector -1): v's ring does, and so does
+  /// each ring vertex's own ring. Read ring by ring, so only triangles with a corner in the
+  /// sector are read.
   bool owned(int v, int sector, Scratch& s) {
     if (sector < 0) return true;
-    s.frontier.assign(1, v);
-    for (int level = 0; level < 2; ++level) {
-      s.next_frontier.clear();
-      for (int x : s.frontier) {
-        star(x, s);
-        for (int h : s.star) {
-          for (int y : {v_[nextHalf(h)], v_[prevHalf(h)]}) {
-            if (sector_of_[y] != sector) return false;
-            if (level == 0) s.next_frontier.push_back(y);
-          }
-        }
-      }
-      std::swap(s.frontier, s.next_frontier);
-    }
+    if (!ringInSector(v, sector, s)) return false;
+    star(v, s);
+    s.frontier.clear();
+    for (int h : s.star) s.frontier.push_back(v_[nextHalf(h)]);
+    if (s.boundary) s.frontier.push_back(v_[prevHalf(s.star.back())]);
+    for (int y : s.frontier)
+      if (!ringInSector(y, sector, s)) return false;
     return true;
+  }
+
+  /// Whether x's ring lies in `sector` (x does), kept until x's star changes: most vertices are
+  /// asked again and again, as a neighbour of every vertex popped near them. Leaves x's star in
+  /// s.star when it walked it. Only the sector's own task reads or writes x's entry.
+  bool ringInSector(int x, int sector, Scratch& s) {
+    if (ring_checked_at_[x] == star_changes_[x]) return ring_in_sector_[x] != 0;
+    star(x, s);
+    bool inside = true;
+    for (int h : s.star)
+      if (sector_of_[v_[nextHalf(h)]] != sector || sector_of_[v_[prevHalf(h)]] != sector) inside = false;
+    ring_in_sector_[x] = inside;
+    ring_checked_at_[x] = star_changes_[x];
+    return inside;
   }
 
   /// Nearly coplanar first (paper §4): the key is v's distance to the plane of its ring. The
@@ -508,6 +519,7 @@ class Decimator {
     gatherPoints(v, hs, s);
     const double sign = meshSign(hs[0] / 3);
     fan(v, w, hs, boundary, sign, s.fan, s);
+    for (int x : s.ring) ++star_changes_[x];  // every star the collapse changes (v's goes)
     // Triangles on edge v-w disappear; their two other edges are glued together.
     std::vector<int> live;
     for (int h : hs) {
@@ -582,6 +594,10 @@ class Decimator {
   std::vector<unsigned char> failures_;
   std::vector<unsigned> version_;
   std::vector<int> sector_of_;  ///< the azimuth sector of each vertex (phase 1)
+  static constexpr unsigned kNeverChecked = ~0u;
+  std::vector<unsigned> star_changes_;     ///< per vertex, how often its star changed
+  std::vector<unsigned> ring_checked_at_;  ///< star_changes_ when ring_in_sector_ was found (kNeverChecked: not yet)
+  std::vector<char> ring_in_sector_;
   std::vector<char> deferred_;  ///< left for phase 2
   double max_assigned_ = 0;
   Scratch scratch_;  ///< the sequential parts'
