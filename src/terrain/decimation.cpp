@@ -70,7 +70,8 @@ class Decimator {
     vhe_.assign(nv, kNone);
     removed_.assign(nv, 0);
     locked_.assign(nv, 0);
-    version_.assign(nv, 0);
+    queued_.assign(nv, 0);
+    queued_key_.assign(nv, 0);
     star_changes_.assign(nv, 0);
     ring_in_sector_.assign(nv, 0);
     for (std::size_t t = 0; t < nt; ++t) {
@@ -181,16 +182,29 @@ class Decimator {
   /// its neighbours changes. Stops once `quota` triangles are removed. In a sector, a vertex
   /// it may not change (or left in the queue at the end) is deferred to phase 2.
   void greedy(const std::vector<int>& seeds, int sector, std::size_t quota, Scratch& s, Progress& progress) {
-    using Entry = std::tuple<double, int, unsigned>;
+    // A vertex has at most one current entry, the one whose key queued_key_ holds; older ones
+    // are skipped when popped. Keys above the bound are never tried, so never queued.
+    using Entry = std::pair<double, int>;
     std::priority_queue<Entry, std::vector<Entry>, std::greater<>> queue;
+    auto push = [&](int x) {
+      const double key = planarity(x, s);
+      if (key > o_.max_error_m) {
+        queued_[x] = 0;
+      } else if (!queued_[x] || queued_key_[x] != key) {  // else the entry in the queue stands
+        queued_[x] = 1;
+        queued_key_[x] = key;
+        queue.emplace(key, x);
+      }
+    };
     for (int v : seeds) {
       if (vhe_[v] == kNone || locked_[v] || removed_[v]) continue;
-      queue.emplace(planarity(v, s), v, version_[v]);
+      push(v);
     }
     while (progress.removed < quota && !queue.empty()) {
-      const auto [key, v, version] = queue.top();
+      const auto [key, v] = queue.top();
       queue.pop();
-      if (removed_[v] || version != version_[v] || key > o_.max_error_m) continue;
+      if (removed_[v] || !queued_[v] || queued_key_[v] != key) continue;
+      queued_[v] = 0;
       if (!owned(v, sector, s)) {
         deferred_[v] = 1;
         continue;
@@ -202,16 +216,13 @@ class Decimator {
         continue;
       }
       collapse(v, c.w, s, progress);
-      for (int x : s.touched) {
-        if (removed_[x] || locked_[x]) continue;
-        ++version_[x];
-        queue.emplace(planarity(x, s), x, version_[x]);
-      }
+      for (int x : s.touched)
+        if (!removed_[x] && !locked_[x]) push(x);
     }
-    if (sector < 0) return;
     for (; !queue.empty(); queue.pop()) {
-      const auto [key, v, version] = queue.top();
-      if (!removed_[v] && version == version_[v]) deferred_[v] = 1;
+      const auto [key, v] = queue.top();
+      if (sector >= 0 && !removed_[v] && queued_[v] && queued_key_[v] == key) deferred_[v] = 1;
+      queued_[v] = 0;
     }
   }
 
@@ -592,7 +603,8 @@ class Decimator {
   std::unique_ptr<detail::SegmentWalk> walk_;
   static constexpr unsigned char kMaxFailures = 4;
   std::vector<unsigned char> failures_;
-  std::vector<unsigned> version_;
+  std::vector<char> queued_;        ///< the vertex has a current entry in its greedy run's queue
+  std::vector<double> queued_key_;  ///< ... with this key
   std::vector<int> sector_of_;  ///< the azimuth sector of each vertex (phase 1)
   static constexpr unsigned kNeverChecked = ~0u;
   std::vector<unsigned> star_changes_;     ///< per vertex, how often its star changed
