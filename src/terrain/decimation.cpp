@@ -45,7 +45,7 @@ struct CrossEdge {
 
 /// Per-thread working storage of the evaluation and the collapse.
 struct Scratch {
-  std::vector<int> star, star_back, ring, points, touched, star_v, ring_v, ring_w, frontier, next_frontier;
+  std::vector<int> star, star_back, ring, points, touched, star_v, ring_v, ring_w, frontier, live;
   std::vector<std::pair<double, int>> order;
   std::vector<std::array<int, 3>> fan;
   std::vector<CrossEdge> edges;
@@ -215,7 +215,7 @@ class Decimator {
         if (++failures_[v] >= kMaxFailures) locked_[v] = 1;
         continue;
       }
-      collapse(v, c.w, s, progress);
+      collapse(v, c, s, progress);
       for (int x : s.touched)
         if (!removed_[x] && !locked_[x]) push(x);
     }
@@ -520,19 +520,15 @@ class Decimator {
     if (b != kNone) opp_[b] = a;
   }
 
-  void collapse(int v, int w, Scratch& s, Progress& progress) {
-    star(v, s);
-    const bool boundary = s.boundary;
-    const std::vector<int> hs(s.star.begin(), s.star.end());
-    s.ring.clear();
-    for (int h : hs) s.ring.push_back(v_[nextHalf(h)]);
-    if (boundary) s.ring.push_back(v_[prevHalf(hs.back())]);
-    gatherPoints(v, hs, s);
-    const double sign = meshSign(hs[0] / 3);
-    fan(v, w, hs, boundary, sign, s.fan, s);
+  /// Collapses v into c.w, as evaluate(v) left it: v's star in s.star_v, its ring in s.ring,
+  /// its points in s.points and the fan of c.w in s.fan (the accepted candidate was the last).
+  void collapse(int v, const Candidate& c, Scratch& s, Progress& progress) {
+    const int w = c.w;
+    const std::vector<int>& hs = s.star_v;
     for (int x : s.ring) ++star_changes_[x];  // every star the collapse changes (v's goes)
     // Triangles on edge v-w disappear; their two other edges are glued together.
-    std::vector<int> live;
+    std::vector<int>& live = s.live;
+    live.clear();
     for (int h : hs) {
       const int t = h / 3;
       const int a = v_[nextHalf(h)], b = v_[prevHalf(h)];
