@@ -20,13 +20,6 @@ namespace {
 
 constexpr int kNone = -1;
 
-/// Azimuth difference wrapped to (-pi, pi] for inputs already in [0, 2*pi) (no fmod).
-double azimuthDelta(double to, double from) {
-  double d = to - from;
-  if (d > M_PI) d -= 2 * M_PI;
-  else if (d <= -M_PI) d += 2 * M_PI;
-  return d;
-}
 int nextHalf(int h) { return h % 3 == 2 ? h - 2 : h + 1; }
 int prevHalf(int h) { return h % 3 == 0 ? h + 2 : h - 1; }
 
@@ -312,7 +305,7 @@ class Decimator {
     return n > 0 ? std::abs(normal.dot(pv - centre)) / n : 0.0;
   }
 
-  Eigen::Vector2d param(int v, double az_ref) const { return {az_ref + azimuthDelta(m_.azimuth[v], az_ref), m_.elevation[v]}; }
+  Eigen::Vector2d param(int v, double az_ref) const { return walk_->param(v, az_ref); }
 
   static double orient(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const Eigen::Vector2d& c) {
     return (b - a).x() * (c - a).y() - (b - a).y() * (c - a).x();
