@@ -76,7 +76,7 @@ ScanJob realJob(const std::string& file, std::uint64_t seed, const terrain::ItmP
 }
 
 nlohmann::json summarize(const std::vector<Query>& qs, double distance, int scans) {
-  std::vector<double> t, len, euc, pts, ms, ws, td, ratio_t, ratio_n;
+  std::vector<double> t, len, euc, pts, ms, ws, td, ratio_t, ratio_search, ratio_n;
   int found = 0;
   for (const Query& q : qs) {
     if (q.distance != distance || q.astar.status != planning::PlanStatus::ok) continue;
@@ -89,6 +89,9 @@ nlohmann::json summarize(const std::vector<Query>& qs, double distance, int scan
     ws.push_back(q.astar.stats.weighted_slope_deg);
     td.push_back(q.dijkstra.stats.time_ms);
     ratio_t.push_back(q.dijkstra.stats.time_ms / std::max(1e-6, q.astar.stats.time_ms));
+    // Each plan builds its own context; without that shared setup, the searches alone.
+    const double search_a = q.astar.stats.time_ms - q.astar.stats.setup_ms, search_d = q.dijkstra.stats.time_ms - q.dijkstra.stats.setup_ms;
+    ratio_search.push_back(search_d / std::max(1e-6, search_a));
     ratio_n.push_back(double(q.dijkstra.stats.nodes_expanded) / std::max<double>(1, double(q.astar.stats.nodes_expanded)));
   }
   auto ms_pair = [](const std::vector<double>& v) { const Stats s = stats(v); return nlohmann::json{s.mean, s.std}; };
@@ -96,6 +99,7 @@ nlohmann::json summarize(const std::vector<Query>& qs, double distance, int scan
           {"length_m", ms_pair(len)}, {"euclidean_m", ms_pair(euc)}, {"points", ms_pair(pts)},
           {"max_slope_deg", ms_pair(ms)}, {"weighted_slope_deg", ms_pair(ws)},
           {"dijkstra_time_ms_median", stats(td).median}, {"dijkstra_over_astar_time_median", stats(ratio_t).median},
+          {"dijkstra_over_astar_search_time_median", stats(ratio_search).median},
           {"dijkstra_over_astar_nodes_median", stats(ratio_n).median},
           {"length_over_euclidean", stats(len).mean / std::max(1e-9, stats(euc).mean)}};
 }
@@ -195,10 +199,10 @@ std::string formatPlanningTable(const nlohmann::json& r) {
       s << line;
     }
     std::snprintf(line, sizeof line, "  paper found %d/%d; path / straight line %.2f (paper 1.25); A* median %.1f ms, Dijkstra %.1f ms: "
-                  "%.2fx faster, %.2fx fewer cells expanded (paper 3-6x)\n",
+                  "%.2fx faster (%.2fx without the per-ITM setup both share), %.2fx fewer cells expanded (paper 3-6x)\n",
                   p["found"].get<int>(), p["of"].get<int>(), row["length_over_euclidean"].get<double>(), row["time_ms_median"].get<double>(),
                   row["dijkstra_time_ms_median"].get<double>(), row["dijkstra_over_astar_time_median"].get<double>(),
-                  row["dijkstra_over_astar_nodes_median"].get<double>());
+                  row["dijkstra_over_astar_search_time_median"].get<double>(), row["dijkstra_over_astar_nodes_median"].get<double>());
     s << line;
     if (row.contains("real")) {
       const auto& q = row["real"];
