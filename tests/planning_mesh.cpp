@@ -42,6 +42,16 @@ terrain::Itm randomTerrain(std::uint64_t seed) {
       });
 }
 
+std::pair<int, double> nearestCellBruteForce(const terrain::Itm& itm, double x, double y, double radius,
+                                             const std::function<bool(int)>& accept) {
+  std::pair<int, double> best(-1, std::numeric_limits<double>::infinity());
+  for (std::size_t c = 0; c < itm.cellCount(); ++c) {
+    const double d = std::hypot(itm.centroid[c].x() - x, itm.centroid[c].y() - y);
+    if (d <= radius && d < best.second && accept(static_cast<int>(c))) best = {static_cast<int>(c), d};
+  }
+  return best;
+}
+
 terrain::Itm heightFieldItm(int n, double cell, const std::function<double(double, double)>& height,
                             const std::function<bool(double, double)>& cut) {
   TriangleMesh m;

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <functional>
+#include <utility>
 
 #include "itmnav/terrain/itm.h"
 
@@ -19,6 +20,11 @@ terrain::Itm randomTerrain(std::uint64_t seed);
 /// Segment ab (xy) inside the union of `cells`: the segment is split at every crossing with a
 /// cell edge and the midpoint of each piece must lie in some cell. Exact up to `eps`.
 bool segmentCoveredBruteForce(const terrain::Itm& itm, const Point& a, const Point& b, const std::vector<int>& cells);
+
+/// The cell nearest to (x, y) in xy (centroids) within `radius` that `accept` takes, and its
+/// distance, by brute force; (-1, infinity) when none.
+std::pair<int, double> nearestCellBruteForce(const terrain::Itm& itm, double x, double y, double radius,
+                                             const std::function<bool(int)>& accept);
 
 /// Smallest xy distance from segment ab to any mesh-boundary edge, by brute force.
 double boundaryClearanceBruteForce(const terrain::Itm& itm, const Point& a, const Point& b);

@@ -30,12 +30,7 @@ TEST(PlanningShortcuts, NearestCellWalksShellsAndTiesExactly) {
     auto accept = [&](int c) {
       return std::hypot(itm.centroid[c].x() - x, itm.centroid[c].y() - y) > refuse_within && c % 7 != 0;
     };
-    int best = -1;
-    double best_d = std::numeric_limits<double>::infinity();
-    for (std::size_t c = 0; c < itm.cellCount(); ++c) {
-      const double d = std::hypot(itm.centroid[c].x() - x, itm.centroid[c].y() - y);
-      if (d <= radius && d < best_d && accept(static_cast<int>(c))) best = static_cast<int>(c), best_d = d;
-    }
+    const auto [best, best_d] = test::nearestCellBruteForce(itm, x, y, radius, accept);
     const auto found = locator.nearestCell(x, y, radius, accept);
     ASSERT_EQ(found.first >= 0, best >= 0) << "query " << q;
     if (best < 0) continue;

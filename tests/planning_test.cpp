@@ -192,12 +192,7 @@ TEST(PlanningLocator, NearestCellIsTheBruteForceNearest) {
   for (int q = 0; q < 200; ++q) {
     const double x = rng.uniform(-1, 7), y = rng.uniform(-1, 7), radius = rng.uniform(0.05, 2);
     auto accept = [&](int c) { return c % 3 != 0; };
-    int best = -1;
-    double best_d = std::numeric_limits<double>::infinity();
-    for (std::size_t c = 0; c < itm.cellCount(); ++c) {
-      const double d = std::hypot(itm.centroid[c].x() - x, itm.centroid[c].y() - y);
-      if (d <= radius && d < best_d && accept(static_cast<int>(c))) best = static_cast<int>(c), best_d = d;
-    }
+    const auto [best, best_d] = test::nearestCellBruteForce(itm, x, y, radius, accept);
     const auto found = locator.nearestCell(x, y, radius, accept);
     ASSERT_EQ(found.first >= 0, best >= 0) << "query " << q;
     if (best >= 0) {
