@@ -68,6 +68,30 @@ TEST(Segmentation, IsolatedCellBehindAShadowStepsBackAlongThePath) {
   EXPECT_EQ(w.plan.status, planning::PlanStatus::ok);
 }
 
+TEST(Segmentation, DetourGoesToTheBestCellTheRoverCanReach) {
+  // Unseen terrain cuts the scan from top to bottom 2 m east of the rover, and runs along the
+  // global path from the blind spot to the cut: no point of the path is reachable. The global
+  // map prefers the cells beyond the cut, which the rover cannot reach (nor snap to: they lie
+  // beyond the snap radius); the detour must take the best cell on its own side instead.
+  const terrain::Itm itm = flatWith([](double x, double y) {
+    return inDisc(x, y, 5, 15, 0.6) || (x > 6.9 && x < 7.5) || (x > 5.6 && x < 7.5 && std::abs(y - 15) < 1);
+  });
+  planning::PlanningContext ctx(itm, {});
+  const std::vector<Point> path = {Point(5, 15, 0), Point(28, 15, 0)};
+  navigation::GlobalKnowledge global;
+  global.cost_to_goal = [](double x, double y) { return std::hypot(x - 28, y - 25); };
+  const double here = global.cost_to_goal(5, 15);
+  navigation::SegmentationOptions o;
+  o.search_radius_m = 0.3;  // no cell beside the path stands in for it
+  std::size_t progress = 0;
+  const auto w = navigation::chooseWaypoint(ctx, path, Point(5, 15, 0), Point(28, 15, 0), o, &progress, global);
+  ASSERT_TRUE(w.found) << w.message;
+  EXPECT_NE(w.message.find("detour"), std::string::npos) << w.message;
+  EXPECT_LT(w.waypoint.x(), 6.9);
+  EXPECT_LT(global.cost_to_goal(w.waypoint.x(), w.waypoint.y()), here - 1.0);
+  EXPECT_EQ(w.plan.status, planning::PlanStatus::ok);
+}
+
 TEST(Segmentation, GoalInsideTheRangeIsPlannedDirectly) {
   const terrain::Itm itm = flatWith([](double x, double y) { return inDisc(x, y, 5, 15, 0.6); });
   planning::PlanningContext ctx(itm, {});

@@ -149,11 +149,18 @@ WaypointChoice chooseWaypoint(planning::PlanningContext& ctx, const std::vector<
   // Fall-back: the cell of this scan, within the range, the global map likes best.
   if (global.cost_to_goal) {
     const double here = global.cost_to_goal(from.x(), from.y());
+    // Only cells the rover can reach count: one search over the scan from the rover's cell (the
+    // nearest it may stand on) to every cell, instead of plans to the best-ranked cells one by
+    // one, which on a ridge all lay beyond a step.
+    const auto start = ctx.locator.nearestCell(from.x(), from.y(), 2.0, [&](int c) { return ctx.cost->cellTraversable(c); });
+    std::vector<double> to_rover;
+    if (start.first >= 0) to_rover = planning::costToGoal(ctx.itm, *ctx.cost, start.first);
     std::vector<std::pair<double, int>> ranked;
     BinSet bins(0.5);
     for (int c : ctx.locator.cellsNear(from.x(), from.y(), w.range_m)) {
       const Point& q = ctx.itm.centroid[c];
       if (xyDistance(q, from) < 1.5 || bins.contains(q)) continue;
+      if (!to_rover.empty() && !std::isfinite(to_rover[c])) continue;
       const double v = global.cost_to_goal(q.x(), q.y());
       if (!(v < here - 1.0) || !ctx.cost->cellTraversable(c)) continue;
       bins.insert(q);
