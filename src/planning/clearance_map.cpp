@@ -131,28 +131,6 @@ double ClearanceMap::clearance(const Point& a, const Point& b, double limit, dou
   return best;
 }
 
-int ClearanceMap::crossings(const Point& a, const Point& b, int stop_above) const {
-  if (edges_.empty()) return 0;
-  // Each edge is listed in every bin its box meets: counted in the bin holding the crossing.
-  auto binOf = [&](double v, double v0, int n) { return std::clamp(static_cast<int>(std::floor((v - v0) / bin_)), 0, n - 1); };
-  const int i0 = binOf(std::min(a.x(), b.x()), x0_, nx_), i1 = binOf(std::max(a.x(), b.x()), x0_, nx_);
-  const int j0 = binOf(std::min(a.y(), b.y()), y0_, ny_), j1 = binOf(std::max(a.y(), b.y()), y0_, ny_);
-  int count = 0;
-  for (int j = j0; j <= j1; ++j)
-    for (int i = i0; i <= i1; ++i) {
-      const int bin = j * nx_ + i;
-      for (int k = start_[bin]; k < start_[bin + 1]; ++k) {
-        const auto& e = edges_[items_[k]];
-        if (!segmentsCrossXy(a, b, e[0], e[1])) continue;
-        const double t = cross2(e[0], e[1], a) / (cross2(e[0], e[1], a) - cross2(e[0], e[1], b));
-        const double x = a.x() + t * (b.x() - a.x()), y = a.y() + t * (b.y() - a.y());
-        count += binOf(x, x0_, nx_) == i && binOf(y, y0_, ny_) == j;
-        if (count > stop_above) return count;
-      }
-    }
-  return count;
-}
-
 double ClearanceMap::binClearance(double x, double y, double limit) const {
   if (edges_.empty()) return limit;
   const int i = static_cast<int>(std::floor((x - x0_) / bin_)), j = static_cast<int>(std::floor((y - y0_) / bin_));

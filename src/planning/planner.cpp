@@ -156,13 +156,7 @@ PlanResult plan(PlanningContext& ctx, const Point& from, const Point& to, const 
     // not a nearer one in an isolated pocket, and asks whether the rover may stand on a
     // candidate only when it gets there. A usable candidate lies no nearer than the nearest
     // traversable one, at d0, so it costs 10 d >= d + 9 d0: the heuristic's anchor and offset.
-    // A candidate is used if the rover may stand on it and the straight drive to it (blind, from
-    // the mast) leaves unseen terrain at most once, where it starts: a drive that crosses hard
-    // edges again would cross a shadow or a wall, a rock's say, on the way.
-    const int allowed_crossings = start >= 0 ? 0 : 1;
-    starts.accept = [&ctx, from, allowed_crossings](int c) {
-      return ctx.cost->cellTraversable(c) && ctx.clearance.crossings(from, ctx.itm.centroid[c], allowed_crossings) <= allowed_crossings;
-    };
+    starts.check_traversable = true;
     starts.anchor = Point(from.x(), from.y(), 0);
     // Candidates reach 1 m beyond the nearest traversable one (enough to leave a pocket; farther
     // starts mean a longer blind drive to them).

@@ -4,7 +4,6 @@
 // xy-plane: the rover's footprint is what must stay clear.
 #pragma once
 
-#include <limits>
 #include <vector>
 
 #include "itmnav/planning/rover.h"
@@ -23,9 +22,6 @@ class ClearanceMap {
   /// A lower bound of the clearance anywhere in the bin holding (x, y), capped at `limit`;
   /// cached per bin (the limit of the first call is kept).
   double binClearance(double x, double y, double limit) const;
-  /// How many hard edges segment ab crosses (xy, proper crossings); it may stop counting once
-  /// the count exceeds `stop_above`.
-  int crossings(const Point& a, const Point& b, int stop_above = std::numeric_limits<int>::max()) const;
   /// Whether vertex `v` ends a hard edge.
   bool hardVertex(int v) const { return hard_vertex_[v] != 0; }
   std::size_t hardEdgeCount() const { return edges_.size(); }
