@@ -107,5 +107,32 @@ TEST(PlanningShortcuts, FootprintsAreTheSameAtAnyHeight) {
   }
 }
 
+TEST(PlanningShortcuts, ASnappedStartNeverLiesAcrossAShadow) {
+  // The start sits in its blind spot; 0.3 m beyond the blind spot's rim a shadow band 0.6 m wide
+  // cuts the scan from top to bottom, with the goal beyond it. Cells past the band lie within the
+  // snap's reach, but the blind drive to them would cross the band: no start may be taken there.
+  auto flat = [](double, double) { return 0.0; };
+  auto blind = [](double x, double y) { return std::hypot(x - 5, y - 15) < 0.6; };
+  const terrain::Itm open = test::heightFieldItm(120, 0.25, flat, blind);
+  const terrain::Itm banded = test::heightFieldItm(120, 0.25, flat, [&](double x, double y) { return blind(x, y) || (x > 5.9 && x < 6.5); });
+  const Point from(5, 15, NAN), to(10, 15, NAN);
+  const auto without = planning::plan(open, from, to);
+  ASSERT_EQ(without.status, planning::PlanStatus::ok) << without.message;
+  EXPECT_TRUE(without.start_requested.has_value());  // snapped out of the blind spot
+  const auto with = planning::plan(banded, from, to);
+  EXPECT_EQ(with.status, planning::PlanStatus::no_path) << "start (" << with.start.x() << ", " << with.start.y() << ")";
+  // A goal on the rover's own side is still planned to, from a start on that side.
+  const auto near = planning::plan(banded, from, Point(5, 20, NAN));
+  ASSERT_EQ(near.status, planning::PlanStatus::ok) << near.message;
+  EXPECT_LT(near.start.x(), 5.9);
+  // Every snapped start keeps the drive to it half the width from the band.
+  planning::PlanningContext ctx(banded, {});
+  for (double y : {12.0, 15.0, 18.0}) {
+    const auto r = planning::plan(ctx, from, Point(3, y, NAN));
+    ASSERT_EQ(r.status, planning::PlanStatus::ok) << r.message;
+    EXPECT_LT(r.start.x(), 5.9 - 0.25 + 1e-9) << y;
+  }
+}
+
 }  // namespace
 }  // namespace itmnav

@@ -154,7 +154,7 @@ TEST(PlanningSearch, SeveralStartsCheckedLazilyMatchTheBestSingleStart) {
       int goal = rng.uniformInt(0, static_cast<int>(itm.cellCount()) - 1);
       for (int tries = 0; tries < 50 && !cost->cellTraversable(goal); ++tries) goal = rng.uniformInt(0, static_cast<int>(itm.cellCount()) - 1);
       planning::SearchStarts starts;
-      starts.check_traversable = true;
+      starts.accept = [&](int c) { return cost->cellTraversable(c); };
       starts.anchor = from;
       auto initial = [&](int c) {
         const double d = std::hypot(itm.centroid[c].x() - from.x(), itm.centroid[c].y() - from.y());

@@ -46,8 +46,9 @@ ClearanceMap::ClearanceMap(const terrain::Itm& itm, const RoverModel& rover)
   for (const auto& e : rim)
     for (int v : e) loop_box[find(v)].add(itm.mesh.vertices[v]);
   Bounds box;
-  auto keep = [&](const std::array<int, 2>& e) {
+  auto keep = [&](const std::array<int, 2>& e, int loop) {
     edges_.push_back({itm.mesh.vertices[e[0]], itm.mesh.vertices[e[1]]});
+    edge_loop_.push_back(loop);
     for (int v : e) {
       hard_vertex_[v] = 1;
       box.add(itm.mesh.vertices[v]);
@@ -55,9 +56,9 @@ ClearanceMap::ClearanceMap(const terrain::Itm& itm, const RoverModel& rover)
   };
   for (const auto& e : rim) {
     const Bounds& b = loop_box[find(e[0])];
-    if (std::hypot(b.max.x() - b.min.x(), b.max.y() - b.min.y()) >= rover.min_hole_m) keep(e);
+    if (std::hypot(b.max.x() - b.min.x(), b.max.y() - b.min.y()) >= rover.min_hole_m) keep(e, find(e[0]));
   }
-  for (const auto& e : walls) keep(e);
+  for (const auto& e : walls) keep(e, kNoLoop);
   if (edges_.empty()) return;
   // Bins of half the rover's width: a query meets only the edges near it (a sick360's
   // blind-spot rim alone is ~700 edges within 0.6 m of the mast) and few empty bins (half as
@@ -85,7 +86,17 @@ ClearanceMap::ClearanceMap(const terrain::Itm& itm, const RoverModel& rover)
   each([&](int b, int e) { items_[count[b]++] = e; });
 }
 
-double ClearanceMap::clearance(const Point& a, const Point& b, double limit, double stop_below) const {
+int ClearanceMap::loopNear(const Point& p, double limit) const {
+  int loop = kNoLoop;
+  double best = limit;
+  for (std::size_t e = 0; e < edges_.size(); ++e) {  // once per snapped start: no binning needed
+    const double d = pointSegmentXy(p, edges_[e][0], edges_[e][1]);
+    if (d < best) best = d, loop = edge_loop_[e];
+  }
+  return loop;
+}
+
+double ClearanceMap::clearance(const Point& a, const Point& b, double limit, double stop_below, int ignored_loop) const {
   if (edges_.empty()) return limit;
   const double qx0 = std::min(a.x(), b.x()), qx1 = std::max(a.x(), b.x());
   const double qy0 = std::min(a.y(), b.y()), qy1 = std::max(a.y(), b.y());
@@ -95,6 +106,7 @@ double ClearanceMap::clearance(const Point& a, const Point& b, double limit, dou
   auto scan = [&](int i, int j) {
     const int bin = j * nx_ + i;
     for (int k = start_[bin]; k < start_[bin + 1]; ++k) {
+      if (ignored_loop != kNoLoop && edge_loop_[items_[k]] == ignored_loop) continue;
       const auto& e = edges_[items_[k]];
       // The gap between the two boxes bounds the distance from below.
       const double dx = std::max({0.0, std::min(e[0].x(), e[1].x()) - qx1, qx0 - std::max(e[0].x(), e[1].x())});

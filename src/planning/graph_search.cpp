@@ -70,7 +70,7 @@ Backward searchBackward(const terrain::Itm& itm, CostModel& cost, const SearchSt
     ++r.nodes_expanded;
     if (starts) {
       const double g0 = initialCost(c);
-      if (b.g[c] + g0 < best && (!starts->check_traversable || cost.cellTraversable(c))) {
+      if (b.g[c] + g0 < best && (!starts->accept || starts->accept(c))) {
         best = b.g[c] + g0;
         best_start = c;
       }

@@ -156,7 +156,15 @@ PlanResult plan(PlanningContext& ctx, const Point& from, const Point& to, const 
     // not a nearer one in an isolated pocket, and asks whether the rover may stand on a
     // candidate only when it gets there. A usable candidate lies no nearer than the nearest
     // traversable one, at d0, so it costs 10 d >= d + 9 d0: the heuristic's anchor and offset.
-    starts.check_traversable = true;
+    // A candidate is used if the rover may stand on it and the straight drive to it, blind from
+    // the mast, comes no nearer to a hard edge than half the width (or than the rover stands
+    // already), the rim of the blind spot it starts in aside: no shadow band crossed, no rock's
+    // walls brushed on the way.
+    const int blind_spot = start < 0 ? ctx.clearance.loopNear(from, o.start_snap_radius_m) : ClearanceMap::kNoLoop;
+    const double needed = ctx.clearance.clearance(from, from, hw, 0, blind_spot);
+    starts.accept = [&ctx, from, blind_spot, needed](int c) {
+      return ctx.cost->cellTraversable(c) && ctx.clearance.clearance(from, ctx.itm.centroid[c], needed, needed, blind_spot) >= needed;
+    };
     starts.anchor = Point(from.x(), from.y(), 0);
     // Candidates reach 1 m beyond the nearest traversable one (enough to leave a pocket; farther
     // starts mean a longer blind drive to them).

@@ -17,7 +17,12 @@ class ClearanceMap {
   ClearanceMap(const terrain::Itm& itm, const RoverModel& rover);
   /// Smallest xy distance from segment ab to a hard edge, or `limit` when none is closer. With
   /// `stop_below` > 0 it may return any value < stop_below as soon as it knows the answer is.
-  double clearance(const Point& a, const Point& b, double limit, double stop_below = 0) const;
+  /// Edges of boundary loop `ignored_loop` (see loopNear) do not count.
+  double clearance(const Point& a, const Point& b, double limit, double stop_below = 0, int ignored_loop = kNoLoop) const;
+  /// The boundary loop of the hard edge nearest to p within `limit` (a blind spot's rim, for a
+  /// point inside it); kNoLoop when that edge borders a wall cell or none is that near.
+  int loopNear(const Point& p, double limit) const;
+  static constexpr int kNoLoop = -1;
   bool clear(const Point& a, const Point& b, double needed) const { return clearance(a, b, needed, needed) >= needed; }
   /// A lower bound of the clearance anywhere in the bin holding (x, y), capped at `limit`;
   /// cached per bin (the limit of the first call is kept).
@@ -28,6 +33,7 @@ class ClearanceMap {
 
  private:
   std::vector<std::array<Point, 2>> edges_;
+  std::vector<int> edge_loop_;  ///< per edge, its boundary loop's id (a vertex index), or kNoLoop for wall edges
   std::vector<char> hard_vertex_;
   double x0_ = 0, y0_ = 0, bin_ = 1;
   int nx_ = 0, ny_ = 0;

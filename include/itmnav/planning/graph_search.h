@@ -40,9 +40,10 @@ struct SearchStarts {
   /// NaN: the first start's centroid.
   Point anchor = Point::Constant(std::numeric_limits<double>::quiet_NaN());
   double offset = 0;
-  /// Use a start only if cost.cellTraversable says so, asked when the search reaches it (the
-  /// blind-spot candidates are hundreds; checking them all up front cost more than the search).
-  bool check_traversable = false;
+  /// Use a start only if this says so (when set), asked when the search reaches it and the
+  /// start would be the best so far (the blind-spot candidates are hundreds; checking them all
+  /// up front cost more than the search).
+  std::function<bool(int)> accept;
 };
 
 /// Lowest-cost cell sequence from `start` to `goal`. `cancel` is polled every 256 expansions.
