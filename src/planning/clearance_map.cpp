@@ -87,16 +87,13 @@ ClearanceMap::ClearanceMap(const terrain::Itm& itm, const RoverModel& rover)
 }
 
 int ClearanceMap::loopNear(const Point& p, double limit) const {
-  int loop = kNoLoop;
-  double best = limit;
-  for (std::size_t e = 0; e < edges_.size(); ++e) {  // once per snapped start: no binning needed
-    const double d = pointSegmentXy(p, edges_[e][0], edges_[e][1]);
-    if (d < best) best = d, loop = edge_loop_[e];
-  }
-  return loop;
+  int nearest = -1;
+  clearance(p, p, limit, 0, kNoLoop, &nearest);
+  return nearest >= 0 ? edge_loop_[nearest] : kNoLoop;
 }
 
-double ClearanceMap::clearance(const Point& a, const Point& b, double limit, double stop_below, int ignored_loop) const {
+double ClearanceMap::clearance(const Point& a, const Point& b, double limit, double stop_below, int ignored_loop,
+                               int* nearest_edge) const {
   if (edges_.empty()) return limit;
   const double qx0 = std::min(a.x(), b.x()), qx1 = std::max(a.x(), b.x());
   const double qy0 = std::min(a.y(), b.y()), qy1 = std::max(a.y(), b.y());
@@ -112,7 +109,11 @@ double ClearanceMap::clearance(const Point& a, const Point& b, double limit, dou
       const double dx = std::max({0.0, std::min(e[0].x(), e[1].x()) - qx1, qx0 - std::max(e[0].x(), e[1].x())});
       const double dy = std::max({0.0, std::min(e[0].y(), e[1].y()) - qy1, qy0 - std::max(e[0].y(), e[1].y())});
       if (dx * dx + dy * dy >= best * best) continue;
-      best = std::min(best, point ? pointSegmentXy(a, e[0], e[1]) : segmentSegmentXy(a, b, e[0], e[1]));
+      const double d = point ? pointSegmentXy(a, e[0], e[1]) : segmentSegmentXy(a, b, e[0], e[1]);
+      if (d < best) {
+        best = d;
+        if (nearest_edge) *nearest_edge = items_[k];
+      }
       if (best == 0 || best < stop_below) return false;
     }
     return true;

@@ -17,8 +17,11 @@ class ClearanceMap {
   ClearanceMap(const terrain::Itm& itm, const RoverModel& rover);
   /// Smallest xy distance from segment ab to a hard edge, or `limit` when none is closer. With
   /// `stop_below` > 0 it may return any value < stop_below as soon as it knows the answer is.
-  /// Edges of boundary loop `ignored_loop` (see loopNear) do not count.
-  double clearance(const Point& a, const Point& b, double limit, double stop_below = 0, int ignored_loop = kNoLoop) const;
+  /// Edges of boundary loop `ignored_loop` (see loopNear) do not count; `nearest_edge`, when
+  /// given, gets the index of the edge at the returned distance (unchanged when none is nearer
+  /// than the limit).
+  double clearance(const Point& a, const Point& b, double limit, double stop_below = 0, int ignored_loop = kNoLoop,
+                   int* nearest_edge = nullptr) const;
   /// The boundary loop of the hard edge nearest to p within `limit` (a blind spot's rim, for a
   /// point inside it); kNoLoop when that edge borders a wall cell or none is that near.
   int loopNear(const Point& p, double limit) const;
