@@ -152,7 +152,7 @@ WaypointChoice chooseWaypoint(planning::PlanningContext& ctx, const std::vector<
     // Only cells the rover can reach count: one search over the scan from the rover's cell (the
     // nearest it may stand on) to every cell, instead of plans to the best-ranked cells one by
     // one, which on a ridge all lay beyond a step.
-    const auto start = ctx.locator.nearestCell(from.x(), from.y(), 2.0, [&](int c) { return ctx.cost->cellTraversable(c); });
+    const auto start = ctx.locator.nearestCell(from.x(), from.y(), ctx.options.start_snap_radius_m, [&](int c) { return ctx.cost->cellTraversable(c); });
     std::vector<double> to_rover;
     if (start.first >= 0) to_rover = planning::costToGoal(ctx.itm, *ctx.cost, start.first);
     std::vector<std::pair<double, int>> ranked;

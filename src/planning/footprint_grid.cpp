@@ -37,14 +37,11 @@ FootprintGrid::FootprintGrid(const terrain::Itm& itm, double radius, std::size_t
     area_y_[k] += static_cast<float>(av.y());
     area_z_[k] += static_cast<float>(av.z());
   }
-  std::vector<char> occupied(n, 0);
-  for (const Point& p : itm.mesh.vertices) {
+  for (const Point& p : itm.mesh.vertices) {  // the sentinels give way to the first vertex
     const int k = binOf(p.x(), p.y());
     const auto z = static_cast<float>(p.z() - z0_);
-    if (!occupied[k]) zmin_[k] = zmax_[k] = z;
     zmin_[k] = std::min(zmin_[k], z);
     zmax_[k] = std::max(zmax_[k], z);
-    occupied[k] = 1;
   }
   // The digital disk as one span of columns per row.
   const int reach = static_cast<int>(std::ceil(radius / bin_));

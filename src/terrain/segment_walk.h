@@ -33,8 +33,6 @@ class SegmentWalk {
   /// The original mesh, its corners and its half-edge twins (-1 on the boundary).
   SegmentWalk(const PolarMesh& m, const VertexCorners& corners, const std::vector<int>& opposite)
       : m_(m), first_(corners.first), corners_(corners.corners), opp_(opposite) {
-    angles_.resize(m.vertexCount());
-    for (std::size_t v = 0; v < angles_.size(); ++v) angles_[v] = {m.azimuth[v], m.elevation[v]};
     const std::size_t nt = m.triangleCount();
     if (nt > 0) {
       const double az = m.azimuth[m.mesh.triangles[0][0]];
@@ -103,11 +101,10 @@ class SegmentWalk {
   /// Vertex v in the parameter plane, its azimuth unwrapped to within pi of az_ref (which lies
   /// in [0, 2 pi), as every azimuth does).
   Eigen::Vector2d param(int v, double az_ref) const {
-    const Eigen::Vector2d& p = angles_[v];
-    double d = p.x() - az_ref;
+    double d = m_.azimuth[v] - az_ref;
     if (d > M_PI) d -= 2 * M_PI;
     else if (d <= -M_PI) d += 2 * M_PI;
-    return {az_ref + d, p.y()};
+    return {az_ref + d, m_.elevation[v]};
   }
 
  private:
@@ -116,7 +113,6 @@ class SegmentWalk {
   }
   const PolarMesh& m_;
   const std::vector<int>&first_, &corners_, &opp_;
-  std::vector<Eigen::Vector2d> angles_;  ///< (azimuth, elevation) per vertex, packed for param()
   double sign_ = 1;
 };
 
