@@ -26,6 +26,7 @@ int prevHalf(int h) { return h % 3 == 0 ? h + 2 : h - 1; }
 struct Candidate {
   int w = kNone;
   double error = std::numeric_limits<double>::infinity();
+  bool skipped_unfree = false;  ///< a neighbour that is not free in the sector was not tried
 };
 
 /// A new edge and the triangles on either side (right: a fan or an unchanged outer triangle).
@@ -37,7 +38,7 @@ struct CrossEdge {
 
 /// Per-thread working storage of the evaluation and the collapse.
 struct Scratch {
-  std::vector<int> star, star_back, ring, points, touched, star_v, ring_v, ring_w, frontier, live;
+  std::vector<int> star, star_back, ring, points, touched, star_v, ring_v, ring_w, live;
   std::vector<std::pair<double, int>> order;
   std::vector<std::array<int, 3>> fan;
   std::vector<CrossEdge> edges;
@@ -64,8 +65,6 @@ class Decimator {
     locked_.assign(nv, 0);
     queued_.assign(nv, 0);
     queued_key_.assign(nv, 0);
-    star_changes_.assign(nv, 0);
-    ring_in_sector_.assign(nv, 0);
     for (std::size_t t = 0; t < nt; ++t) {
       for (int k = 0; k < 3; ++k) v_[3 * t + k] = m.mesh.triangles[t][k];
     }
@@ -85,22 +84,28 @@ class Decimator {
     const std::size_t nt = m_.triangleCount(), nv = m_.vertexCount();
     const auto target = static_cast<std::size_t>(std::ceil((1.0 - o_.target_ratio) * static_cast<double>(nt)));
     const std::size_t to_remove = nt - std::min(nt, target);
-    // Two rounds of azimuth sectors in parallel, each sector trying only the vertices whose
-    // 2-ring lies in it. Such a collapse reads and writes only triangles with a corner in the
-    // sector and a sector's collapses never touch another's triangles, so the sectors share
-    // the mesh without locks and the result does not depend on the threads (the sectors are
-    // fixed). The second round's sectors are shifted by half a sector, so that the vertices the
-    // first left along its sector edges lie inside them; what is left then goes in one greedy run.
+    // Two rounds of azimuth sectors in parallel. A vertex is free in a round when it and all its
+    // neighbours lie in its sector; only free vertices are removed, and only into free
+    // neighbours. No edge ever joins two sectors' free vertices: a collapse v -> w only adds
+    // edges from w to v's neighbours, which are free in the sector or not free at all. So every
+    // triangle a sector's collapse reads or writes (the stars of v and w, and the triangles
+    // across their edges) has a free corner of that sector, no two sectors share one, and the
+    // sectors share the mesh without locks; the result does not depend on the threads (the
+    // sectors are fixed). The second round's sectors are shifted by half a sector, so that the
+    // vertices the first left along its sector edges are free; what is left then goes in one
+    // greedy run.
     const int sectors = nt >= kMinTrianglesPerSector * kSectors ? kSectors : 1;
     std::vector<int> rest;
     for (std::size_t v = 0; v < nv; ++v) rest.push_back(static_cast<int>(v));
     Progress total;
     for (int round = 0; round < 2 && sectors > 1 && total.removed < to_remove; ++round) {
       assignSectors(sectors, 0.5 * round);
-      std::vector<std::vector<int>> seeds(sectors);
-      for (int v : rest)
-        if (sector_of_[v] >= 0) seeds[sector_of_[v]].push_back(v);
       deferred_.assign(nv, 0);
+      std::vector<std::vector<int>> seeds(sectors);
+      for (int v : rest) {
+        if (free_[v]) seeds[sector_of_[v]].push_back(v);
+        else if (vhe_[v] != kNone) deferred_[v] = 1;
+      }
       std::vector<Progress> done(sectors);
       const std::size_t quota = to_remove - total.removed;
       tbb::parallel_for(0, sectors, [&](int k) {
@@ -108,6 +113,7 @@ class Decimator {
         greedy(seeds[k], k, quota * seeds[k].size() / std::max<std::size_t>(1, rest.size()), s, done[k]);
       });
       for (const Progress& p : done) total.removed += p.removed, total.max_assigned = std::max(total.max_assigned, p.max_assigned);
+      restoreVertexHalfEdges();
       rest.clear();
       for (std::size_t v = 0; v < nv; ++v)
         if (deferred_[v] && !removed_[v]) rest.push_back(static_cast<int>(v));
@@ -125,11 +131,12 @@ class Decimator {
   static constexpr std::size_t kMinTrianglesPerSector = 2500;
 
   /// Sectors of equal azimuth span over the scan's azimuths, starting `shift` sectors in (the
-  /// sector straddling the start and end is one). One sector: none, every vertex is free.
+  /// sector straddling the start and end is one), and which vertices are free in them. One
+  /// sector: none, every vertex is free.
   void assignSectors(int sectors, double shift) {
     const std::size_t nv = m_.vertexCount();
     sector_of_.assign(nv, -1);
-    ring_checked_at_.assign(nv, kNeverChecked);
+    free_.assign(nv, 1);
     if (sectors <= 1) return;
     double lo = std::numeric_limits<double>::infinity(), hi = -lo;
     for (std::size_t v = 0; v < nv; ++v)
@@ -138,35 +145,24 @@ class Decimator {
     for (std::size_t v = 0; v < nv; ++v)
       if (vhe_[v] != kNone)
         sector_of_[v] = static_cast<int>(std::floor((m_.azimuth[v] - lo) / span * sectors + shift)) % sectors;
+    tbb::parallel_for(std::size_t(0), nv, [&](std::size_t v) {
+      if (vhe_[v] == kNone) return free_[v] = 0, void();
+      Scratch s;  // one star read per vertex; the allocation is small beside it
+      star(static_cast<int>(v), s);
+      for (int h : s.star)
+        if (sector_of_[v_[nextHalf(h)]] != sector_of_[v] || sector_of_[v_[prevHalf(h)]] != sector_of_[v]) free_[v] = 0;
+    });
   }
 
-  /// Whether v's 2-ring lies in `sector` (always, for sector -1): v's ring does, and so does
-  /// each ring vertex's own ring. Read ring by ring, so only triangles with a corner in the
-  /// sector are read.
-  bool owned(int v, int sector, Scratch& s) {
-    if (sector < 0) return true;
-    if (!ringInSector(v, sector, s)) return false;
-    star(v, s);
-    s.frontier.clear();
-    for (int h : s.star) s.frontier.push_back(v_[nextHalf(h)]);
-    if (s.boundary) s.frontier.push_back(v_[prevHalf(s.star.back())]);
-    for (int y : s.frontier)
-      if (!ringInSector(y, sector, s)) return false;
-    return true;
-  }
-
-  /// Whether x's ring lies in `sector` (x does), kept until x's star changes: most vertices are
-  /// asked again and again, as a neighbour of every vertex popped near them. Leaves x's star in
-  /// s.star when it walked it. Only the sector's own task reads or writes x's entry.
-  bool ringInSector(int x, int sector, Scratch& s) {
-    if (ring_checked_at_[x] == star_changes_[x]) return ring_in_sector_[x] != 0;
-    star(x, s);
-    bool inside = true;
-    for (int h : s.star)
-      if (sector_of_[v_[nextHalf(h)]] != sector || sector_of_[v_[prevHalf(h)]] != sector) inside = false;
-    ring_in_sector_[x] = inside;
-    ring_checked_at_[x] = star_changes_[x];
-    return inside;
+  /// A sector's collapse leaves the half-edge of a vertex that is not free alone (another
+  /// sector may be writing it), so it may point into a removed triangle: each such vertex gets
+  /// one of its live triangles' corners back.
+  void restoreVertexHalfEdges() {
+    for (std::size_t t = 0; t < alive_.size(); ++t) {
+      if (!alive_[t]) continue;
+      for (int k = 0; k < 3; ++k)
+        if (!free_[v_[3 * t + k]]) vhe_[v_[3 * t + k]] = static_cast<int>(3 * t + k);
+    }
   }
 
   /// Nearly coplanar first (paper §4): the key is v's distance to the plane of its ring. The
@@ -189,7 +185,7 @@ class Decimator {
       }
     };
     for (int v : seeds) {
-      if (vhe_[v] == kNone || locked_[v] || removed_[v]) continue;
+      if (vhe_[v] == kNone || locked_[v] || removed_[v] || !free_[v]) continue;
       push(v);
     }
     while (progress.removed < quota && !queue.empty()) {
@@ -197,19 +193,19 @@ class Decimator {
       queue.pop();
       if (removed_[v] || !queued_[v] || queued_key_[v] != key) continue;
       queued_[v] = 0;
-      if (!owned(v, sector, s)) {
-        deferred_[v] = 1;
-        continue;
-      }
       const Candidate c = evaluate(v, s);
       if (c.error > o_.max_error_m) {
+        if (c.skipped_unfree) {  // it may still go into a neighbour outside the sector, later
+          deferred_[v] = 1;
+          continue;
+        }
         // A vertex refused this often rarely succeeds later: stop trying (bounds the work).
         if (++failures_[v] >= kMaxFailures) locked_[v] = 1;
         continue;
       }
       collapse(v, c, s, progress);
       for (int x : s.touched)
-        if (!removed_[x] && !locked_[x]) push(x);
+        if (free_[x] && !removed_[x] && !locked_[x]) push(x);
     }
     for (; !queue.empty(); queue.pop()) {
       const auto [key, v] = queue.top();
@@ -339,11 +335,16 @@ class Decimator {
       for (int w : s.ring) offer(w);
     }
     std::sort(order.begin(), order.end());
+    Candidate none;
     for (const auto& [d2, w] : order) {
+      if (!free_[w]) {
+        none.skipped_unfree = true;
+        continue;
+      }
       const double e = collapseError(v, w, hs, boundary, sign, o_.max_error_m, s);
       if (e <= o_.max_error_m) return {w, e};
     }
-    return {};
+    return none;
   }
 
   void gatherPoints(int v, const std::vector<int>& hs, Scratch& s) {
@@ -441,9 +442,13 @@ class Decimator {
         s.edges.push_back(CrossEdge{a, b, tris[i], {}, false});
       }
     }
+    // The edges inside the fan are new and the likeliest to fail: they go first. An edge of
+    // the original mesh crosses none of its edges.
+    std::stable_partition(s.edges.begin(), s.edges.end(), [](const CrossEdge& e) { return e.has_right; });
     auto cross2 = [](const Eigen::Vector2d& a, const Eigen::Vector2d& b) { return a.x() * b.y() - a.y() * b.x(); };
     double worst = 0;
     for (const auto& e : s.edges) {
+      if (walk_->originalEdge(e.a, e.b)) continue;
       const Eigen::Vector2d A = param(e.a, az), B = param(e.b, az), ab = B - A;
       const bool inside = walk_->crossings(e.a, e.b, az, [&](int p, int q) {
         const Eigen::Vector2d P = param(p, az), d = param(q, az) - P;
@@ -517,7 +522,6 @@ class Decimator {
   void collapse(int v, const Candidate& c, Scratch& s, Progress& progress) {
     const int w = c.w;
     const std::vector<int>& hs = s.star_v;
-    for (int x : s.ring) ++star_changes_[x];  // every star the collapse changes (v's goes)
     // Triangles on edge v-w disappear; their two other edges are glued together.
     std::vector<int>& live = s.live;
     live.clear();
@@ -548,8 +552,9 @@ class Decimator {
     s.touched.clear();
     for (int t : live) {
       for (int k = 0; k < 3; ++k) {
-        vhe_[v_[3 * t + k]] = 3 * t + k;
-        s.touched.push_back(v_[3 * t + k]);
+        const int x = v_[3 * t + k];
+        if (free_[x]) vhe_[x] = 3 * t + k;  // else restoreVertexHalfEdges, after the round
+        s.touched.push_back(x);
       }
     }
     std::sort(s.touched.begin(), s.touched.end());
@@ -594,10 +599,7 @@ class Decimator {
   std::vector<char> queued_;        ///< the vertex has a current entry in its greedy run's queue
   std::vector<double> queued_key_;  ///< ... with this key
   std::vector<int> sector_of_;  ///< the azimuth sector of each vertex (phase 1)
-  static constexpr unsigned kNeverChecked = ~0u;
-  std::vector<unsigned> star_changes_;     ///< per vertex, how often its star changed
-  std::vector<unsigned> ring_checked_at_;  ///< star_changes_ when ring_in_sector_ was found (kNeverChecked: not yet)
-  std::vector<char> ring_in_sector_;
+  std::vector<char> free_;      ///< the vertex and all its neighbours lie in its sector
   std::vector<char> deferred_;  ///< left for phase 2
   double max_assigned_ = 0;
   Scratch scratch_;  ///< the sequential parts'

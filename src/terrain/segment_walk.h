@@ -98,6 +98,15 @@ class SegmentWalk {
     return false;
   }
 
+  /// Whether a-b is an edge of the original mesh: it crosses no original edge, so it needs no walk.
+  bool originalEdge(int a, int b) const {
+    for (int c = first_[a]; c < first_[a + 1]; ++c) {
+      const int h = corners_[c], t = h / 3, k = h % 3;
+      if (m_.mesh.triangles[t][(k + 1) % 3] == b || m_.mesh.triangles[t][(k + 2) % 3] == b) return true;
+    }
+    return false;
+  }
+
   /// Vertex v in the parameter plane, its azimuth unwrapped to within pi of az_ref (which lies
   /// in [0, 2 pi), as every azimuth does).
   Eigen::Vector2d param(int v, double az_ref) const {
