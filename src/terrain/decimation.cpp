@@ -4,6 +4,8 @@
 #include <memory>
 #include <cmath>
 #include <array>
+#include <cstdint>
+#include <cstring>
 #include <limits>
 #include <queue>
 
@@ -18,6 +20,14 @@ namespace itmnav::terrain {
 namespace {
 
 constexpr int kNone = -1;
+
+/// The bits of a key >= 0 as a float: ordered as the keys are.
+std::uint32_t floatBits(double key) {
+  const float f = static_cast<float>(key);
+  std::uint32_t bits;
+  std::memcpy(&bits, &f, sizeof bits);
+  return bits;
+}
 
 int nextHalf(int h) { return h % 3 == 2 ? h - 2 : h + 1; }
 int prevHalf(int h) { return h % 3 == 0 ? h + 2 : h - 1; }
@@ -145,12 +155,17 @@ class Decimator {
     for (std::size_t v = 0; v < nv; ++v)
       if (vhe_[v] != kNone)
         sector_of_[v] = static_cast<int>(std::floor((m_.azimuth[v] - lo) / span * sectors + shift)) % sectors;
-    tbb::parallel_for(std::size_t(0), nv, [&](std::size_t v) {
-      if (vhe_[v] == kNone) return free_[v] = 0, void();
-      Scratch s;  // one star read per vertex; the allocation is small beside it
-      star(static_cast<int>(v), s);
-      for (int h : s.star)
-        if (sector_of_[v_[nextHalf(h)]] != sector_of_[v] || sector_of_[v_[prevHalf(h)]] != sector_of_[v]) free_[v] = 0;
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, nv), [&](const tbb::blocked_range<std::size_t>& r) {
+      Scratch s;
+      for (std::size_t v = r.begin(); v < r.end(); ++v) {
+        if (vhe_[v] == kNone) {
+          free_[v] = 0;
+          continue;
+        }
+        star(static_cast<int>(v), s);
+        for (int h : s.star)
+          if (sector_of_[v_[nextHalf(h)]] != sector_of_[v] || sector_of_[v_[prevHalf(h)]] != sector_of_[v]) free_[v] = 0;
+      }
     });
   }
 
@@ -171,27 +186,33 @@ class Decimator {
   /// it may not change (or left in the queue at the end) is deferred to phase 2.
   void greedy(const std::vector<int>& seeds, int sector, std::size_t quota, Scratch& s, Progress& progress) {
     // A vertex has at most one current entry, the one whose key queued_key_ holds; older ones
-    // are skipped when popped. Keys above the bound are never tried, so never queued.
-    using Entry = std::pair<double, int>;
-    std::priority_queue<Entry, std::vector<Entry>, std::greater<>> queue;
+    // are skipped when popped. Keys above the bound are never tried, so never queued. An entry
+    // is one integer, the key's float bits (ordered as the keys are, all being >= 0) above
+    // the vertex: the order is by key, then by vertex.
+    std::priority_queue<std::uint64_t, std::vector<std::uint64_t>, std::greater<>> queue;
     auto push = [&](int x) {
       const double key = planarity(x, s);
-      if (key > o_.max_error_m) {
+      if (!(key <= o_.max_error_m)) {
         queued_[x] = 0;
-      } else if (!queued_[x] || queued_key_[x] != key) {  // else the entry in the queue stands
+        return;
+      }
+      const std::uint32_t bits = floatBits(key);
+      if (!queued_[x] || queued_key_[x] != bits) {  // else the entry in the queue stands
         queued_[x] = 1;
-        queued_key_[x] = key;
-        queue.emplace(key, x);
+        queued_key_[x] = bits;
+        queue.push(std::uint64_t(bits) << 32 | std::uint32_t(x));
       }
     };
     for (int v : seeds) {
       if (vhe_[v] == kNone || locked_[v] || removed_[v] || !free_[v]) continue;
       push(v);
     }
+    auto current = [&](std::uint64_t entry, int v) { return !removed_[v] && queued_[v] && queued_key_[v] == entry >> 32; };
     while (progress.removed < quota && !queue.empty()) {
-      const auto [key, v] = queue.top();
+      const std::uint64_t entry = queue.top();
+      const int v = static_cast<int>(entry & 0xffffffffu);
       queue.pop();
-      if (removed_[v] || !queued_[v] || queued_key_[v] != key) continue;
+      if (!current(entry, v)) continue;
       queued_[v] = 0;
       const Candidate c = evaluate(v, s);
       if (c.error > o_.max_error_m) {
@@ -208,8 +229,8 @@ class Decimator {
         if (free_[x] && !removed_[x] && !locked_[x]) push(x);
     }
     for (; !queue.empty(); queue.pop()) {
-      const auto [key, v] = queue.top();
-      if (sector >= 0 && !removed_[v] && queued_[v] && queued_key_[v] == key) deferred_[v] = 1;
+      const int v = static_cast<int>(queue.top() & 0xffffffffu);
+      if (sector >= 0 && current(queue.top(), v)) deferred_[v] = 1;
       queued_[v] = 0;
     }
   }
@@ -597,7 +618,7 @@ class Decimator {
   static constexpr unsigned char kMaxFailures = 4;
   std::vector<unsigned char> failures_;
   std::vector<char> queued_;        ///< the vertex has a current entry in its greedy run's queue
-  std::vector<double> queued_key_;  ///< ... with this key
+  std::vector<std::uint32_t> queued_key_;  ///< ... with this key (its float bits)
   std::vector<int> sector_of_;  ///< the azimuth sector of each vertex (phase 1)
   std::vector<char> free_;      ///< the vertex and all its neighbours lie in its sector
   std::vector<char> deferred_;  ///< left for phase 2
