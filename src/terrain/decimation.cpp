@@ -465,7 +465,7 @@ class Decimator {
     }
     // The edges inside the fan are new and the likeliest to fail: they go first. An edge of
     // the original mesh crosses none of its edges.
-    std::stable_partition(s.edges.begin(), s.edges.end(), [](const CrossEdge& e) { return e.has_right; });
+    std::partition(s.edges.begin(), s.edges.end(), [](const CrossEdge& e) { return e.has_right; });
     auto cross2 = [](const Eigen::Vector2d& a, const Eigen::Vector2d& b) { return a.x() * b.y() - a.y() * b.x(); };
     double worst = 0;
     for (const auto& e : s.edges) {
