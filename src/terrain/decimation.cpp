@@ -204,7 +204,7 @@ class Decimator {
       }
     };
     for (int v : seeds) {
-      if (vhe_[v] == kNone || locked_[v] || removed_[v] || !free_[v]) continue;
+      if (vhe_[v] == kNone || !tried(v) || removed_[v] || !free_[v]) continue;
       push(v);
     }
     auto current = [&](std::uint64_t entry, int v) { return !removed_[v] && queued_[v] && queued_key_[v] == entry >> 32; };
@@ -221,12 +221,12 @@ class Decimator {
           continue;
         }
         // A vertex refused this often rarely succeeds later: stop trying (bounds the work).
-        if (++failures_[v] >= kMaxFailures) locked_[v] = 1;
+        ++failures_[v];
         continue;
       }
       collapse(v, c, s, progress);
       for (int x : s.touched)
-        if (free_[x] && !removed_[x] && !locked_[x]) push(x);
+        if (free_[x] && !removed_[x] && tried(x)) push(x);
     }
     for (; !queue.empty(); queue.pop()) {
       const int v = static_cast<int>(queue.top() & 0xffffffffu);
@@ -234,6 +234,10 @@ class Decimator {
       queued_[v] = 0;
     }
   }
+
+  /// Whether v is still worth trying to remove. A vertex given up stays a target for its
+  /// neighbours' collapses; a locked one does not.
+  bool tried(int v) const { return !locked_[v] && failures_[v] < kMaxFailures; }
 
   void linkOpposites() {
     // Each vertex sets the twins of the half-edges leaving it (in parallel: nothing shared is
@@ -615,7 +619,7 @@ class Decimator {
   detail::VertexCorners corners_;  ///< of the original mesh
   std::vector<int> original_opp_;
   std::unique_ptr<detail::SegmentWalk> walk_;
-  static constexpr unsigned char kMaxFailures = 4;
+  static constexpr unsigned char kMaxFailures = 2;
   std::vector<unsigned char> failures_;
   std::vector<char> queued_;        ///< the vertex has a current entry in its greedy run's queue
   std::vector<std::uint32_t> queued_key_;  ///< ... with this key (its float bits)
