@@ -197,16 +197,27 @@ int main(int argc, char** argv) {
   terrain::DecimationOptions op = o;
   op.along_line_of_sight = false;
   report("ours (points-to-mesh bound)", medianMs(runs, [&] { ours_points = terrain::decimate(filtered, op); }), ours_points.mesh);
-  TriangleMesh vtk_out;
-  if (!ours_only) report("vtkDecimatePro", medianMs(runs, [&] {
-           auto poly = toVtk(ref);
-           vtkNew<vtkDecimatePro> d;
-           d->SetInputData(poly);
-           d->SetTargetReduction(target);
-           d->PreserveTopologyOn();
-           d->Update();
-           vtk_out = fromVtk(d->GetOutput());
-         }), vtk_out);
+  // vtkDecimatePro twice: to the target alone, and the paper's way (§4: "ensuring that the
+  // distance from the original points to the resulting mesh never exceeds a selected
+  // threshold"), with its absolute error bound at ours, accumulated over the collapses.
+  for (const bool bounded : {false, true}) {
+    if (ours_only) break;
+    TriangleMesh vtk_out;
+    report(bounded ? "vtkDecimatePro, its 0.015 bound" : "vtkDecimatePro", medianMs(runs, [&] {
+             auto poly = toVtk(ref);
+             vtkNew<vtkDecimatePro> d;
+             d->SetInputData(poly);
+             d->SetTargetReduction(target);
+             d->PreserveTopologyOn();
+             if (bounded) {
+               d->SetErrorIsAbsolute(1);
+               d->SetAbsoluteError(o.max_error_m);
+               d->AccumulateErrorOn();
+             }
+             d->Update();
+             vtk_out = fromVtk(d->GetOutput());
+           }), vtk_out);
+  }
   TriangleMesh mo_out;
   if (!ours_only) report("meshoptimizer simplify", medianMs(runs, [&] {
            std::vector<unsigned> idx;
