@@ -241,7 +241,9 @@ class Decimator {
 
   void linkOpposites() {
     // Each vertex sets the twins of the half-edges leaving it (in parallel: nothing shared is
-    // written); the same directed edge twice marks a non-manifold vertex, locked afterwards.
+    // written). The twin of v -> b is the half-edge b -> v, which comes into v: the one before
+    // a corner of v whose previous corner is b, so v's own corners hold both. The same
+    // directed edge twice (either way) marks a non-manifold vertex, locked afterwards.
     std::vector<char> repeated(m_.vertexCount(), 0);
     tbb::parallel_for(std::size_t(0), m_.vertexCount(), [&](std::size_t v) {
       const int* c = corners_.corners.data();
@@ -250,10 +252,12 @@ class Decimator {
       vhe_[v] = c[begin];
       for (int i = begin; i < end; ++i) {
         const int h = c[i], b = v_[nextHalf(h)];
-        for (int j = i + 1; j < end; ++j)
-          if (v_[nextHalf(c[j])] == b) repeated[v] = 1;
-        for (int j = corners_.first[b]; j < corners_.first[b + 1]; ++j)
-          if (v_[nextHalf(c[j])] == static_cast<int>(v)) opp_[h] = c[j];
+        int twins = 0;
+        for (int j = begin; j < end; ++j) {
+          if (j > i && v_[nextHalf(c[j])] == b) repeated[v] = 1;
+          if (v_[prevHalf(c[j])] == b) opp_[h] = prevHalf(c[j]), ++twins;
+        }
+        if (twins > 1) repeated[v] = 1;
       }
     });
     for (std::size_t v = 0; v < m_.vertexCount(); ++v) {
