@@ -50,6 +50,8 @@ struct CrossEdge {
 struct Scratch {
   std::vector<int> star, star_back, ring, points, touched, star_v, ring_v, ring_w, live;
   std::vector<std::pair<double, int>> order;
+  std::vector<int> point_fan;        ///< per point, the fan triangle it lies in (negative: nearest, none covers it)
+  std::vector<double> point_error;   ///< ... and its error
   std::vector<std::array<int, 3>> fan;
   std::vector<CrossEdge> edges;
   bool boundary = false;
@@ -433,6 +435,8 @@ class Decimator {
     const double bound = std::min(limit, o_.max_error_m);
     double worst = 0;
     const double az = m_.azimuth[w];
+    s.point_fan.clear();
+    s.point_error.clear();
     for (int p : s.points) {
       int which = -1;
       const double e = pointError(p, fan_copy, az, &which, bound);
@@ -440,6 +444,8 @@ class Decimator {
       if (which < 0 && !boundary && !outside_[p]) return std::numeric_limits<double>::infinity();
       worst = std::max(worst, e);
       if (worst > bound) return worst;
+      s.point_fan.push_back(which);  // within the bound, e is exact
+      s.point_error.push_back(e);
     }
     // The link condition (topology) after the cheap geometric refusals; it walks w's star but
     // leaves s.fan and s.ring alone.
@@ -547,7 +553,8 @@ class Decimator {
   }
 
   /// Collapses v into c.w, as evaluate(v) left it: v's star in s.star_v, its ring in s.ring,
-  /// its points in s.points and the fan of c.w in s.fan (the accepted candidate was the last).
+  /// its points in s.points with their fan triangles and errors, and the fan of c.w in s.fan
+  /// (the accepted candidate was the last).
   void collapse(int v, const Candidate& c, Scratch& s, Progress& progress) {
     const int w = c.w;
     const std::vector<int>& hs = s.star_v;
@@ -590,11 +597,10 @@ class Decimator {
     s.touched.erase(std::unique(s.touched.begin(), s.touched.end()), s.touched.end());
     // Reassign the points of the old star to the fan (same order as `live`).
     for (int t : live) head_[t] = kNone;
-    const double az = m_.azimuth[w];
-    for (int p : s.points) {
-      int which = -1;
-      const double e = pointError(p, s.fan, az, &which);
-      progress.max_assigned = std::max(progress.max_assigned, e);
+    for (std::size_t i = 0; i < s.points.size(); ++i) {
+      const int p = s.points[i];
+      int which = s.point_fan[i];
+      progress.max_assigned = std::max(progress.max_assigned, s.point_error[i]);
       if (which < 0) {
         which = -1 - which;
         outside_[p] = 1;  // in the sliver a boundary collapse gave up
