@@ -396,9 +396,9 @@ class Decimator {
       std::array<int, 3> tri = {v_[3 * t], v_[3 * t + 1], v_[3 * t + 2]};
       for (int& x : tri) x = x == v ? w : x;
       const double az = m_.azimuth[w];
-      const double o = orient(param(tri[0], az), param(tri[1], az), param(tri[2], az)) * sign;
-      const Eigen::Vector2d e1 = param(tri[1], az) - param(tri[0], az), e2 = param(tri[2], az) - param(tri[0], az);
-      if (o <= 1e-6 * std::max(e1.squaredNorm(), e2.squaredNorm())) return false;  // flipped or a sliver
+      const Eigen::Vector2d p0 = param(tri[0], az), p1 = param(tri[1], az), p2 = param(tri[2], az);
+      const double o = orient(p0, p1, p2) * sign;
+      if (o <= 1e-6 * std::max((p1 - p0).squaredNorm(), (p2 - p0).squaredNorm())) return false;  // flipped or a sliver
       out.push_back(tri);
     }
     if (out.empty()) return false;
