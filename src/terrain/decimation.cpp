@@ -77,6 +77,7 @@ class Decimator {
     locked_.assign(nv, 0);
     queued_.assign(nv, 0);
     queued_key_.assign(nv, 0);
+    dirty_.assign(nv, 0);
     for (std::size_t t = 0; t < nt; ++t) {
       for (int k = 0; k < 3; ++k) v_[3 * t + k] = m.mesh.triangles[t][k];
     }
@@ -190,7 +191,9 @@ class Decimator {
     // A vertex has at most one current entry, the one whose key queued_key_ holds; older ones
     // are skipped when popped. Keys above the bound are never tried, so never queued. An entry
     // is one integer, the key's float bits (ordered as the keys are, all being >= 0) above
-    // the vertex: the order is by key, then by vertex.
+    // the vertex: the order is by key, then by vertex. A queued vertex whose star changes is
+    // only marked dirty; its key is found again when it comes up, and it goes back in the queue
+    // if that key is now above the next one (one planarity per pop, not one per change).
     std::priority_queue<std::uint64_t, std::vector<std::uint64_t>, std::greater<>> queue;
     auto push = [&](int x) {
       const double key = planarity(x, s);
@@ -215,6 +218,19 @@ class Decimator {
       const int v = static_cast<int>(entry & 0xffffffffu);
       queue.pop();
       if (!current(entry, v)) continue;
+      if (dirty_[v]) {
+        dirty_[v] = 0;
+        queued_[v] = 0;
+        const double key = planarity(v, s);
+        if (!(key <= o_.max_error_m)) continue;
+        const std::uint32_t bits = floatBits(key);
+        if (!queue.empty() && bits > (queue.top() >> 32)) {
+          queued_[v] = 1;
+          queued_key_[v] = bits;
+          queue.push(std::uint64_t(bits) << 32 | std::uint32_t(v));
+          continue;
+        }
+      }
       queued_[v] = 0;
       const Candidate c = evaluate(v, s);
       if (c.error > o_.max_error_m) {
@@ -227,8 +243,11 @@ class Decimator {
         continue;
       }
       collapse(v, c, s, progress);
-      for (int x : s.touched)
-        if (free_[x] && !removed_[x] && tried(x)) push(x);
+      for (int x : s.touched) {
+        if (!free_[x] || removed_[x] || !tried(x)) continue;
+        if (queued_[x]) dirty_[x] = 1;
+        else push(x);
+      }
     }
     for (; !queue.empty(); queue.pop()) {
       const int v = static_cast<int>(queue.top() & 0xffffffffu);
@@ -631,6 +650,7 @@ class Decimator {
   std::unique_ptr<detail::SegmentWalk> walk_;
   static constexpr unsigned char kMaxFailures = 2;
   std::vector<unsigned char> failures_;
+  std::vector<char> dirty_;   ///< queued, but its star changed since its key was found
   std::vector<char> queued_;        ///< the vertex has a current entry in its greedy run's queue
   std::vector<std::uint32_t> queued_key_;  ///< ... with this key (its float bits)
   std::vector<int> sector_of_;  ///< the azimuth sector of each vertex (phase 1)
