@@ -90,6 +90,12 @@ class Decimator {
       if (opp_[h] == kNone) on_boundary_[a] = on_boundary_[b] = 1;
     }
     original_opp_ = opp_;
+    boundary_next_.assign(nv, kNone);
+    for (std::size_t h = 0; h < v_.size(); ++h) {
+      if (opp_[h] != kNone) continue;
+      int& next = boundary_next_[v_[h]];
+      next = next == kNone ? v_[nextHalf(static_cast<int>(h))] : kAmbiguous;  // two: a pinch, locked
+    }
     walk_ = std::make_unique<detail::SegmentWalk>(m_, corners_, original_opp_);
   }
 
@@ -450,6 +456,8 @@ class Decimator {
   double collapseError(int v, int w, const std::vector<int>& hs, bool boundary, double sign, double limit, Scratch& s) {
     if (locked_[w]) return std::numeric_limits<double>::infinity();
     if (!fan(v, w, hs, boundary, sign, s.fan, s)) return std::numeric_limits<double>::infinity();
+    if (boundary && boundaryChainError(s.ring.back(), s.ring.front(), o_.max_error_m) > std::min(limit, o_.max_error_m))
+      return std::numeric_limits<double>::infinity();
     const std::vector<std::array<int, 3>>& fan_copy = s.fan;
     const double bound = std::min(limit, o_.max_error_m);
     double worst = 0;
@@ -470,6 +478,26 @@ class Decimator {
     // leaves s.fan and s.ring alone.
     if (!linkOk(w, boundary, s)) return std::numeric_limits<double>::infinity();
     return std::max(worst, crossingError(fan_copy, az, bound, s));
+  }
+
+  /// The new boundary edge (from, to) of a boundary collapse, against the stretch of the
+  /// original boundary it replaces (the boundary only ever loses vertices, in its own order).
+  /// The parameter plane does not see this error: a boundary edge at constant elevation is
+  /// straight there, but in 3D it is a chord of the measured arc, cutting into the hole or
+  /// shadow beside it by the sagitta. The chord stays within e of the original boundary if
+  /// every original boundary vertex on the way is within e of it (each piece of the chord is
+  /// then within e of the original edge between the two vertices nearest it).
+  double boundaryChainError(int from, int to, double bound) const {
+    const Point& a = m_.mesh.vertices[from];
+    const Point& b = m_.mesh.vertices[to];
+    double worst = 0;
+    int p = boundary_next_[from];
+    for (std::size_t steps = 0; p != to; ++steps, p = boundary_next_[p]) {
+      if (p < 0 || p == from || steps > m_.vertexCount()) return std::numeric_limits<double>::infinity();
+      worst = std::max(worst, pointSegmentDistance(m_.mesh.vertices[p], a, b));
+      if (worst > bound) return worst;
+    }
+    return worst;
   }
 
   /// The reverse direction. Between original vertices the original surface is linear, so it
@@ -647,6 +675,8 @@ class Decimator {
   std::vector<char> alive_, removed_, locked_, on_boundary_, outside_;
   detail::VertexCorners corners_;  ///< of the original mesh
   std::vector<int> original_opp_;
+  std::vector<int> boundary_next_;  ///< the next vertex along the original boundary (kNone inside)
+  static constexpr int kAmbiguous = -2;
   std::unique_ptr<detail::SegmentWalk> walk_;
   static constexpr unsigned char kMaxFailures = 2;
   std::vector<unsigned char> failures_;

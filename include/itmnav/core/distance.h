@@ -1,5 +1,7 @@
-// Point-to-triangle distance, shared by decimation and its verification.
+// Point-to-triangle and point-to-segment distances, shared by decimation and its verification.
 #pragma once
+
+#include <algorithm>
 
 #include "itmnav/core/types.h"
 
@@ -10,6 +12,14 @@ Point closestPointOnTriangle(const Point& p, const Point& a, const Point& b, con
 
 inline double pointTriangleDistance(const Point& p, const Point& a, const Point& b, const Point& c) {
   return (p - closestPointOnTriangle(p, a, b, c)).norm();
+}
+
+/// Distance from p to the segment (a, b) in 3D.
+inline double pointSegmentDistance(const Point& p, const Point& a, const Point& b) {
+  const Vector ab = b - a;
+  const double len2 = ab.squaredNorm();
+  const double t = len2 > 0 ? std::clamp((p - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
+  return (p - (a + t * ab)).norm();
 }
 
 }  // namespace itmnav
