@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <map>
 
 #include <tbb/global_control.h>
 
@@ -138,6 +139,51 @@ TEST(Decimation, SectorsInParallelGiveTheSameMeshOnAnyThreadCount) {
   const terrain::BoundCheck both = terrain::measureBound(filtered.mesh, two.mesh, 0.02);
   EXPECT_LE(both.forward_max_m, 0.015 + 1e-6);
   EXPECT_LE(both.reverse_max_m, 0.015 + 1e-6) << both.reverse_samples << " samples";
+}
+
+TEST(Decimation, StraightBoundaryThinsAndArcBoundaryChordsStayNearTheArc) {
+  // A noise-free 60 degree scan of flat ground: its sides (constant azimuth) are straight in
+  // 3D, so their vertices may go; its far edge (constant elevation, the last ring) is an arc,
+  // whose chords cut into unseen ground by their sagitta and must stay within the bound of it.
+  const TriangleMesh world = test::makePlane(40, 8, 0.0);
+  const sim::RayCaster caster(world);
+  sim::LidarOptions lidar = sim::sensorPreset("sick360");
+  lidar.range_noise_m = 0;
+  lidar.azimuth_min_deg = -30;
+  lidar.azimuth_fov_deg = 60;
+  lidar.azimuth_step_deg = 0.5;
+  lidar.max_range_m = 15;
+  const auto filtered = terrain::filterArtifacts(terrain::triangulatePolar(sim::simulateScan(caster, sim::sensorPoseAt(caster, 0, 0, 0, 0.8), lidar)));
+  const auto dec = terrain::decimate(filtered, {});
+  ASSERT_GT(dec.triangleCount(), 0u);
+  auto onSide = [](const terrain::PolarMesh& m) {
+    std::size_t n = 0;
+    for (std::size_t v = 0; v < m.vertexCount(); ++v) {
+      double az = m.azimuth[v];
+      if (az > M_PI) az -= 2 * M_PI;
+      if (std::abs(az - (-30 * M_PI / 180)) < 1e-6) ++n;
+    }
+    return n;
+  };
+  EXPECT_GT(onSide(filtered), 40u);
+  EXPECT_LT(onSide(dec), onSide(filtered) / 4) << "boundary vertices on a straight side should be decimated";
+  // Every boundary edge of the result, sampled every 5 mm, within the bound of the filtered mesh.
+  const terrain::MeshDistance near(filtered.mesh);
+  std::map<std::pair<int, int>, int> edges;
+  for (const auto& t : dec.mesh.triangles)
+    for (int k = 0; k < 3; ++k) ++edges[std::minmax(t[k], t[(k + 1) % 3])];
+  double worst = 0;
+  std::size_t boundary_edges = 0;
+  for (const auto& [e, count] : edges) {
+    if (count != 1) continue;
+    ++boundary_edges;
+    const Point& a = dec.mesh.vertices[e.first];
+    const Point& b = dec.mesh.vertices[e.second];
+    const int n = 1 + static_cast<int>((b - a).norm() / 0.005);
+    for (int i = 0; i <= n; ++i) worst = std::max(worst, near.distance(a + (b - a) * (double(i) / n), 1.0));
+  }
+  EXPECT_GT(boundary_edges, 10u);
+  EXPECT_LE(worst, 0.015 + 1e-6);
 }
 
 TEST(Decimation, BoundBothWaysOnRealScan) {
