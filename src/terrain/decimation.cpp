@@ -537,11 +537,15 @@ class Decimator {
         const double denom = cross2(d, ab);
         if (std::abs(denom) < 1e-18) return true;
         const double t = std::clamp(cross2(A - P, ab) / denom, 0.0, 1.0);
+        const double u = std::clamp(cross2(A - P, d) / denom, 0.0, 1.0);
         const Point x = m_.mesh.vertices[p] + t * (m_.mesh.vertices[q] - m_.mesh.vertices[p]);
+        // The new edge's point at the crossing lies on both triangles: its distance to x bounds
+        // theirs from above (and is all the check needs, most of the time).
+        const double to_edge = (m_.mesh.vertices[e.a] + u * (m_.mesh.vertices[e.b] - m_.mesh.vertices[e.a]) - x).norm();
         // The original surface at x bounds both triangles on the new edge: each one's region
         // ends there, and linearity only holds with every corner of the overlay checked.
-        double dist = errorAgainst(x, e.left, bound);
-        if (e.has_right && dist <= bound) dist = std::max(dist, errorAgainst(x, e.right, bound));
+        double dist = errorAgainst(x, e.left, bound, to_edge);
+        if (e.has_right && dist <= bound) dist = std::max(dist, errorAgainst(x, e.right, bound, to_edge));
         worst = std::max(worst, dist);
         return worst <= bound;
       });
@@ -556,16 +560,21 @@ class Decimator {
   /// normal to the surface is a large one along it, which would leave the new triangle
   /// overhanging the measured surface (the reverse bound).
   /// Above `bound`, any value above it may be returned (the caller only refuses).
-  double errorAgainst(const Point& x, const std::array<int, 3>& t, double bound = std::numeric_limits<double>::infinity()) const {
+  /// `upper`, when given (>= 0), is x's distance to some point of t: if it is within the bound, it
+  /// stands in for the exact point-to-triangle distance (an upper bound of it, so no collapse
+  /// the exact check refuses is accepted; the returned error is then an upper bound).
+  double errorAgainst(const Point& x, const std::array<int, 3>& t, double bound = std::numeric_limits<double>::infinity(),
+                      double upper = -1) const {
     const Point &a = m_.mesh.vertices[t[0]], &b = m_.mesh.vertices[t[1]], &c = m_.mesh.vertices[t[2]];
-    if (!o_.along_line_of_sight && !(on_boundary_[t[0]] || on_boundary_[t[1]] || on_boundary_[t[2]])) return pointTriangleDistance(x, a, b, c);
+    auto distance = [&] { return upper >= 0 && upper <= bound ? upper : pointTriangleDistance(x, a, b, c); };
+    if (!o_.along_line_of_sight && !(on_boundary_[t[0]] || on_boundary_[t[1]] || on_boundary_[t[2]])) return distance();
     const Vector n = (b - a).cross(c - a);
     const double range = x.norm();
     const double along = n.dot(x) / range;  // n . line-of-sight direction
     if (std::abs(along) < 1e-12 * n.norm()) return std::numeric_limits<double>::infinity();
     const double on_ray = std::abs(n.dot(a) / along - range);
     if (on_ray > bound) return on_ray;
-    return std::max(pointTriangleDistance(x, a, b, c), on_ray);
+    return std::max(distance(), on_ray);
   }
 
   /// Distance from point p to the fan triangle covering it in the parameter plane (the
