@@ -54,6 +54,7 @@ struct Scratch {
   std::vector<double> point_error;   ///< ... and its error
   std::vector<std::array<int, 3>> fan;
   std::vector<CrossEdge> edges;
+  std::vector<std::pair<int, int>> w_edges;  ///< per fan edge at w: its other end, its index in edges
   bool boundary = false;
 };
 
@@ -477,7 +478,7 @@ class Decimator {
     // The link condition (topology) after the cheap geometric refusals; it walks w's star but
     // leaves s.fan and s.ring alone.
     if (!linkOk(w, boundary, s)) return std::numeric_limits<double>::infinity();
-    return std::max(worst, crossingError(fan_copy, az, bound, s));
+    return std::max(worst, crossingError(fan_copy, w, az, bound, s));
   }
 
   /// The new boundary edge (from, to) of a boundary collapse, against the stretch of the
@@ -505,32 +506,41 @@ class Decimator {
   /// check) and so do the points where original edges cross the new triangles' edges. Those
   /// crossings are listed exactly by walking the original mesh along each new edge and
   /// measured against both triangles sharing the crossed new edge.
-  double crossingError(const std::vector<std::array<int, 3>>& tris, double az, double bound, Scratch& s) {
+  double crossingError(const std::vector<std::array<int, 3>>& tris, int w, double az, double bound, Scratch& s) {
     s.edges.clear();
+    s.w_edges.clear();
     for (std::size_t i = 0; i < tris.size(); ++i) {
       for (int k = 0; k < 3; ++k) {
         const int a = tris[i][k], b = tris[i][(k + 1) % 3];
-        bool seen = false;
-        for (auto& e : s.edges) {
-          if ((e.a == b && e.b == a) || (e.a == a && e.b == b)) {
-            e.right = tris[i];
-            e.has_right = seen = true;
-          }
+        // An edge on the star's rim (not at w) also borders an outer triangle the collapse
+        // leaves alone: the crossings were checked against it when it was made (an original
+        // triangle's edges cross no original edge), so only the fan side is measured. So is
+        // an edge at w that only one fan triangle has: one of w's edges, glued to v's.
+        if (a != w && b != w) {
+          s.edges.push_back(CrossEdge{a, b, tris[i], {}, false});
+          continue;
         }
-        if (seen) continue;
-        // An edge on the star's rim also borders an outer triangle the collapse leaves alone:
-        // the crossings were checked against it when it was made (an original triangle's
-        // edges cross no original edge), so only the fan side is measured.
+        const int x = a == w ? b : a;
+        auto twin = std::find_if(s.w_edges.begin(), s.w_edges.end(), [&](const auto& xe) { return xe.first == x; });
+        if (twin != s.w_edges.end()) {
+          CrossEdge& e = s.edges[static_cast<std::size_t>(twin->second)];
+          e.right = tris[i];
+          e.has_right = true;
+          continue;
+        }
+        s.w_edges.emplace_back(x, static_cast<int>(s.edges.size()));
         s.edges.push_back(CrossEdge{a, b, tris[i], {}, false});
       }
     }
-    // The edges inside the fan are new and the likeliest to fail: they go first. An edge of
-    // the original mesh crosses none of its edges.
+    // The edges inside the fan are new and the likeliest to fail: they go first. They are not
+    // edges of the original mesh: an edge between two vertices that are still there never goes
+    // away, and w and the far end of a new edge were not neighbours (the link condition,
+    // checked before). An edge of the original mesh crosses none of its edges.
     std::partition(s.edges.begin(), s.edges.end(), [](const CrossEdge& e) { return e.has_right; });
     auto cross2 = [](const Eigen::Vector2d& a, const Eigen::Vector2d& b) { return a.x() * b.y() - a.y() * b.x(); };
     double worst = 0;
     for (const auto& e : s.edges) {
-      if (walk_->originalEdge(e.a, e.b)) continue;
+      if (!e.has_right && walk_->originalEdge(e.a, e.b)) continue;
       const Eigen::Vector2d A = param(e.a, az), B = param(e.b, az), ab = B - A;
       const bool inside = walk_->crossings(e.a, e.b, az, [&](int p, int q) {
         const Eigen::Vector2d P = param(p, az), d = param(q, az) - P;
