@@ -46,6 +46,12 @@ struct CrossEdge {
   bool has_right;
 };
 
+/// A fan triangle's corners in the parameter plane and its signed doubled area there.
+struct FanCorners {
+  Eigen::Vector2d a, b, c;
+  double area;
+};
+
 /// Per-thread working storage of the evaluation and the collapse.
 struct Scratch {
   std::vector<int> star, star_back, ring, points, touched, star_v, ring_v, ring_w, live;
@@ -53,6 +59,7 @@ struct Scratch {
   std::vector<int> point_fan;        ///< per point, the fan triangle it lies in (negative: nearest, none covers it)
   std::vector<double> point_error;   ///< ... and its error
   std::vector<std::array<int, 3>> fan;
+  std::vector<FanCorners> fan_uv;  ///< the fan's triangles in the parameter plane, as fan() found them
   std::vector<CrossEdge> edges;
   std::vector<std::pair<int, int>> w_edges;  ///< per fan edge at w: its other end, its index in edges
   bool boundary = false;
@@ -415,6 +422,7 @@ class Decimator {
   /// New fan triangles of collapse v -> w (corner order kept), or false if invalid.
   bool fan(int v, int w, const std::vector<int>& hs, bool boundary, double sign, std::vector<std::array<int, 3>>& out, Scratch& s) {
     out.clear();
+    s.fan_uv.clear();
     for (int h : hs) {
       const int t = h / 3;
       const int a = v_[nextHalf(h)], b = v_[prevHalf(h)];
@@ -423,9 +431,10 @@ class Decimator {
       for (int& x : tri) x = x == v ? w : x;
       const double az = m_.azimuth[w];
       const Eigen::Vector2d p0 = param(tri[0], az), p1 = param(tri[1], az), p2 = param(tri[2], az);
-      const double o = orient(p0, p1, p2) * sign;
-      if (o <= 1e-6 * std::max((p1 - p0).squaredNorm(), (p2 - p0).squaredNorm())) return false;  // flipped or a sliver
+      const double area = orient(p0, p1, p2);
+      if (area * sign <= 1e-6 * std::max((p1 - p0).squaredNorm(), (p2 - p0).squaredNorm())) return false;  // flipped or a sliver
       out.push_back(tri);
+      s.fan_uv.push_back({p0, p1, p2, area});
     }
     if (out.empty()) return false;
     if (boundary) {
@@ -467,7 +476,7 @@ class Decimator {
     s.point_error.clear();
     for (int p : s.points) {
       int which = -1;
-      const double e = pointError(p, fan_copy, az, &which, bound);
+      const double e = pointError(p, fan_copy, s.fan_uv, az, &which, bound);
       // Only points cut off by a boundary collapse may lie outside every new triangle.
       if (which < 0 && !boundary && !outside_[p]) return std::numeric_limits<double>::infinity();
       worst = std::max(worst, e);
@@ -589,20 +598,18 @@ class Decimator {
 
   /// Distance from point p to the fan triangle covering it in the parameter plane (the
   /// nearest fan triangle when none covers it, as for points of a boundary sliver).
-  double pointError(int p, const std::vector<std::array<int, 3>>& tris, double az, int* which,
+  double pointError(int p, const std::vector<std::array<int, 3>>& tris, const std::vector<FanCorners>& uv, double az, int* which,
                     double bound = std::numeric_limits<double>::infinity()) {
     const Eigen::Vector2d q = param(p, az);
     const Point& x = m_.mesh.vertices[p];
     int best = -1;
     double best_d = std::numeric_limits<double>::infinity();
     for (std::size_t i = 0; i < tris.size(); ++i) {
-      const auto& t = tris[i];
-      const Eigen::Vector2d a = param(t[0], az), b = param(t[1], az), c = param(t[2], az);
-      const double area = orient(a, b, c);
-      const double l0 = orient(b, c, q) / area, l1 = orient(c, a, q) / area, l2 = 1 - l0 - l1;
+      const FanCorners& t = uv[i];
+      const double l0 = orient(t.b, t.c, q) / t.area, l1 = orient(t.c, t.a, q) / t.area, l2 = 1 - l0 - l1;
       if (l0 >= -1e-9 && l1 >= -1e-9 && l2 >= -1e-9) {
         if (which) *which = static_cast<int>(i);
-        return errorAgainst(x, t, bound);
+        return errorAgainst(x, tris[i], bound);
       }
     }
     for (std::size_t i = 0; i < tris.size(); ++i) {
