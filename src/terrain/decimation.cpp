@@ -93,17 +93,14 @@ class Decimator {
     on_boundary_.assign(nv, 0);
     outside_.assign(nv, 0);
     failures_.assign(nv, 0);
-    for (std::size_t h = 0; h < v_.size(); ++h) {
-      const int a = v_[h], b = v_[nextHalf(static_cast<int>(h))];
-      if (opp_[h] == kNone) on_boundary_[a] = on_boundary_[b] = 1;
-    }
-    original_opp_ = opp_;
     boundary_next_.assign(nv, kNone);
     for (std::size_t h = 0; h < v_.size(); ++h) {
       if (opp_[h] != kNone) continue;
-      int& next = boundary_next_[v_[h]];
-      next = next == kNone ? v_[nextHalf(static_cast<int>(h))] : kAmbiguous;  // two: a pinch, locked
+      const int a = v_[h], b = v_[nextHalf(static_cast<int>(h))];
+      on_boundary_[a] = on_boundary_[b] = 1;
+      boundary_next_[a] = boundary_next_[a] == kNone ? b : kAmbiguous;  // two: a pinch, locked
     }
+    original_opp_ = opp_;
     walk_ = std::make_unique<detail::SegmentWalk>(m_, corners_, original_opp_);
   }
 
@@ -466,10 +463,9 @@ class Decimator {
   double collapseError(int v, int w, const std::vector<int>& hs, bool boundary, double sign, double limit, Scratch& s) {
     if (locked_[w]) return std::numeric_limits<double>::infinity();
     if (!fan(v, w, hs, boundary, sign, s.fan, s)) return std::numeric_limits<double>::infinity();
-    if (boundary && boundaryChainError(s.ring.back(), s.ring.front(), o_.max_error_m) > std::min(limit, o_.max_error_m))
-      return std::numeric_limits<double>::infinity();
-    const std::vector<std::array<int, 3>>& fan_copy = s.fan;
     const double bound = std::min(limit, o_.max_error_m);
+    if (boundary && boundaryChainError(s.ring.back(), s.ring.front(), bound) > bound) return std::numeric_limits<double>::infinity();
+    const std::vector<std::array<int, 3>>& fan_copy = s.fan;
     double worst = 0;
     const double az = m_.azimuth[w];
     s.point_fan.clear();
