@@ -32,7 +32,8 @@ std::uint32_t floatBits(double key) {
 int nextHalf(int h) { return h % 3 == 2 ? h - 2 : h + 1; }
 int prevHalf(int h) { return h % 3 == 0 ? h + 2 : h - 1; }
 
-/// A candidate collapse v -> w and its worst point error.
+/// A candidate collapse v -> w and its worst point error (none: the least error a candidate
+/// was refused by).
 struct Candidate {
   int w = kNone;
   double error = std::numeric_limits<double>::infinity();
@@ -54,7 +55,7 @@ struct FanCorners {
 
 /// Per-thread working storage of the evaluation and the collapse.
 struct Scratch {
-  std::vector<int> star, star_back, ring, points, touched, star_v, ring_v, ring_w, live;
+  std::vector<int> star, star_back, ring, points, touched, star_v, ring_v, ring_w, live, retries;
   std::vector<std::pair<double, int>> order;
   std::vector<int> point_fan;        ///< per point, the fan triangle it lies in (negative: nearest, none covers it)
   std::vector<double> point_error;   ///< ... and its error
@@ -84,8 +85,6 @@ class Decimator {
     removed_.assign(nv, 0);
     locked_.assign(nv, 0);
     queued_.assign(nv, 0);
-    queued_key_.assign(nv, 0);
-    dirty_.assign(nv, 0);
     for (std::size_t t = 0; t < nt; ++t) {
       for (int k = 0; k < 3; ++k) v_[3 * t + k] = m.mesh.triangles[t][k];
     }
@@ -93,6 +92,7 @@ class Decimator {
     on_boundary_.assign(nv, 0);
     outside_.assign(nv, 0);
     failures_.assign(nv, 0);
+    refused_by_.assign(nv, 0);
     boundary_next_.assign(nv, kNone);
     for (std::size_t h = 0; h < v_.size(); ++h) {
       if (opp_[h] != kNone) continue;
@@ -194,54 +194,47 @@ class Decimator {
     }
   }
 
-  /// Nearly coplanar first (paper §4): the key is v's distance to the plane of its ring. The
-  /// exact bound check runs when a vertex is popped; a vertex that fails waits until one of
-  /// its neighbours changes. Stops once `quota` triangles are removed. In a sector, a vertex
-  /// it may not change (or left in the queue at the end) is deferred to phase 2.
+  /// Nearly coplanar first (paper §4): the key is v's distance to the plane of its ring, found
+  /// when v is queued. The exact bound check runs when a vertex is popped. A vertex refused
+  /// once is tried once more, after the queue has run dry, if one of its neighbours changed
+  /// since and its refusal was near the bound (see kRetryWithin). Stops once `quota`
+  /// triangles are removed. In a sector, a vertex it may not change (or left in the queue at
+  /// the end) is deferred to phase 2.
   void greedy(const std::vector<int>& seeds, int sector, std::size_t quota, Scratch& s, Progress& progress) {
-    // A vertex has at most one current entry, the one whose key queued_key_ holds; older ones
-    // are skipped when popped. Keys above the bound are never tried, so never queued. An entry
-    // is one integer, the key's float bits (ordered as the keys are, all being >= 0) above
-    // the vertex: the order is by key, then by vertex. A queued vertex whose star changes is
-    // only marked dirty; its key is found again when it comes up, and it goes back in the queue
-    // if that key is now above the next one (one planarity per pop, not one per change).
+    // A vertex has at most one entry in the queue: one integer, the key's float bits (ordered
+    // as the keys are, all being >= 0) above the vertex, so the order is by key, then by
+    // vertex. Keys above the bound are never tried, so never queued. A queued vertex whose
+    // star changes keeps its entry: finding its key again when it comes up cost more time
+    // than it saved, and removed no more.
     std::priority_queue<std::uint64_t, std::vector<std::uint64_t>, std::greater<>> queue;
     auto push = [&](int x) {
+      if (queued_[x]) return;
       const double key = planarity(x, s);
-      if (!(key <= o_.max_error_m)) {
-        queued_[x] = 0;
-        return;
-      }
-      const std::uint32_t bits = floatBits(key);
-      if (!queued_[x] || queued_key_[x] != bits) {  // else the entry in the queue stands
-        queued_[x] = 1;
-        queued_key_[x] = bits;
-        queue.push(std::uint64_t(bits) << 32 | std::uint32_t(x));
-      }
+      if (!(key <= o_.max_error_m)) return;
+      queued_[x] = 1;
+      queue.push(std::uint64_t(floatBits(key)) << 32 | std::uint32_t(x));
     };
     for (int v : seeds) {
       if (vhe_[v] == kNone || !tried(v) || removed_[v] || !free_[v]) continue;
       push(v);
     }
-    auto current = [&](std::uint64_t entry, int v) { return !removed_[v] && queued_[v] && queued_key_[v] == entry >> 32; };
-    while (progress.removed < quota && !queue.empty()) {
-      const std::uint64_t entry = queue.top();
-      const int v = static_cast<int>(entry & 0xffffffffu);
-      queue.pop();
-      if (!current(entry, v)) continue;
-      if (dirty_[v]) {
-        dirty_[v] = 0;
-        queued_[v] = 0;
-        const double key = planarity(v, s);
-        if (!(key <= o_.max_error_m)) continue;
-        const std::uint32_t bits = floatBits(key);
-        if (!queue.empty() && bits > (queue.top() >> 32)) {
-          queued_[v] = 1;
-          queued_key_[v] = bits;
-          queue.push(std::uint64_t(bits) << 32 | std::uint32_t(v));
-          continue;
-        }
+    // Refused vertices whose stars changed, for their second try. Tried at the first change,
+    // few succeed; tried once the queue is dry, after all the changes around them, more do.
+    std::vector<int>& retries = s.retries;
+    retries.clear();
+    bool retrying = false;
+    for (;;) {
+      if (queue.empty() && !retrying) {
+        retrying = true;
+        std::sort(retries.begin(), retries.end());
+        retries.erase(std::unique(retries.begin(), retries.end()), retries.end());
+        for (int x : retries)
+          if (!removed_[x] && tried(x) && refused_by_[x] <= kRetryWithin * o_.max_error_m) push(x);
       }
+      if (progress.removed >= quota || queue.empty()) break;
+      const int v = static_cast<int>(queue.top() & 0xffffffffu);
+      queue.pop();
+      if (removed_[v]) continue;
       queued_[v] = 0;
       const Candidate c = evaluate(v, s);
       if (c.error > o_.max_error_m) {
@@ -251,18 +244,19 @@ class Decimator {
         }
         // A vertex refused this often rarely succeeds later: stop trying (bounds the work).
         ++failures_[v];
+        refused_by_[v] = static_cast<float>(c.error);
         continue;
       }
       collapse(v, c, s, progress);
       for (int x : s.touched) {
         if (!free_[x] || removed_[x] || !tried(x)) continue;
-        if (queued_[x]) dirty_[x] = 1;
+        if (failures_[x] > 0 && !retrying) retries.push_back(x);
         else push(x);
       }
     }
     for (; !queue.empty(); queue.pop()) {
       const int v = static_cast<int>(queue.top() & 0xffffffffu);
-      if (sector >= 0 && current(queue.top(), v)) deferred_[v] = 1;
+      if (sector >= 0 && !removed_[v]) deferred_[v] = 1;
       queued_[v] = 0;
     }
   }
@@ -277,19 +271,24 @@ class Decimator {
     // a corner of v whose previous corner is b, so v's own corners hold both. The same
     // directed edge twice (either way) marks a non-manifold vertex, locked afterwards.
     std::vector<char> repeated(m_.vertexCount(), 0);
-    tbb::parallel_for(std::size_t(0), m_.vertexCount(), [&](std::size_t v) {
-      const int* c = corners_.corners.data();
-      const int begin = corners_.first[v], end = corners_.first[v + 1];
-      if (begin == end) return;
-      vhe_[v] = c[begin];
-      for (int i = begin; i < end; ++i) {
-        const int h = c[i], b = v_[nextHalf(h)];
-        int twins = 0;
-        for (int j = begin; j < end; ++j) {
-          if (j > i && v_[nextHalf(c[j])] == b) repeated[v] = 1;
-          if (v_[prevHalf(c[j])] == b) opp_[h] = prevHalf(c[j]), ++twins;
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, m_.vertexCount()), [&](const tbb::blocked_range<std::size_t>& r) {
+      std::vector<int> next, prev;  // per corner of v: the vertex after v, and the one before
+      for (std::size_t v = r.begin(); v < r.end(); ++v) {
+        const int* c = corners_.corners.data() + corners_.first[v];
+        const std::size_t n = static_cast<std::size_t>(corners_.first[v + 1] - corners_.first[v]);
+        if (n == 0) continue;
+        vhe_[v] = c[0];
+        next.resize(n);
+        prev.resize(n);
+        for (std::size_t j = 0; j < n; ++j) next[j] = v_[nextHalf(c[j])], prev[j] = v_[prevHalf(c[j])];
+        for (std::size_t i = 0; i < n; ++i) {
+          int twins = 0;
+          for (std::size_t j = 0; j < n; ++j) {
+            if (j > i && next[j] == next[i]) repeated[v] = 1;
+            if (prev[j] == next[i]) opp_[c[i]] = prevHalf(c[j]), ++twins;
+          }
+          if (twins > 1) repeated[v] = 1;
         }
-        if (twins > 1) repeated[v] = 1;
       }
     });
     for (std::size_t v = 0; v < m_.vertexCount(); ++v) {
@@ -396,6 +395,7 @@ class Decimator {
       for (int w : s.ring) offer(w);
     }
     std::sort(order.begin(), order.end());
+    if (order.size() > kCandidates) order.resize(kCandidates);
     Candidate none;
     for (const auto& [d2, w] : order) {
       if (!free_[w]) {
@@ -404,6 +404,7 @@ class Decimator {
       }
       const double e = collapseError(v, w, hs, boundary, sign, o_.max_error_m, s);
       if (e <= o_.max_error_m) return {w, e};
+      none.error = std::min(none.error, e);
     }
     return none;
   }
@@ -702,9 +703,15 @@ class Decimator {
   std::unique_ptr<detail::SegmentWalk> walk_;
   static constexpr unsigned char kMaxFailures = 2;
   std::vector<unsigned char> failures_;
-  std::vector<char> dirty_;   ///< queued, but its star changed since its key was found
-  std::vector<char> queued_;        ///< the vertex has a current entry in its greedy run's queue
-  std::vector<std::uint32_t> queued_key_;  ///< ... with this key (its float bits)
+  std::vector<float> refused_by_;  ///< after a refusal: the least error a candidate was refused by (a lower bound of the best one's)
+  /// A refused vertex is tried again only if its refusal was within this many bounds. Measured
+  /// on sick360 scans of MET: second tries succeeded for 9 % of the vertices refused within 1.1
+  /// bounds, for 1.3 % of those refused by 1.5 to 2, and for none refused by more.
+  static constexpr double kRetryWithin = 1.6;
+  /// Only the nearest neighbours are candidates: with the farther ones dropped a decimation
+  /// took about 9 % less time and, given the late retries, removed as much.
+  static constexpr std::size_t kCandidates = 4;
+  std::vector<char> queued_;        ///< the vertex has an entry in its greedy run's queue
   std::vector<int> sector_of_;  ///< the azimuth sector of each vertex (phase 1)
   std::vector<char> free_;      ///< the vertex and all its neighbours lie in its sector
   std::vector<char> deferred_;  ///< left for phase 2
