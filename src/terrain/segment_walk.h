@@ -7,6 +7,9 @@
 #include <Eigen/Core>
 #include <vector>
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
 #include "itmnav/terrain/polar_mesh.h"
 
 namespace itmnav::terrain::detail {
@@ -32,7 +35,16 @@ class SegmentWalk {
  public:
   /// The original mesh, its corners and its half-edge twins (-1 on the boundary).
   SegmentWalk(const PolarMesh& m, const VertexCorners& corners, const std::vector<int>& opposite)
-      : m_(m), first_(corners.first), corners_(corners.corners), opp_(opposite) {
+      : m_(m), first_(corners.first), opp_(opposite) {
+    // What leaving a vertex reads, side by side in the vertex's own stretch: looking each
+    // corner's triangle up instead cost a cache miss per corner, most of a walk's time.
+    fan_.resize(corners.corners.size());
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, fan_.size()), [&](const tbb::blocked_range<std::size_t>& r) {
+      for (std::size_t c = r.begin(); c < r.end(); ++c) {
+        const int h = corners.corners[c], t = h / 3, k = h % 3;
+        fan_[c] = {m.mesh.triangles[t][(k + 1) % 3], m.mesh.triangles[t][(k + 2) % 3], 3 * t + (k + 1) % 3};
+      }
+    });
     const std::size_t nt = m.triangleCount();
     if (nt > 0) {
       const double az = m.azimuth[m.mesh.triangles[0][0]];
@@ -57,13 +69,13 @@ class SegmentWalk {
         const Eigen::Vector2d U = param(u, az);
         int next_u = -1, enter = -1;
         for (int c = first_[u]; c < first_[u + 1] && next_u < 0 && enter < 0; ++c) {
-          const int h = corners_[c], t = h / 3, k = h % 3;
-          const int p = m_.mesh.triangles[t][(k + 1) % 3], q = m_.mesh.triangles[t][(k + 2) % 3];
+          const Corner& corner = fan_[static_cast<std::size_t>(c)];
+          const int p = corner.next, q = corner.prev;
           const double sp = side(p), sq = side(q);
           auto forward = [&](int v) { return (param(v, az) - U).dot(d) > 0; };
           if (sp == 0 && forward(p)) next_u = p;
           else if (sq == 0 && forward(q)) next_u = q;
-          else if (sp < 0 && sq > 0) enter = 3 * t + (k + 1) % 3;  // the half-edge p -> q
+          else if (sp < 0 && sq > 0) enter = corner.opposite;  // the half-edge p -> q
         }
         if (next_u >= 0) {
           u = next_u;
@@ -101,8 +113,8 @@ class SegmentWalk {
   /// Whether a-b is an edge of the original mesh: it crosses no original edge, so it needs no walk.
   bool originalEdge(int a, int b) const {
     for (int c = first_[a]; c < first_[a + 1]; ++c) {
-      const int h = corners_[c], t = h / 3, k = h % 3;
-      if (m_.mesh.triangles[t][(k + 1) % 3] == b || m_.mesh.triangles[t][(k + 2) % 3] == b) return true;
+      const Corner& corner = fan_[static_cast<std::size_t>(c)];
+      if (corner.next == b || corner.prev == b) return true;
     }
     return false;
   }
@@ -120,8 +132,14 @@ class SegmentWalk {
   static double orient(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const Eigen::Vector2d& c) {
     return (b - a).x() * (c - a).y() - (b - a).y() * (c - a).x();
   }
+  /// A corner of a vertex: the triangle's next and previous vertices, and the half-edge
+  /// between them (opposite the vertex).
+  struct Corner {
+    int next, prev, opposite;
+  };
   const PolarMesh& m_;
-  const std::vector<int>&first_, &corners_, &opp_;
+  const std::vector<int>&first_, &opp_;
+  std::vector<Corner> fan_;  ///< per vertex's corners, as VertexCorners orders them
   double sign_ = 1;
 };
 
