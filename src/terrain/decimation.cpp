@@ -271,32 +271,28 @@ class Decimator {
     // a corner of v whose previous corner is b, so v's own corners hold both. The same
     // directed edge twice (either way) marks a non-manifold vertex, locked afterwards.
     std::vector<char> repeated(m_.vertexCount(), 0);
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, m_.vertexCount()), [&](const tbb::blocked_range<std::size_t>& r) {
-      std::vector<int> next, prev;  // per corner of v: the vertex after v, and the one before
-      for (std::size_t v = r.begin(); v < r.end(); ++v) {
-        const int* c = corners_.corners.data() + corners_.first[v];
-        const std::size_t n = static_cast<std::size_t>(corners_.first[v + 1] - corners_.first[v]);
-        if (n == 0) continue;
-        vhe_[v] = c[0];
-        next.resize(n);
-        prev.resize(n);
-        for (std::size_t j = 0; j < n; ++j) next[j] = v_[nextHalf(c[j])], prev[j] = v_[prevHalf(c[j])];
-        for (std::size_t i = 0; i < n; ++i) {
-          int twins = 0;
-          for (std::size_t j = 0; j < n; ++j) {
-            if (j > i && next[j] == next[i]) repeated[v] = 1;
-            if (prev[j] == next[i]) opp_[c[i]] = prevHalf(c[j]), ++twins;
-          }
-          if (twins > 1) repeated[v] = 1;
+    tbb::parallel_for(std::size_t(0), m_.vertexCount(), [&](std::size_t v) {
+      const int* c = corners_.corners.data();
+      const auto* around = corners_.around.data();  // each corner's next and previous vertices
+      const int begin = corners_.first[v], end = corners_.first[v + 1];
+      if (begin == end) return;
+      vhe_[v] = c[begin];
+      for (int i = begin; i < end; ++i) {
+        const int b = around[i].next;
+        int twins = 0;
+        for (int j = begin; j < end; ++j) {
+          if (j > i && around[j].next == b) repeated[v] = 1;
+          if (around[j].prev == b) opp_[c[i]] = prevHalf(c[j]), ++twins;
         }
+        if (twins > 1) repeated[v] = 1;
       }
     });
     for (std::size_t v = 0; v < m_.vertexCount(); ++v) {
       if (!repeated[v]) continue;
-      const int* c = corners_.corners.data();
+      const auto* around = corners_.around.data();
       for (int i = corners_.first[v]; i < corners_.first[v + 1]; ++i)
         for (int j = i + 1; j < corners_.first[v + 1]; ++j)
-          if (v_[nextHalf(c[i])] == v_[nextHalf(c[j])]) locked_[v] = locked_[v_[nextHalf(c[i])]] = 1;  // both ends
+          if (around[i].next == around[j].next) locked_[v] = locked_[around[i].next] = 1;  // both ends
     }
     // A vertex whose triangles do not form one fan (a "bow tie") is locked: rotating from one
     // corner meets fewer corners than the vertex has.

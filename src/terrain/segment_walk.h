@@ -15,8 +15,15 @@
 namespace itmnav::terrain::detail {
 
 /// Each vertex's corners, i.e. the half-edges leaving it (half-edge 3t + k runs from corner k
-/// to corner k + 1 of triangle t), as CSR.
+/// to corner k + 1 of triangle t), as CSR, and beside each what a walk leaving the vertex and
+/// the twin search read: looking each corner's triangle up instead cost a cache miss per
+/// corner, most of a walk's time.
 struct VertexCorners {
+  /// A corner of a vertex: the triangle's next and previous vertices, and the half-edge between
+  /// them (opposite the vertex).
+  struct Corner {
+    int next, prev, opposite;
+  };
   explicit VertexCorners(const PolarMesh& m) {
     const std::size_t nv = m.vertexCount(), nt = m.triangleCount();
     first.assign(nv + 1, 0);
@@ -27,24 +34,23 @@ struct VertexCorners {
     std::vector<int> fill(first.begin(), first.end() - 1);
     for (std::size_t t = 0; t < nt; ++t)
       for (int k = 0; k < 3; ++k) corners[fill[m.mesh.triangles[t][k]]++] = static_cast<int>(3 * t + k);
+    around.resize(corners.size());
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, around.size()), [&](const tbb::blocked_range<std::size_t>& r) {
+      for (std::size_t c = r.begin(); c < r.end(); ++c) {
+        const int h = corners[c], t = h / 3, k = h % 3;
+        around[c] = {m.mesh.triangles[t][(k + 1) % 3], m.mesh.triangles[t][(k + 2) % 3], 3 * t + (k + 1) % 3};
+      }
+    });
   }
   std::vector<int> first, corners;
+  std::vector<Corner> around;  ///< per corner, in the order of `corners`
 };
 
 class SegmentWalk {
  public:
   /// The original mesh, its corners and its half-edge twins (-1 on the boundary).
   SegmentWalk(const PolarMesh& m, const VertexCorners& corners, const std::vector<int>& opposite)
-      : m_(m), first_(corners.first), opp_(opposite) {
-    // What leaving a vertex reads, side by side in the vertex's own stretch: looking each
-    // corner's triangle up instead cost a cache miss per corner, most of a walk's time.
-    fan_.resize(corners.corners.size());
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, fan_.size()), [&](const tbb::blocked_range<std::size_t>& r) {
-      for (std::size_t c = r.begin(); c < r.end(); ++c) {
-        const int h = corners.corners[c], t = h / 3, k = h % 3;
-        fan_[c] = {m.mesh.triangles[t][(k + 1) % 3], m.mesh.triangles[t][(k + 2) % 3], 3 * t + (k + 1) % 3};
-      }
-    });
+      : m_(m), first_(corners.first), around_(corners.around), opp_(opposite) {
     const std::size_t nt = m.triangleCount();
     if (nt > 0) {
       const double az = m.azimuth[m.mesh.triangles[0][0]];
@@ -69,7 +75,7 @@ class SegmentWalk {
         const Eigen::Vector2d U = param(u, az);
         int next_u = -1, enter = -1;
         for (int c = first_[u]; c < first_[u + 1] && next_u < 0 && enter < 0; ++c) {
-          const Corner& corner = fan_[static_cast<std::size_t>(c)];
+          const VertexCorners::Corner& corner = around_[static_cast<std::size_t>(c)];
           const int p = corner.next, q = corner.prev;
           const double sp = side(p), sq = side(q);
           auto forward = [&](int v) { return (param(v, az) - U).dot(d) > 0; };
@@ -113,7 +119,7 @@ class SegmentWalk {
   /// Whether a-b is an edge of the original mesh: it crosses no original edge, so it needs no walk.
   bool originalEdge(int a, int b) const {
     for (int c = first_[a]; c < first_[a + 1]; ++c) {
-      const Corner& corner = fan_[static_cast<std::size_t>(c)];
+      const VertexCorners::Corner& corner = around_[static_cast<std::size_t>(c)];
       if (corner.next == b || corner.prev == b) return true;
     }
     return false;
@@ -132,14 +138,10 @@ class SegmentWalk {
   static double orient(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const Eigen::Vector2d& c) {
     return (b - a).x() * (c - a).y() - (b - a).y() * (c - a).x();
   }
-  /// A corner of a vertex: the triangle's next and previous vertices, and the half-edge
-  /// between them (opposite the vertex).
-  struct Corner {
-    int next, prev, opposite;
-  };
   const PolarMesh& m_;
-  const std::vector<int>&first_, &opp_;
-  std::vector<Corner> fan_;  ///< per vertex's corners, as VertexCorners orders them
+  const std::vector<int>& first_;
+  const std::vector<VertexCorners::Corner>& around_;
+  const std::vector<int>& opp_;
   double sign_ = 1;
 };
 
