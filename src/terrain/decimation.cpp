@@ -40,17 +40,23 @@ struct Candidate {
   bool skipped_unfree = false;  ///< a neighbour that is not free in the sector was not tried
 };
 
-/// A new edge and the triangles on either side (right: a fan or an unchanged outer triangle).
+/// A new edge and the fan triangles on either side (right: none on the star's rim, where the
+/// other side is an outer triangle the collapse leaves alone).
 struct CrossEdge {
   int a, b;
-  std::array<int, 3> left, right;
-  bool has_right;
+  int left, right;  ///< indices into the fan; right kNone on the rim
 };
 
-/// A fan triangle's corners in the parameter plane and its signed doubled area there.
-struct FanCorners {
+/// A triangle of a candidate's fan: its vertices, its corners in the parameter plane with its
+/// signed doubled area there, and (once the fan is valid) its plane, which every error
+/// against it reads.
+struct FanTriangle {
+  std::array<int, 3> corners;
   Eigen::Vector2d a, b, c;
   double area;
+  Vector normal = Vector::Zero();  ///< (b - a) x (c - a) in 3D, not normalized
+  double normal_dot_a = 0;
+  bool at_boundary = false;  ///< a corner lies on the mesh boundary
 };
 
 /// Per-thread working storage of the evaluation and the collapse.
@@ -59,8 +65,7 @@ struct Scratch {
   std::vector<std::pair<double, int>> order;
   std::vector<int> point_fan;        ///< per point, the fan triangle it lies in (negative: nearest, none covers it)
   std::vector<double> point_error;   ///< ... and its error
-  std::vector<std::array<int, 3>> fan;
-  std::vector<FanCorners> fan_uv;  ///< the fan's triangles in the parameter plane, as fan() found them
+  std::vector<FanTriangle> fan;
   std::vector<CrossEdge> edges;
   std::vector<std::pair<int, int>> w_edges;  ///< per fan edge at w: its other end, its index in edges
   bool boundary = false;
@@ -414,9 +419,8 @@ class Decimator {
   }
 
   /// New fan triangles of collapse v -> w (corner order kept), or false if invalid.
-  bool fan(int v, int w, const std::vector<int>& hs, bool boundary, double sign, std::vector<std::array<int, 3>>& out, Scratch& s) {
+  bool fan(int v, int w, const std::vector<int>& hs, bool boundary, double sign, std::vector<FanTriangle>& out, Scratch& s) {
     out.clear();
-    s.fan_uv.clear();
     for (int h : hs) {
       const int t = h / 3;
       const int a = v_[nextHalf(h)], b = v_[prevHalf(h)];
@@ -427,8 +431,7 @@ class Decimator {
       const Eigen::Vector2d p0 = param(tri[0], az), p1 = param(tri[1], az), p2 = param(tri[2], az);
       const double area = orient(p0, p1, p2);
       if (area * sign <= 1e-6 * std::max((p1 - p0).squaredNorm(), (p2 - p0).squaredNorm())) return false;  // flipped or a sliver
-      out.push_back(tri);
-      s.fan_uv.push_back({p0, p1, p2, area});
+      out.push_back({tri, p0, p1, p2, area});
     }
     if (out.empty()) return false;
     if (boundary) {
@@ -462,14 +465,20 @@ class Decimator {
     if (!fan(v, w, hs, boundary, sign, s.fan, s)) return std::numeric_limits<double>::infinity();
     const double bound = std::min(limit, o_.max_error_m);
     if (boundary && boundaryChainError(s.ring.back(), s.ring.front(), bound) > bound) return std::numeric_limits<double>::infinity();
-    const std::vector<std::array<int, 3>>& fan_copy = s.fan;
+    for (FanTriangle& t : s.fan) {
+      const Point &a = m_.mesh.vertices[t.corners[0]], &b = m_.mesh.vertices[t.corners[1]], &c = m_.mesh.vertices[t.corners[2]];
+      t.normal = (b - a).cross(c - a);
+      t.normal_dot_a = t.normal.dot(a);
+      t.at_boundary = on_boundary_[t.corners[0]] || on_boundary_[t.corners[1]] || on_boundary_[t.corners[2]];
+    }
+    const std::vector<FanTriangle>& fan_copy = s.fan;
     double worst = 0;
     const double az = m_.azimuth[w];
     s.point_fan.clear();
     s.point_error.clear();
     for (int p : s.points) {
       int which = -1;
-      const double e = pointError(p, fan_copy, s.fan_uv, az, &which, bound);
+      const double e = pointError(p, fan_copy, az, &which, bound);
       // Only points cut off by a boundary collapse may lie outside every new triangle.
       if (which < 0 && !boundary && !outside_[p]) return std::numeric_limits<double>::infinity();
       worst = std::max(worst, e);
@@ -508,41 +517,40 @@ class Decimator {
   /// check) and so do the points where original edges cross the new triangles' edges. Those
   /// crossings are listed exactly by walking the original mesh along each new edge and
   /// measured against both triangles sharing the crossed new edge.
-  double crossingError(const std::vector<std::array<int, 3>>& tris, int w, double az, double bound, Scratch& s) {
+  double crossingError(const std::vector<FanTriangle>& tris, int w, double az, double bound, Scratch& s) {
     s.edges.clear();
     s.w_edges.clear();
     for (std::size_t i = 0; i < tris.size(); ++i) {
+      const int fan_index = static_cast<int>(i);
       for (int k = 0; k < 3; ++k) {
-        const int a = tris[i][k], b = tris[i][(k + 1) % 3];
+        const int a = tris[i].corners[k], b = tris[i].corners[(k + 1) % 3];
         // An edge on the star's rim (not at w) also borders an outer triangle the collapse
         // leaves alone: the crossings were checked against it when it was made (an original
         // triangle's edges cross no original edge), so only the fan side is measured. So is
         // an edge at w that only one fan triangle has: one of w's edges, glued to v's.
         if (a != w && b != w) {
-          s.edges.push_back(CrossEdge{a, b, tris[i], {}, false});
+          s.edges.push_back(CrossEdge{a, b, fan_index, kNone});
           continue;
         }
         const int x = a == w ? b : a;
         auto twin = std::find_if(s.w_edges.begin(), s.w_edges.end(), [&](const auto& xe) { return xe.first == x; });
         if (twin != s.w_edges.end()) {
-          CrossEdge& e = s.edges[static_cast<std::size_t>(twin->second)];
-          e.right = tris[i];
-          e.has_right = true;
+          s.edges[static_cast<std::size_t>(twin->second)].right = fan_index;
           continue;
         }
         s.w_edges.emplace_back(x, static_cast<int>(s.edges.size()));
-        s.edges.push_back(CrossEdge{a, b, tris[i], {}, false});
+        s.edges.push_back(CrossEdge{a, b, fan_index, kNone});
       }
     }
     // The edges inside the fan are new and the likeliest to fail: they go first. They are not
     // edges of the original mesh: an edge between two vertices that are still there never goes
     // away, and w and the far end of a new edge were not neighbours (the link condition,
     // checked before). An edge of the original mesh crosses none of its edges.
-    std::partition(s.edges.begin(), s.edges.end(), [](const CrossEdge& e) { return e.has_right; });
+    std::partition(s.edges.begin(), s.edges.end(), [](const CrossEdge& e) { return e.right != kNone; });
     auto cross2 = [](const Eigen::Vector2d& a, const Eigen::Vector2d& b) { return a.x() * b.y() - a.y() * b.x(); };
     double worst = 0;
     for (const auto& e : s.edges) {
-      if (!e.has_right && walk_->originalEdge(e.a, e.b)) continue;
+      if (e.right == kNone && walk_->originalEdge(e.a, e.b)) continue;
       const Eigen::Vector2d A = param(e.a, az), B = param(e.b, az), ab = B - A;
       const bool inside = walk_->crossings(e.a, e.b, az, [&](int p, int q) {
         const Eigen::Vector2d P = param(p, az), d = param(q, az) - P;
@@ -556,8 +564,8 @@ class Decimator {
         const double to_edge = (m_.mesh.vertices[e.a] + u * (m_.mesh.vertices[e.b] - m_.mesh.vertices[e.a]) - x).norm();
         // The original surface at x bounds both triangles on the new edge: each one's region
         // ends there, and linearity only holds with every corner of the overlay checked.
-        double dist = errorAgainst(x, e.left, bound, to_edge);
-        if (e.has_right && dist <= bound) dist = std::max(dist, errorAgainst(x, e.right, bound, to_edge));
+        double dist = errorAgainst(x, tris[static_cast<std::size_t>(e.left)], bound, to_edge);
+        if (e.right != kNone && dist <= bound) dist = std::max(dist, errorAgainst(x, tris[static_cast<std::size_t>(e.right)], bound, to_edge));
         worst = std::max(worst, dist);
         return worst <= bound;
       });
@@ -575,30 +583,32 @@ class Decimator {
   /// `upper`, when given (>= 0), is x's distance to some point of t: if it is within the bound, it
   /// stands in for the exact point-to-triangle distance (an upper bound of it, so no collapse
   /// the exact check refuses is accepted; the returned error is then an upper bound).
-  double errorAgainst(const Point& x, const std::array<int, 3>& t, double bound = std::numeric_limits<double>::infinity(),
+  double errorAgainst(const Point& x, const FanTriangle& t, double bound = std::numeric_limits<double>::infinity(),
                       double upper = -1) const {
-    const Point &a = m_.mesh.vertices[t[0]], &b = m_.mesh.vertices[t[1]], &c = m_.mesh.vertices[t[2]];
-    auto distance = [&] { return upper >= 0 && upper <= bound ? upper : pointTriangleDistance(x, a, b, c); };
-    if (!o_.along_line_of_sight && !(on_boundary_[t[0]] || on_boundary_[t[1]] || on_boundary_[t[2]])) return distance();
-    const Vector n = (b - a).cross(c - a);
+    auto distance = [&] {
+      if (upper >= 0 && upper <= bound) return upper;
+      return pointTriangleDistance(x, m_.mesh.vertices[t.corners[0]], m_.mesh.vertices[t.corners[1]], m_.mesh.vertices[t.corners[2]]);
+    };
+    if (!o_.along_line_of_sight && !t.at_boundary) return distance();
+    const Vector& n = t.normal;
     const double range = x.norm();
     const double along = n.dot(x) / range;  // n . line-of-sight direction
     if (std::abs(along) < 1e-12 * n.norm()) return std::numeric_limits<double>::infinity();
-    const double on_ray = std::abs(n.dot(a) / along - range);
+    const double on_ray = std::abs(t.normal_dot_a / along - range);
     if (on_ray > bound) return on_ray;
     return std::max(distance(), on_ray);
   }
 
   /// Distance from point p to the fan triangle covering it in the parameter plane (the
   /// nearest fan triangle when none covers it, as for points of a boundary sliver).
-  double pointError(int p, const std::vector<std::array<int, 3>>& tris, const std::vector<FanCorners>& uv, double az, int* which,
+  double pointError(int p, const std::vector<FanTriangle>& tris, double az, int* which,
                     double bound = std::numeric_limits<double>::infinity()) {
     const Eigen::Vector2d q = param(p, az);
     const Point& x = m_.mesh.vertices[p];
     int best = -1;
     double best_d = std::numeric_limits<double>::infinity();
     for (std::size_t i = 0; i < tris.size(); ++i) {
-      const FanCorners& t = uv[i];
+      const FanTriangle& t = tris[i];
       const double l0 = orient(t.b, t.c, q) / t.area, l1 = orient(t.c, t.a, q) / t.area, l2 = 1 - l0 - l1;
       if (l0 >= -1e-9 && l1 >= -1e-9 && l2 >= -1e-9) {
         if (which) *which = static_cast<int>(i);
