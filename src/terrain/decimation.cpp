@@ -55,7 +55,7 @@ struct FanTriangle {
   Eigen::Vector2d a, b, c;
   double area;
   Vector normal = Vector::Zero();  ///< (b - a) x (c - a) in 3D, not normalized
-  double normal_dot_a = 0;
+  double normal_norm = 0, normal_dot_a = 0;
   bool at_boundary = false;  ///< a corner lies on the mesh boundary
 };
 
@@ -468,6 +468,7 @@ class Decimator {
     for (FanTriangle& t : s.fan) {
       const Point &a = m_.mesh.vertices[t.corners[0]], &b = m_.mesh.vertices[t.corners[1]], &c = m_.mesh.vertices[t.corners[2]];
       t.normal = (b - a).cross(c - a);
+      t.normal_norm = t.normal.norm();
       t.normal_dot_a = t.normal.dot(a);
       t.at_boundary = on_boundary_[t.corners[0]] || on_boundary_[t.corners[1]] || on_boundary_[t.corners[2]];
     }
@@ -564,8 +565,10 @@ class Decimator {
         const double to_edge = (m_.mesh.vertices[e.a] + u * (m_.mesh.vertices[e.b] - m_.mesh.vertices[e.a]) - x).norm();
         // The original surface at x bounds both triangles on the new edge: each one's region
         // ends there, and linearity only holds with every corner of the overlay checked.
-        double dist = errorAgainst(x, tris[static_cast<std::size_t>(e.left)], bound, to_edge);
-        if (e.right != kNone && dist <= bound) dist = std::max(dist, errorAgainst(x, tris[static_cast<std::size_t>(e.right)], bound, to_edge));
+        const double range = x.norm();
+        double dist = errorAgainst(x, range, tris[static_cast<std::size_t>(e.left)], bound, to_edge);
+        if (e.right != kNone && dist <= bound)
+          dist = std::max(dist, errorAgainst(x, range, tris[static_cast<std::size_t>(e.right)], bound, to_edge));
         worst = std::max(worst, dist);
         return worst <= bound;
       });
@@ -575,26 +578,25 @@ class Decimator {
     return worst;
   }
 
-  /// Error of point x against triangle t. Next to the mesh boundary a triangle must also match
-  /// along the line of sight: there the surface ends, and on grazing terrain a small offset
-  /// normal to the surface is a large one along it, which would leave the new triangle
-  /// overhanging the measured surface (the reverse bound).
+  /// Error of point x (at `range` from the sensor) against triangle t. Next to the mesh
+  /// boundary a triangle must also match along the line of sight: there the surface ends, and
+  /// on grazing terrain a small offset normal to the surface is a large one along it, which
+  /// would leave the new triangle overhanging the measured surface (the reverse bound).
   /// Above `bound`, any value above it may be returned (the caller only refuses).
   /// `upper`, when given (>= 0), is x's distance to some point of t: if it is within the bound, it
   /// stands in for the exact point-to-triangle distance (an upper bound of it, so no collapse
   /// the exact check refuses is accepted; the returned error is then an upper bound).
-  double errorAgainst(const Point& x, const FanTriangle& t, double bound = std::numeric_limits<double>::infinity(),
+  double errorAgainst(const Point& x, double range, const FanTriangle& t, double bound = std::numeric_limits<double>::infinity(),
                       double upper = -1) const {
     auto distance = [&] {
       if (upper >= 0 && upper <= bound) return upper;
       return pointTriangleDistance(x, m_.mesh.vertices[t.corners[0]], m_.mesh.vertices[t.corners[1]], m_.mesh.vertices[t.corners[2]]);
     };
     if (!o_.along_line_of_sight && !t.at_boundary) return distance();
-    const Vector& n = t.normal;
-    const double range = x.norm();
-    const double along = n.dot(x) / range;  // n . line-of-sight direction
-    if (std::abs(along) < 1e-12 * n.norm()) return std::numeric_limits<double>::infinity();
-    const double on_ray = std::abs(t.normal_dot_a / along - range);
+    // The ray through x meets the triangle's plane at range * (n . a) / (n . x) from the sensor.
+    const double n_dot_x = t.normal.dot(x);
+    if (std::abs(n_dot_x) < 1e-12 * t.normal_norm * range) return std::numeric_limits<double>::infinity();  // grazing
+    const double on_ray = range * std::abs(t.normal_dot_a - n_dot_x) / std::abs(n_dot_x);
     if (on_ray > bound) return on_ray;
     return std::max(distance(), on_ray);
   }
@@ -605,6 +607,7 @@ class Decimator {
                     double bound = std::numeric_limits<double>::infinity()) {
     const Eigen::Vector2d q = param(p, az);
     const Point& x = m_.mesh.vertices[p];
+    const double range = x.norm();
     int best = -1;
     double best_d = std::numeric_limits<double>::infinity();
     for (std::size_t i = 0; i < tris.size(); ++i) {
@@ -612,11 +615,11 @@ class Decimator {
       const double l0 = orient(t.b, t.c, q) / t.area, l1 = orient(t.c, t.a, q) / t.area, l2 = 1 - l0 - l1;
       if (l0 >= -1e-9 && l1 >= -1e-9 && l2 >= -1e-9) {
         if (which) *which = static_cast<int>(i);
-        return errorAgainst(x, tris[i], bound);
+        return errorAgainst(x, range, tris[i], bound);
       }
     }
     for (std::size_t i = 0; i < tris.size(); ++i) {
-      const double d = errorAgainst(x, tris[i]);
+      const double d = errorAgainst(x, range, tris[i]);
       if (d < best_d) best_d = d, best = static_cast<int>(i);
     }
     if (which) *which = -1 - best;  // covered by none: the nearest, encoded negative
