@@ -5,7 +5,6 @@
 #include <cmath>
 #include <array>
 #include <cstdint>
-#include <cstring>
 #include <limits>
 #include <queue>
 
@@ -21,13 +20,9 @@ namespace {
 
 constexpr int kNone = -1;
 
-/// The bits of a key >= 0 as a float: ordered as the keys are.
-std::uint32_t floatBits(double key) {
-  const float f = static_cast<float>(key);
-  std::uint32_t bits;
-  std::memcpy(&bits, &f, sizeof bits);
-  return bits;
-}
+/// A vertex's place in the order vertices are tried: a fixed scramble of its index (Fibonacci
+/// hashing), so that any prefix of the order is spread evenly over the scan.
+std::uint32_t tryOrder(int v) { return static_cast<std::uint32_t>(v) * 2654435761u; }
 
 int nextHalf(int h) { return h % 3 == 2 ? h - 2 : h + 1; }
 int prevHalf(int h) { return h % 3 == 0 ? h + 2 : h - 1; }
@@ -199,25 +194,22 @@ class Decimator {
     }
   }
 
-  /// Nearly coplanar first (paper §4): the key is v's distance to the plane of its ring, found
-  /// when v is queued. The exact bound check runs when a vertex is popped. A vertex refused
+  /// Vertices are tried in a fixed scrambled order (tryOrder), each by the exact bound check.
+  /// Nearly coplanar first (the distance of a vertex to the plane of its ring, the order this
+  /// replaced) left 5-7 % more triangles and took more time: see DESIGN.md. A vertex refused
   /// once is tried once more, after the queue has run dry, if one of its neighbours changed
   /// since and its refusal was near the bound (see kRetryWithin). Stops once `quota`
-  /// triangles are removed. In a sector, a vertex it may not change (or left in the queue at
+  /// triangles are removed; as the order is spread evenly, a target reached early still thins
+  /// the whole sector evenly. In a sector, a vertex it may not change (or left in the queue at
   /// the end) is deferred to phase 2.
   void greedy(const std::vector<int>& seeds, int sector, std::size_t quota, Scratch& s, Progress& progress) {
-    // A vertex has at most one entry in the queue: one integer, the key's float bits (ordered
-    // as the keys are, all being >= 0) above the vertex, so the order is by key, then by
-    // vertex. Keys above the bound are never tried, so never queued. A queued vertex whose
-    // star changes keeps its entry: finding its key again when it comes up cost more time
-    // than it saved, and removed no more.
+    // A vertex has at most one entry in the queue: one integer, its place in the order above
+    // the vertex. A queued vertex whose star changes keeps its entry.
     std::priority_queue<std::uint64_t, std::vector<std::uint64_t>, std::greater<>> queue;
     auto push = [&](int x) {
       if (queued_[x]) return;
-      const double key = planarity(x, s);
-      if (!(key <= o_.max_error_m)) return;
       queued_[x] = 1;
-      queue.push(std::uint64_t(floatBits(key)) << 32 | std::uint32_t(x));
+      queue.push(std::uint64_t(tryOrder(x)) << 32 | std::uint32_t(x));
     };
     for (int v : seeds) {
       if (vhe_[v] == kNone || !tried(v) || removed_[v] || !free_[v]) continue;
@@ -341,24 +333,6 @@ class Decimator {
     }
     s.star.insert(s.star.begin(), s.star_back.rbegin(), s.star_back.rend());
     return s.star.size();
-  }
-
-  /// Distance from v to the plane through its ring's centroid with the star's area-weighted
-  /// normal: not an error bound, just the order in which vertices are tried.
-  double planarity(int v, Scratch& s) {
-    star(v, s);
-    Point centre = Point::Zero();
-    Vector normal = Vector::Zero();
-    const Point& pv = m_.mesh.vertices[v];
-    for (int h : s.star) {
-      const Point& a = m_.mesh.vertices[v_[nextHalf(h)]];
-      const Point& b = m_.mesh.vertices[v_[prevHalf(h)]];
-      normal += (a - pv).cross(b - pv);
-      centre += a + b;
-    }
-    centre /= 2.0 * static_cast<double>(s.star.size());
-    const double n = normal.norm();
-    return n > 0 ? std::abs(normal.dot(pv - centre)) / n : 0.0;
   }
 
   Eigen::Vector2d param(int v, double az_ref) const { return walk_->param(v, az_ref); }
