@@ -9,6 +9,7 @@
 #include <queue>
 
 #include <tbb/parallel_for.h>
+#include <tbb/parallel_reduce.h>
 
 #include "itmnav/core/distance.h"
 #include "itmnav/core/errors.h"
@@ -85,21 +86,28 @@ class Decimator {
     removed_.assign(nv, 0);
     locked_.assign(nv, 0);
     queued_.assign(nv, 0);
-    for (std::size_t t = 0; t < nt; ++t) {
-      for (int k = 0; k < 3; ++k) v_[3 * t + k] = m.mesh.triangles[t][k];
-    }
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, nt), [&](const tbb::blocked_range<std::size_t>& r) {
+      for (std::size_t t = r.begin(); t < r.end(); ++t)
+        for (int k = 0; k < 3; ++k) v_[3 * t + k] = m.mesh.triangles[t][k];
+    });
     linkOpposites();
     on_boundary_.assign(nv, 0);
     outside_.assign(nv, 0);
     failures_.assign(nv, 0);
     refused_by_.assign(nv, 0);
     boundary_next_.assign(nv, kNone);
-    for (std::size_t h = 0; h < v_.size(); ++h) {
-      if (opp_[h] != kNone) continue;
-      const int a = v_[h], b = v_[nextHalf(static_cast<int>(h))];
-      on_boundary_[a] = on_boundary_[b] = 1;
-      boundary_next_[a] = boundary_next_[a] == kNone ? b : kAmbiguous;  // two: a pinch, locked
-    }
+    // A vertex is on the boundary when a half-edge leaving or entering it has no twin; the
+    // next boundary vertex is the far end of the one leaving it (two: a pinch, locked).
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, nv), [&](const tbb::blocked_range<std::size_t>& r) {
+      for (std::size_t a = r.begin(); a < r.end(); ++a)
+        for (int c = corners_.first[a]; c < corners_.first[a + 1]; ++c) {
+          const int h = corners_.corners[c];
+          if (opp_[prevHalf(h)] == kNone) on_boundary_[a] = 1;
+          if (opp_[h] != kNone) continue;
+          on_boundary_[a] = 1;
+          boundary_next_[a] = boundary_next_[a] == kNone ? v_[nextHalf(h)] : kAmbiguous;
+        }
+    });
     original_opp_ = opp_;
     walk_ = std::make_unique<detail::SegmentWalk>(m_, corners_, original_opp_);
   }
@@ -122,7 +130,7 @@ class Decimator {
     std::vector<int> rest;
     for (std::size_t v = 0; v < nv; ++v) rest.push_back(static_cast<int>(v));
     Progress total;
-    for (int round = 0; round < 2 && sectors > 1 && total.removed < to_remove; ++round) {
+    for (int round = 0; round < 2 && sectors > 1 && total.removed < to_remove && !rest.empty(); ++round) {
       assignSectors(sectors, 0.5 * round);
       deferred_.assign(nv, 0);
       std::vector<std::vector<int>> seeds(sectors);
@@ -137,10 +145,10 @@ class Decimator {
         greedy(seeds[k], k, quota * seeds[k].size() / std::max<std::size_t>(1, rest.size()), s, done[k]);
       });
       for (const Progress& p : done) total.removed += p.removed, total.max_assigned = std::max(total.max_assigned, p.max_assigned);
-      restoreVertexHalfEdges();
       rest.clear();
       for (std::size_t v = 0; v < nv; ++v)
         if (deferred_[v] && !removed_[v]) rest.push_back(static_cast<int>(v));
+      if (!rest.empty()) restoreVertexHalfEdges(round == 0);  // else nothing reads them again
     }
     Progress last;
     assignSectors(1, 0);
@@ -162,13 +170,15 @@ class Decimator {
     sector_of_.assign(nv, -1);
     free_.assign(nv, 1);
     if (sectors <= 1) return;
-    double lo = std::numeric_limits<double>::infinity(), hi = -lo;
-    for (std::size_t v = 0; v < nv; ++v)
-      if (vhe_[v] != kNone) lo = std::min(lo, m_.azimuth[v]), hi = std::max(hi, m_.azimuth[v]);
+    const auto [lo, hi] = azimuthRange();
     const double span = std::max(hi - lo, 1e-12);
-    for (std::size_t v = 0; v < nv; ++v)
-      if (vhe_[v] != kNone)
-        sector_of_[v] = static_cast<int>(std::floor((m_.azimuth[v] - lo) / span * sectors + shift)) % sectors;
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, nv), [&](const tbb::blocked_range<std::size_t>& r) {
+      for (std::size_t v = r.begin(); v < r.end(); ++v)
+        if (vhe_[v] != kNone)
+          sector_of_[v] = static_cast<int>(std::floor((m_.azimuth[v] - lo) / span * sectors + shift)) % sectors;
+    });
+    // Before any collapse a vertex's neighbours are its corners' (contiguous), after, its star's.
+    const bool original = std::none_of(removed_.begin(), removed_.end(), [](char r) { return r != 0; });
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, nv), [&](const tbb::blocked_range<std::size_t>& r) {
       Scratch s;
       for (std::size_t v = r.begin(); v < r.end(); ++v) {
@@ -176,17 +186,56 @@ class Decimator {
           free_[v] = 0;
           continue;
         }
+        auto other = [&](int x) { return sector_of_[x] != sector_of_[v]; };
+        if (original) {
+          for (int c = corners_.first[v]; c < corners_.first[v + 1]; ++c)
+            if (other(corners_.around[c].next) || other(corners_.around[c].prev)) free_[v] = 0;
+          continue;
+        }
         star(static_cast<int>(v), s);
         for (int h : s.star)
-          if (sector_of_[v_[nextHalf(h)]] != sector_of_[v] || sector_of_[v_[prevHalf(h)]] != sector_of_[v]) free_[v] = 0;
+          if (other(v_[nextHalf(h)]) || other(v_[prevHalf(h)])) free_[v] = 0;
       }
     });
   }
 
+  /// The least and greatest azimuth of the mesh's vertices (those with triangles), found once.
+  std::pair<double, double> azimuthRange() {
+    if (azimuth_range_.first > azimuth_range_.second) {
+      azimuth_range_ = tbb::parallel_reduce(
+          tbb::blocked_range<std::size_t>(0, m_.vertexCount()), azimuth_range_,
+          [&](const tbb::blocked_range<std::size_t>& r, std::pair<double, double> range) {
+            for (std::size_t v = r.begin(); v < r.end(); ++v)
+              if (corners_.first[v + 1] > corners_.first[v])
+                range = {std::min(range.first, m_.azimuth[v]), std::max(range.second, m_.azimuth[v])};
+            return range;
+          },
+          [](std::pair<double, double> a, std::pair<double, double> b) {
+            return std::pair<double, double>{std::min(a.first, b.first), std::max(a.second, b.second)};
+          });
+    }
+    return azimuth_range_;
+  }
+
   /// A sector's collapse leaves the half-edge of a vertex that is not free alone (another
   /// sector may be writing it), so it may point into a removed triangle: each such vertex gets
-  /// one of its live triangles' corners back.
-  void restoreVertexHalfEdges() {
+  /// one of its live triangles' corners back. After a round that started from the original
+  /// mesh, such a vertex's live triangles are some of its original ones (a collapse only
+  /// renames free vertices), its corners' half-edges.
+  void restoreVertexHalfEdges(bool from_original) {
+    if (from_original) {
+      tbb::parallel_for(tbb::blocked_range<std::size_t>(0, vhe_.size()), [&](const tbb::blocked_range<std::size_t>& r) {
+        for (std::size_t x = r.begin(); x < r.end(); ++x) {
+          if (free_[x] || vhe_[x] == kNone) continue;
+          for (int c = corners_.first[x]; c < corners_.first[x + 1]; ++c)
+            if (alive_[corners_.corners[c] / 3]) {
+              vhe_[x] = corners_.corners[c];
+              break;
+            }
+        }
+      });
+      return;
+    }
     for (std::size_t t = 0; t < alive_.size(); ++t) {
       if (!alive_[t]) continue;
       for (int k = 0; k < 3; ++k)
@@ -695,6 +744,7 @@ class Decimator {
   /// took about 9 % less time and, given the late retries, removed as much.
   static constexpr std::size_t kCandidates = 4;
   std::vector<char> queued_;        ///< the vertex has an entry in its greedy run's queue
+  std::pair<double, double> azimuth_range_{std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity()};
   std::vector<int> sector_of_;  ///< the azimuth sector of each vertex (phase 1)
   std::vector<char> free_;      ///< the vertex and all its neighbours lie in its sector
   std::vector<char> deferred_;  ///< left for phase 2
