@@ -126,7 +126,7 @@ class Decimator {
     // sectors are fixed). The second round's sectors are shifted by half a sector, so that the
     // vertices the first left along its sector edges are free; what is left then goes in one
     // greedy run.
-    const int sectors = nt >= kMinTrianglesPerSector * kSectors ? kSectors : 1;
+    const int sectors = static_cast<int>(std::clamp<std::size_t>(nt / kMinTrianglesPerSector, 1, kSectors));
     std::vector<int> rest;
     for (std::size_t v = 0; v < nv; ++v) rest.push_back(static_cast<int>(v));
     Progress total;
@@ -159,7 +159,12 @@ class Decimator {
   }
 
  private:
-  static constexpr int kSectors = 16;
+  /// Sectors of a large scan: more of them share the work between the threads more evenly,
+  /// fewer leave fewer vertices on their edges for the second round. Measured on sick360 scans
+  /// of MET on two threads, against 16: 12 took 10 % more time, 24 and 32 about 3 % less, 48
+  /// 3-5 % more, 64 15 % more. A smaller scan gets one sector per kMinTrianglesPerSector
+  /// triangles (one: the greedy runs alone).
+  static constexpr std::size_t kSectors = 32;
   static constexpr std::size_t kMinTrianglesPerSector = 2500;
 
   /// Sectors of equal azimuth span over the scan's azimuths, starting `shift` sectors in (the
@@ -510,10 +515,13 @@ class Decimator {
       s.point_fan.push_back(which);  // within the bound, e is exact
       s.point_error.push_back(e);
     }
-    // The link condition (topology) after the cheap geometric refusals; it walks w's star but
+    worst = std::max(worst, crossingError(fan_copy, w, az, bound, s));
+    if (worst > bound) return worst;
+    // The link condition (topology) last: with the fan valid in the parameter plane it holds
+    // (an edge from w to a ring vertex outside v's star would be the new edge's own segment),
+    // so it is a safety net, and the candidates refused above need not walk w's star. It
     // leaves s.fan and s.ring alone.
-    if (!linkOk(w, boundary, s)) return std::numeric_limits<double>::infinity();
-    return std::max(worst, crossingError(fan_copy, w, az, bound, s));
+    return linkOk(w, boundary, s) ? worst : std::numeric_limits<double>::infinity();
   }
 
   /// The new boundary edge (from, to) of a boundary collapse, against the stretch of the
@@ -566,10 +574,11 @@ class Decimator {
         s.edges.push_back(CrossEdge{a, b, fan_index, kNone});
       }
     }
-    // The edges inside the fan are new and the likeliest to fail: they go first. They are not
-    // edges of the original mesh: an edge between two vertices that are still there never goes
-    // away, and w and the far end of a new edge were not neighbours (the link condition,
-    // checked before). An edge of the original mesh crosses none of its edges.
+    // The edges inside the fan are new and the likeliest to fail: they go first, and are all
+    // walked: w and the far end of a new edge are not neighbours (the link condition, checked
+    // after), and an edge between two vertices that are still there never goes away, so a new
+    // edge is not one of the original mesh. (Were it one, its walk would find no crossing: an
+    // edge of the original mesh crosses none of its edges.)
     std::partition(s.edges.begin(), s.edges.end(), [](const CrossEdge& e) { return e.right != kNone; });
     auto cross2 = [](const Eigen::Vector2d& a, const Eigen::Vector2d& b) { return a.x() * b.y() - a.y() * b.x(); };
     double worst = 0;
