@@ -110,9 +110,9 @@ TriangleMesh fromOpenMesh(OMesh& om) {
   return m;
 }
 
-}  // namespace
+constexpr const char* kUsage = "usage: bench_terrain_peers [SCAN] [--runs N] [--target R] [--json FILE] [--ours-only]\n";
 
-int main(int argc, char** argv) {
+int run(int argc, char** argv) {
   std::string scan_path, json_path;
   int runs = 5;
   bool ours_only = false;
@@ -123,7 +123,13 @@ int main(int argc, char** argv) {
     else if (a == "--target" && i + 1 < argc) target = std::stod(argv[++i]);
     else if (a == "--json" && i + 1 < argc) json_path = argv[++i];
     else if (a == "--ours-only") ours_only = true;
-    else scan_path = a;
+    else if (a == "--help" || a == "-h") {
+      std::printf("%s", kUsage);
+      return 0;
+    } else if (!a.empty() && a[0] == '-') {
+      std::fprintf(stderr, "bench_terrain_peers: unknown option or missing value: %s\n%s", a.c_str(), kUsage);
+      return 2;
+    } else scan_path = a;
   }
   PolarScan scan;
   if (scan_path.empty()) {
@@ -260,4 +266,15 @@ int main(int argc, char** argv) {
   out["scan_to_itm_ms"] = scan_to_itm;
   if (!json_path.empty()) std::ofstream(json_path) << out.dump(2) << "\n";
   return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    return run(argc, argv);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "bench_terrain_peers: %s\n%s", e.what(), kUsage);
+    return 1;
+  }
 }
