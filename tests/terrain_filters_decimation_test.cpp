@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 
@@ -112,8 +113,9 @@ TEST(Decimation, BoundHoldsOnEveryOriginalPointAndShadowStaysOpen) {
   }
 }
 
-TEST(Decimation, SectorsInParallelGiveTheSameMeshOnAnyThreadCount) {
-  // Large enough for the sector rounds (16 sectors of >= 2,500 triangles).
+/// A 360 degree scan of flat ground with a box on it, large enough for the sector rounds (one
+/// sector per 2,500 triangles: 16 or more).
+terrain::PolarMesh groundWithBoxScan() {
   TriangleMesh world = test::makePlane(30, 6, 0.0);
   test::appendBox(world, Point(4.0, -0.6, -0.1), Point(4.5, 0.6, 0.4));
   const sim::RayCaster caster(world);
@@ -121,7 +123,11 @@ TEST(Decimation, SectorsInParallelGiveTheSameMeshOnAnyThreadCount) {
   lidar.range_noise_m = 0.005;
   lidar.azimuth_step_deg = 1.0;
   lidar.max_range_m = 12;
-  const auto filtered = terrain::filterArtifacts(terrain::triangulatePolar(sim::simulateScan(caster, sim::sensorPoseAt(caster, 0, 0, 0, 0.8), lidar)));
+  return terrain::filterArtifacts(terrain::triangulatePolar(sim::simulateScan(caster, sim::sensorPoseAt(caster, 0, 0, 0, 0.8), lidar)));
+}
+
+TEST(Decimation, SectorsInParallelGiveTheSameMeshOnAnyThreadCount) {
+  const auto filtered = groundWithBoxScan();
   ASSERT_GE(filtered.triangleCount(), 40000u);
   auto run = [&](int threads) {
     tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
@@ -139,6 +145,43 @@ TEST(Decimation, SectorsInParallelGiveTheSameMeshOnAnyThreadCount) {
   const terrain::BoundCheck both = terrain::measureBound(filtered.mesh, two.mesh, 0.02);
   EXPECT_LE(both.forward_max_m, 0.015 + 1e-6);
   EXPECT_LE(both.reverse_max_m, 0.015 + 1e-6) << both.reverse_samples << " samples";
+}
+
+TEST(Decimation, ATargetReachedEarlyThinsTheWholeScanEvenly) {
+  // Half the triangles of flat ground can go well within the bound, so the target stops the
+  // decimation, not the bound. The vertices are tried in an order spread over the scan, so
+  // every stretch of azimuth and every band of elevation keeps about the share the whole keeps
+  // (a sweep, by columns or by rows, would leave the end of each sector untouched).
+  const auto filtered = groundWithBoxScan();
+  terrain::DecimationOptions o;
+  o.target_ratio = 0.5;
+  terrain::DecimationStats st;
+  const auto dec = terrain::decimate(filtered, o, &st);
+  ASSERT_TRUE(st.reached_target);
+  EXPECT_NEAR(static_cast<double>(dec.triangleCount()), 0.5 * static_cast<double>(filtered.triangleCount()), 0.01 * static_cast<double>(filtered.triangleCount()));
+  constexpr int kBins = 12;
+  auto perBin = [&](const terrain::PolarMesh& m) {
+    std::vector<double> n(kBins, 0);
+    for (double az : m.azimuth) n[std::min(kBins - 1, static_cast<int>(az / (2 * M_PI) * kBins))] += 1;
+    return n;
+  };
+  const auto before = perBin(filtered), after = perBin(dec);
+  const double kept = static_cast<double>(dec.vertexCount()) / static_cast<double>(filtered.vertexCount());
+  for (int b = 0; b < kBins; ++b) {
+    ASSERT_GT(before[b], 100) << b;
+    EXPECT_NEAR(after[b] / before[b], kept, 0.1) << "azimuth bin " << b << " of " << kBins;
+  }
+  // Elevation bands of equal vertex count in the filtered mesh.
+  std::vector<double> el = filtered.elevation;
+  std::sort(el.begin(), el.end());
+  constexpr int kBands = 6;
+  for (int b = 0; b < kBands; ++b) {
+    const double lo = el[el.size() * b / kBands], hi = b + 1 < kBands ? el[el.size() * (b + 1) / kBands] : 10.0;
+    auto count = [&](const terrain::PolarMesh& m) {
+      return static_cast<double>(std::count_if(m.elevation.begin(), m.elevation.end(), [&](double e) { return e >= lo && e < hi; }));
+    };
+    EXPECT_NEAR(count(dec) / count(filtered), kept, 0.1) << "elevation band " << b << " of " << kBands;
+  }
 }
 
 TEST(Decimation, StraightBoundaryThinsAndArcBoundaryChordsStayNearTheArc) {

@@ -1,7 +1,7 @@
 // Paper §4 / Table 1: decimation under a strict error bound.
 //
-// Half-edge collapses in the scan's (azimuth, elevation) parameter domain, nearly coplanar
-// first. Every removed point stays assigned to the triangle of the current mesh that covers it,
+// Half-edge collapses in the scan's (azimuth, elevation) parameter domain, the vertices tried in
+// a fixed scrambled order spread evenly over the scan. Every removed point stays assigned to the triangle of the current mesh that covers it,
 // and a collapse is accepted only if (1) every point of the affected triangles lies within
 // `max_error_m` of its new triangle and (2) so does every point where an original edge crosses
 // a new edge, against both triangles on that edge. The original surface is linear between
