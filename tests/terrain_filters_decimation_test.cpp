@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <map>
 
 #include <tbb/global_control.h>
@@ -229,20 +230,29 @@ TEST(Decimation, StraightBoundaryThinsAndArcBoundaryChordsStayNearTheArc) {
   EXPECT_LE(worst, 0.015 + 1e-6);
 }
 
-TEST(Decimation, BoundBothWaysOnRealScan) {
-  const std::string path = test::sharedData("mrpt-vlp16-single-rotation/vlp16_scan.polar.csv");
-  if (path.empty()) GTEST_SKIP() << "../shared/data/mrpt-vlp16-single-rotation is absent";
-  const auto filtered = terrain::filterArtifacts(terrain::triangulatePolar(io::readScan(path)));
-  terrain::DecimationOptions o;
-  const auto dec = terrain::decimate(filtered, o);
-  EXPECT_LT(dec.triangleCount(), filtered.triangleCount());
-  const terrain::MeshDistance distance(dec.mesh);
-  double worst = 0;
-  for (const auto& p : filtered.mesh.vertices) worst = std::max(worst, distance.distance(p));
-  EXPECT_LE(worst, o.max_error_m + 1e-6);
-  const terrain::BoundCheck both = terrain::measureBound(filtered.mesh, dec.mesh, 0.05);
-  EXPECT_LE(both.reverse_max_m, o.max_error_m + 1e-6) << both.reverse_samples << " samples";
-  EXPECT_EQ(test::checkEmbedding(dec).total(), 0u);
+TEST(Decimation, BoundBothWaysOnRealScans) {
+  // The OS0-128 capture caught a decimated surface 1.52 cm from the measurements when the
+  // points were measured against their new triangles by the plain point-to-triangle distance.
+  for (const char* file : {"mrpt-vlp16-single-rotation/vlp16_scan.polar.csv", "ouster-sdk-range-images/OS-1-32-G_v2.1.1_1024x10.polar.csv",
+                           "ouster-sdk-range-images/OS-0-128-U1_v2.3.0_1024x10.polar.csv"}) {
+    SCOPED_TRACE(file);
+    const std::string path = test::sharedData(file);
+    if (path.empty()) {
+      std::printf("[  SKIPPED ] ../shared/data/%s is absent\n", file);
+      continue;
+    }
+    const auto filtered = terrain::filterArtifacts(terrain::triangulatePolar(io::readScan(path)));
+    terrain::DecimationOptions o;
+    const auto dec = terrain::decimate(filtered, o);
+    EXPECT_LT(dec.triangleCount(), filtered.triangleCount());
+    const terrain::MeshDistance distance(dec.mesh);
+    double worst = 0;
+    for (const auto& p : filtered.mesh.vertices) worst = std::max(worst, distance.distance(p));
+    EXPECT_LE(worst, o.max_error_m + 1e-6);
+    const terrain::BoundCheck both = terrain::measureBound(filtered.mesh, dec.mesh, 0.05);
+    EXPECT_LE(both.reverse_max_m, o.max_error_m + 1e-6) << both.reverse_samples << " samples";
+    EXPECT_EQ(test::checkEmbedding(dec).total(), 0u);
+  }
 }
 
 TEST(MeshDistance, MatchesBruteForce) {

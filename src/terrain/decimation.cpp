@@ -615,9 +615,14 @@ class Decimator {
   /// on grazing terrain a small offset normal to the surface is a large one along it, which
   /// would leave the new triangle overhanging the measured surface (the reverse bound).
   /// Above `bound`, any value above it may be returned (the caller only refuses).
-  /// `upper`, when given (>= 0), is x's distance to some point of t: if it is within the bound, it
-  /// stands in for the exact point-to-triangle distance (an upper bound of it, so no collapse
-  /// the exact check refuses is accepted; the returned error is then an upper bound).
+  /// `upper`, when given (>= 0), is x's distance to the point of t at x's own place in the
+  /// parameter plane (same barycentric coordinates there). With the bound both ways it is the
+  /// error, never the smaller distance to t: the reverse bound rests on it, as the distance
+  /// between the two surfaces at one place is linear within each cell of their overlay, so it
+  /// peaks at a cell corner (an original point, a crossing or a new vertex). The distance to t
+  /// alone let a decimated surface 1.52 cm from the OS0-128 capture through. With the
+  /// points-to-mesh bound only, `upper` within the bound stands in for the point-to-triangle
+  /// distance (an upper bound of it, so no collapse the exact check refuses is accepted).
   double errorAgainst(const Point& x, double range, const FanTriangle& t, double bound = std::numeric_limits<double>::infinity(),
                       double upper = -1) const {
     auto distance = [&] {
@@ -630,6 +635,7 @@ class Decimator {
     if (std::abs(n_dot_x) < 1e-12 * t.normal_norm * range) return std::numeric_limits<double>::infinity();  // grazing
     const double on_ray = range * std::abs(t.normal_dot_a - n_dot_x) / std::abs(n_dot_x);
     if (on_ray > bound) return on_ray;
+    if (o_.along_line_of_sight && upper >= 0) return std::max(upper, on_ray);
     return std::max(distance(), on_ray);
   }
 
@@ -647,7 +653,8 @@ class Decimator {
       const double l0 = orient(t.b, t.c, q) / t.area, l1 = orient(t.c, t.a, q) / t.area, l2 = 1 - l0 - l1;
       if (l0 >= -1e-9 && l1 >= -1e-9 && l2 >= -1e-9) {
         if (which) *which = static_cast<int>(i);
-        return errorAgainst(x, range, tris[i], bound);
+        const Point here = l0 * m_.mesh.vertices[t.corners[0]] + l1 * m_.mesh.vertices[t.corners[1]] + l2 * m_.mesh.vertices[t.corners[2]];
+        return errorAgainst(x, range, tris[i], bound, (here - x).norm());
       }
     }
     for (std::size_t i = 0; i < tris.size(); ++i) {
