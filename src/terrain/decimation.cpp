@@ -109,6 +109,17 @@ class Decimator {
         }
     });
     original_opp_ = opp_;
+    const double inf = std::numeric_limits<double>::infinity();
+    azimuth_range_ = tbb::parallel_reduce(
+        tbb::blocked_range<std::size_t>(0, nv), std::pair<double, double>{inf, -inf},
+        [&](const tbb::blocked_range<std::size_t>& r, std::pair<double, double> range) {
+          for (std::size_t v = r.begin(); v < r.end(); ++v)
+            if (corners_.first[v + 1] > corners_.first[v]) range = {std::min(range.first, m.azimuth[v]), std::max(range.second, m.azimuth[v])};
+          return range;
+        },
+        [](std::pair<double, double> a, std::pair<double, double> b) {
+          return std::pair<double, double>{std::min(a.first, b.first), std::max(a.second, b.second)};
+        });
     walk_ = std::make_unique<detail::SegmentWalk>(m_, corners_, original_opp_);
   }
 
@@ -131,7 +142,7 @@ class Decimator {
     for (std::size_t v = 0; v < nv; ++v) rest.push_back(static_cast<int>(v));
     Progress total;
     for (int round = 0; round < 2 && sectors > 1 && total.removed < to_remove && !rest.empty(); ++round) {
-      assignSectors(sectors, 0.5 * round);
+      assignSectors(sectors, 0.5 * round, round == 0);
       deferred_.assign(nv, 0);
       std::vector<std::vector<int>> seeds(sectors);
       for (int v : rest) {
@@ -169,13 +180,13 @@ class Decimator {
 
   /// Sectors of equal azimuth span over the scan's azimuths, starting `shift` sectors in (the
   /// sector straddling the start and end is one), and which vertices are free in them. One
-  /// sector: none, every vertex is free.
-  void assignSectors(int sectors, double shift) {
+  /// sector: none, every vertex is free. `from_original`: no collapse has run yet.
+  void assignSectors(int sectors, double shift, bool from_original = false) {
     const std::size_t nv = m_.vertexCount();
     sector_of_.assign(nv, -1);
     free_.assign(nv, 1);
     if (sectors <= 1) return;
-    const auto [lo, hi] = azimuthRange();
+    const auto [lo, hi] = azimuth_range_;
     const double span = std::max(hi - lo, 1e-12);
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, nv), [&](const tbb::blocked_range<std::size_t>& r) {
       for (std::size_t v = r.begin(); v < r.end(); ++v)
@@ -183,7 +194,6 @@ class Decimator {
           sector_of_[v] = static_cast<int>(std::floor((m_.azimuth[v] - lo) / span * sectors + shift)) % sectors;
     });
     // Before any collapse a vertex's neighbours are its corners' (contiguous), after, its star's.
-    const bool original = std::none_of(removed_.begin(), removed_.end(), [](char r) { return r != 0; });
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, nv), [&](const tbb::blocked_range<std::size_t>& r) {
       Scratch s;
       for (std::size_t v = r.begin(); v < r.end(); ++v) {
@@ -192,7 +202,7 @@ class Decimator {
           continue;
         }
         auto other = [&](int x) { return sector_of_[x] != sector_of_[v]; };
-        if (original) {
+        if (from_original) {
           for (int c = corners_.first[v]; c < corners_.first[v + 1]; ++c)
             if (other(corners_.around[c].next) || other(corners_.around[c].prev)) free_[v] = 0;
           continue;
@@ -202,24 +212,6 @@ class Decimator {
           if (other(v_[nextHalf(h)]) || other(v_[prevHalf(h)])) free_[v] = 0;
       }
     });
-  }
-
-  /// The least and greatest azimuth of the mesh's vertices (those with triangles), found once.
-  std::pair<double, double> azimuthRange() {
-    if (azimuth_range_.first > azimuth_range_.second) {
-      azimuth_range_ = tbb::parallel_reduce(
-          tbb::blocked_range<std::size_t>(0, m_.vertexCount()), azimuth_range_,
-          [&](const tbb::blocked_range<std::size_t>& r, std::pair<double, double> range) {
-            for (std::size_t v = r.begin(); v < r.end(); ++v)
-              if (corners_.first[v + 1] > corners_.first[v])
-                range = {std::min(range.first, m_.azimuth[v]), std::max(range.second, m_.azimuth[v])};
-            return range;
-          },
-          [](std::pair<double, double> a, std::pair<double, double> b) {
-            return std::pair<double, double>{std::min(a.first, b.first), std::max(a.second, b.second)};
-          });
-    }
-    return azimuth_range_;
   }
 
   /// A sector's collapse leaves the half-edge of a vertex that is not free alone (another
@@ -639,8 +631,9 @@ class Decimator {
     return std::max(distance(), on_ray);
   }
 
-  /// Distance from point p to the fan triangle covering it in the parameter plane (the
-  /// nearest fan triangle when none covers it, as for points of a boundary sliver).
+  /// Error of point p against the fan triangle covering it in the parameter plane, given its
+  /// point at p's place there (see errorAgainst); against the nearest fan triangle when none
+  /// covers it, as for points of a boundary sliver.
   double pointError(int p, const std::vector<FanTriangle>& tris, double az, int* which,
                     double bound = std::numeric_limits<double>::infinity()) {
     const Eigen::Vector2d q = param(p, az);
@@ -760,7 +753,7 @@ class Decimator {
   /// took about 9 % less time and, given the late retries, removed as much.
   static constexpr std::size_t kCandidates = 4;
   std::vector<char> queued_;        ///< the vertex has an entry in its greedy run's queue
-  std::pair<double, double> azimuth_range_{std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity()};
+  std::pair<double, double> azimuth_range_;  ///< the least and greatest azimuth of the vertices with triangles
   std::vector<int> sector_of_;  ///< the azimuth sector of each vertex (phase 1)
   std::vector<char> free_;      ///< the vertex and all its neighbours lie in its sector
   std::vector<char> deferred_;  ///< left for phase 2

@@ -1,15 +1,15 @@
 // Paper §4 / Table 1: decimation under a strict error bound.
 //
-// Half-edge collapses in the scan's (azimuth, elevation) parameter domain, the vertices tried in
-// a fixed scrambled order spread evenly over the scan. Every removed point stays assigned to the triangle of the current mesh that covers it,
-// and a collapse is accepted only if (1) every point of the affected triangles lies within
-// `max_error_m` of its new triangle and (2) so does every point where an original edge crosses
-// a new edge, against both triangles on that edge. The original surface is linear between
-// those points, so it stays within the bound of the result; with `along_line_of_sight` the
-// distances are also taken along the rays, so each point of the result has a measured point
-// within the bound on its own ray (the bound holds both ways). Boundary vertices (holes,
-// shadows, the frontier) may only slide along the boundary where it is convex or straight, so
-// the result never covers terrain that was not seen.
+// Half-edge collapses in the scan's (azimuth, elevation) parameter domain, the vertices tried in a
+// fixed scrambled order spread evenly over the scan. Every removed point stays assigned to the
+// triangle of the current mesh that covers it, and a collapse is accepted only if (1) every point
+// of the affected triangles lies within `max_error_m` of its new triangle and (2) so does every
+// point where an original edge crosses a new edge, against both triangles on that edge. The
+// original surface is linear between those points, so it stays within the bound of the result; with
+// `along_line_of_sight` the distances are also taken along the rays, so each point of the result
+// has a measured point within the bound on its own ray (the bound holds both ways). Boundary
+// vertices (holes, shadows, the frontier) may only slide along the boundary where it is convex or
+// straight, so the result never covers terrain that was not seen.
 #pragma once
 
 #include <cstddef>
