@@ -38,6 +38,7 @@ target_sources(itmnav_lib PRIVATE
   core/distance.cpp
   terrain/artifact_filters.cpp
   terrain/decimation.cpp
+  terrain/azimuth_order.cpp
 )
 target_sources(itmnav_lib PRIVATE
   common/embree_scene.cpp

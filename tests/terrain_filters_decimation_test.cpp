@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <map>
+#include <random>
 
 #include <tbb/global_control.h>
 
@@ -146,6 +147,50 @@ TEST(Decimation, SectorsInParallelGiveTheSameMeshOnAnyThreadCount) {
   const terrain::BoundCheck both = terrain::measureBound(filtered.mesh, two.mesh, 0.02);
   EXPECT_LE(both.forward_max_m, 0.015 + 1e-6);
   EXPECT_LE(both.reverse_max_m, 0.015 + 1e-6) << both.reverse_samples << " samples";
+}
+
+TEST(Decimation, ResultIsMadeOfTheInputsVerticesWhateverTheirOrder) {
+  // The decimation works on a copy in azimuth order; its result must come back as the input's
+  // vertices, from any input order, and still hold the bound.
+  const auto rows = groundWithBoxScan();
+  terrain::PolarMesh shuffled = rows;
+  std::vector<int> to_rows(rows.vertexCount()), to_shuffled(rows.vertexCount());
+  for (std::size_t i = 0; i < to_rows.size(); ++i) to_rows[i] = static_cast<int>(i);
+  std::mt19937 rng(7);
+  std::shuffle(to_rows.begin(), to_rows.end(), rng);
+  for (std::size_t i = 0; i < to_rows.size(); ++i) {
+    const int v = to_rows[i];
+    to_shuffled[v] = static_cast<int>(i);
+    shuffled.mesh.vertices[i] = rows.mesh.vertices[v];
+    shuffled.azimuth[i] = rows.azimuth[v];
+    shuffled.elevation[i] = rows.elevation[v];
+    shuffled.range[i] = rows.range[v];
+    shuffled.sample[i] = rows.sample[v];
+  }
+  for (auto& t : shuffled.mesh.triangles) t = Triangle(to_shuffled[t[0]], to_shuffled[t[1]], to_shuffled[t[2]]);
+  std::shuffle(shuffled.mesh.triangles.begin(), shuffled.mesh.triangles.end(), rng);
+  for (const terrain::PolarMesh* in : std::array<const terrain::PolarMesh*, 2>{&rows, &shuffled}) {
+    SCOPED_TRACE(in == &rows ? "scan order" : "shuffled");
+    const auto dec = terrain::decimate(*in, {});
+    EXPECT_LT(dec.triangleCount(), in->triangleCount() / 3);
+    // Each output vertex is an input vertex (by its sample), once.
+    std::map<int, int> input_of_sample;
+    for (std::size_t v = 0; v < in->vertexCount(); ++v) input_of_sample[in->sample[v]] = static_cast<int>(v);
+    std::vector<char> seen(in->vertexCount(), 0);
+    for (std::size_t v = 0; v < dec.vertexCount(); ++v) {
+      const int i = input_of_sample.at(dec.sample[v]);
+      ASSERT_FALSE(seen[i]) << v;
+      seen[i] = 1;
+      ASSERT_EQ(dec.mesh.vertices[v], in->mesh.vertices[i]) << v;
+      ASSERT_EQ(dec.azimuth[v], in->azimuth[i]) << v;
+      ASSERT_EQ(dec.elevation[v], in->elevation[i]) << v;
+      ASSERT_EQ(dec.range[v], in->range[i]) << v;
+    }
+    EXPECT_EQ(test::checkEmbedding(dec).total(), 0u);
+    const terrain::BoundCheck both = terrain::measureBound(in->mesh, dec.mesh, 0.02);
+    EXPECT_LE(both.forward_max_m, 0.015 + 1e-6);
+    EXPECT_LE(both.reverse_max_m, 0.015 + 1e-6) << both.reverse_samples << " samples";
+  }
 }
 
 TEST(Decimation, ATargetReachedEarlyThinsTheWholeScanEvenly) {

@@ -14,6 +14,7 @@
 #include "itmnav/core/distance.h"
 #include "itmnav/core/errors.h"
 #include "itmnav/core/geometry.h"
+#include "azimuth_order.h"
 #include "segment_walk.h"
 
 namespace itmnav::terrain {
@@ -75,7 +76,10 @@ struct Progress {
 
 class Decimator {
  public:
-  Decimator(const PolarMesh& m, const DecimationOptions& o) : m_(m), o_(o), corners_(m) {
+  /// Works on `input` in azimuth order (see azimuth_order.h); the result is in the input's numbering.
+  Decimator(const detail::AzimuthOrder& ordered, const PolarMesh& input, const DecimationOptions& o)
+      : m_(ordered.mesh), input_(input), to_input_(ordered.to_input), azimuth_position_(ordered.position), o_(o), corners_(ordered.mesh) {
+    const PolarMesh& m = m_;
     const std::size_t nv = m.vertexCount(), nt = m.triangleCount();
     v_.resize(3 * nt);
     opp_.assign(3 * nt, kNone);
@@ -109,17 +113,6 @@ class Decimator {
         }
     });
     original_opp_ = opp_;
-    const double inf = std::numeric_limits<double>::infinity();
-    azimuth_range_ = tbb::parallel_reduce(
-        tbb::blocked_range<std::size_t>(0, nv), std::pair<double, double>{inf, -inf},
-        [&](const tbb::blocked_range<std::size_t>& r, std::pair<double, double> range) {
-          for (std::size_t v = r.begin(); v < r.end(); ++v)
-            if (corners_.first[v + 1] > corners_.first[v]) range = {std::min(range.first, m.azimuth[v]), std::max(range.second, m.azimuth[v])};
-          return range;
-        },
-        [](std::pair<double, double> a, std::pair<double, double> b) {
-          return std::pair<double, double>{std::min(a.first, b.first), std::max(a.second, b.second)};
-        });
     walk_ = std::make_unique<detail::SegmentWalk>(m_, corners_, original_opp_);
   }
 
@@ -186,12 +179,10 @@ class Decimator {
     sector_of_.assign(nv, -1);
     free_.assign(nv, 1);
     if (sectors <= 1) return;
-    const auto [lo, hi] = azimuth_range_;
-    const double span = std::max(hi - lo, 1e-12);
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, nv), [&](const tbb::blocked_range<std::size_t>& r) {
       for (std::size_t v = r.begin(); v < r.end(); ++v)
         if (vhe_[v] != kNone)
-          sector_of_[v] = static_cast<int>(std::floor((m_.azimuth[v] - lo) / span * sectors + shift)) % sectors;
+          sector_of_[v] = static_cast<int>(std::floor(azimuth_position_[v] * sectors + shift)) % sectors;
     });
     // Before any collapse a vertex's neighbours are its corners' (contiguous), after, its star's.
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, nv), [&](const tbb::blocked_range<std::size_t>& r) {
@@ -255,7 +246,7 @@ class Decimator {
     auto push = [&](int x) {
       if (queued_[x]) return;
       queued_[x] = 1;
-      queue.push(std::uint64_t(tryOrder(x)) << 32 | std::uint32_t(x));
+      queue.push(std::uint64_t(tryOrder(to_input_[x])) << 32 | std::uint32_t(x));
     };
     for (int v : seeds) {
       if (vhe_[v] == kNone || !tried(v) || removed_[v] || !free_[v]) continue;
@@ -725,8 +716,8 @@ class Decimator {
   PolarMesh output(DecimationStats& st) {
     std::vector<Triangle> triangles;
     for (std::size_t t = 0; t < alive_.size(); ++t)
-      if (alive_[t]) triangles.emplace_back(v_[3 * t], v_[3 * t + 1], v_[3 * t + 2]);
-    PolarMesh out = withTriangles(m_, std::move(triangles));
+      if (alive_[t]) triangles.emplace_back(to_input_[v_[3 * t]], to_input_[v_[3 * t + 1]], to_input_[v_[3 * t + 2]]);
+    PolarMesh out = withTriangles(input_, std::move(triangles));
     st.vertices_out = out.vertexCount();
     st.triangles_out = out.triangleCount();
     st.max_assigned_error_m = max_assigned_;
@@ -734,6 +725,9 @@ class Decimator {
   }
 
   const PolarMesh& m_;
+  const PolarMesh& input_;
+  const std::vector<int>& to_input_;
+  const std::vector<double>& azimuth_position_;  ///< per vertex, (azimuth - least) / span, in [0, 1]
   const DecimationOptions& o_;
   std::vector<int> v_, opp_, head_, next_point_, vhe_;
   std::vector<char> alive_, removed_, locked_, on_boundary_, outside_;
@@ -753,7 +747,6 @@ class Decimator {
   /// took about 9 % less time and, given the late retries, removed as much.
   static constexpr std::size_t kCandidates = 4;
   std::vector<char> queued_;        ///< the vertex has an entry in its greedy run's queue
-  std::pair<double, double> azimuth_range_;  ///< the least and greatest azimuth of the vertices with triangles
   std::vector<int> sector_of_;  ///< the azimuth sector of each vertex (phase 1)
   std::vector<char> free_;      ///< the vertex and all its neighbours lie in its sector
   std::vector<char> deferred_;  ///< left for phase 2
@@ -775,7 +768,8 @@ PolarMesh decimate(const PolarMesh& in, const DecimationOptions& o, DecimationSt
     st.reached_target = true;
     return in;
   }
-  Decimator d(in, o);
+  const detail::AzimuthOrder ordered = detail::azimuthOrder(in);
+  Decimator d(ordered, in, o);
   return d.run(st);
 }
 

@@ -25,7 +25,7 @@ struct PolarMesh {
 PolarMesh subsetTriangles(const PolarMesh& in, const std::vector<int>& keep);
 
 /// `in`'s vertices under new triangles (indices into `in`); unused vertices are dropped, the
-/// rest renumbered in their original order.
+/// rest renumbered in the order the triangles first use them.
 PolarMesh withTriangles(const PolarMesh& in, std::vector<Triangle> triangles);
 
 /// Vertices moved into the world frame (`sensor_pose` applied), normals unchanged in sense.
