@@ -19,7 +19,7 @@ struct AzimuthOrder {
   std::vector<double> position;  ///< per vertex, (azimuth - least) / (greatest - least) over the vertices with triangles, in [0, 1]
 };
 
-/// Vertices in kStretches equal stretches of the azimuths the triangles use (those without
+/// Vertices in 1,024 equal stretches of the azimuths the triangles use (those without
 /// triangles last), in input order within a stretch; triangles by the stretch of their first
 /// vertex in the new order, in input order within.
 AzimuthOrder azimuthOrder(const PolarMesh& in);
