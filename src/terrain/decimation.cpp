@@ -9,7 +9,6 @@
 #include <queue>
 
 #include <tbb/parallel_for.h>
-#include <tbb/parallel_reduce.h>
 
 #include "itmnav/core/distance.h"
 #include "itmnav/core/errors.h"
@@ -22,8 +21,8 @@ namespace {
 
 constexpr int kNone = -1;
 
-/// A vertex's place in the order vertices are tried: a fixed scramble of its index (Fibonacci
-/// hashing), so that any prefix of the order is spread evenly over the scan.
+/// A vertex's place in the order vertices are tried: a fixed scramble of its index in the input
+/// (Fibonacci hashing), so that any prefix of the order is spread evenly over the scan.
 std::uint32_t tryOrder(int v) { return static_cast<std::uint32_t>(v) * 2654435761u; }
 
 int nextHalf(int h) { return h % 3 == 2 ? h - 2 : h + 1; }
