@@ -35,7 +35,8 @@ AzimuthOrder azimuthOrder(const PolarMesh& in) {
     if (used[v]) lo = std::min(lo, in.azimuth[v]), hi = std::max(hi, in.azimuth[v]);
   const double span = std::max(hi - lo, 1e-12);
   AzimuthOrder out;
-  out.position.assign(nv, 0);
+  out.least = lo;
+  out.span = span;
   std::vector<int> stretch(nv);
   for (std::size_t v = 0; v < nv; ++v)
     stretch[v] = used[v] ? std::min(kStretches - 1, static_cast<int>((in.azimuth[v] - lo) / span * kStretches)) : kStretches;
@@ -60,7 +61,6 @@ AzimuthOrder azimuthOrder(const PolarMesh& in) {
       m.elevation[i] = in.elevation[v];
       if (has_range) m.range[i] = in.range[v];
       if (has_sample) m.sample[i] = in.sample[v];
-      if (used[v]) out.position[i] = (in.azimuth[v] - lo) / span;
     }
   });
 

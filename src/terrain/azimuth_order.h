@@ -16,7 +16,9 @@ namespace itmnav::terrain::detail {
 struct AzimuthOrder {
   PolarMesh mesh;                ///< the input, vertices renumbered, triangles reordered
   std::vector<int> to_input;     ///< per vertex of `mesh`, the input's vertex
-  std::vector<double> position;  ///< per vertex, (azimuth - least) / (greatest - least) over the vertices with triangles, in [0, 1]
+  double least = 0, span = 1;    ///< the least azimuth of the vertices with triangles, and greatest - least (> 0)
+  /// A vertex's place along the azimuth range, in [0, 1] for the vertices with triangles.
+  double position(int v) const { return (mesh.azimuth[v] - least) / span; }
 };
 
 /// Vertices in 1,024 equal stretches of the azimuths the triangles use (those without

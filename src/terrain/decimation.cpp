@@ -77,7 +77,7 @@ class Decimator {
  public:
   /// Works on `input` in azimuth order (see azimuth_order.h); the result is in the input's numbering.
   Decimator(const detail::AzimuthOrder& ordered, const PolarMesh& input, const DecimationOptions& o)
-      : m_(ordered.mesh), input_(input), to_input_(ordered.to_input), azimuth_position_(ordered.position), o_(o), corners_(ordered.mesh) {
+      : m_(ordered.mesh), input_(input), ordered_(ordered), to_input_(ordered.to_input), o_(o), corners_(ordered.mesh) {
     const PolarMesh& m = m_;
     const std::size_t nv = m.vertexCount(), nt = m.triangleCount();
     v_.resize(3 * nt);
@@ -181,7 +181,7 @@ class Decimator {
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, nv), [&](const tbb::blocked_range<std::size_t>& r) {
       for (std::size_t v = r.begin(); v < r.end(); ++v)
         if (vhe_[v] != kNone)
-          sector_of_[v] = static_cast<int>(std::floor(azimuth_position_[v] * sectors + shift)) % sectors;
+          sector_of_[v] = static_cast<int>(std::floor(ordered_.position(static_cast<int>(v)) * sectors + shift)) % sectors;
     });
     // Before any collapse a vertex's neighbours are its corners' (contiguous), after, its star's.
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, nv), [&](const tbb::blocked_range<std::size_t>& r) {
@@ -725,8 +725,8 @@ class Decimator {
 
   const PolarMesh& m_;
   const PolarMesh& input_;
-  const std::vector<int>& to_input_;
-  const std::vector<double>& azimuth_position_;  ///< per vertex, (azimuth - least) / span, in [0, 1]
+  const detail::AzimuthOrder& ordered_;
+  const std::vector<int>& to_input_;  ///< ordered_.to_input
   const DecimationOptions& o_;
   std::vector<int> v_, opp_, head_, next_point_, vhe_;
   std::vector<char> alive_, removed_, locked_, on_boundary_, outside_;
