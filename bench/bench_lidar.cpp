@@ -14,7 +14,7 @@ const itmnav::sim::World& world() {
 }
 
 void BM_Sick360Scan(benchmark::State& state) {
-  const itmnav::sim::RayCaster caster(world().mesh);
+  const itmnav::spatial::RayCaster caster(world().mesh);
   const auto options = itmnav::sim::sensorPreset("sick360");
   const auto pose = itmnav::sim::sensorPoseAt(caster, 30, 15, 0, options.mast_height_m);
   std::size_t returns = 0, rays = 0;
@@ -31,7 +31,7 @@ BENCHMARK(BM_Sick360Scan)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 void BM_BuildRayCaster(benchmark::State& state) {
   for (auto _ : state) {
-    const itmnav::sim::RayCaster caster(world().mesh);
+    const itmnav::spatial::RayCaster caster(world().mesh);
     benchmark::DoNotOptimize(&caster);
   }
   state.counters["triangles"] = static_cast<double>(world().mesh.triangles.size());

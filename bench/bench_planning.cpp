@@ -66,7 +66,7 @@ int main(int argc, char** argv) {
     }
   }
   const sim::World world = sim::makeMetWorld(1);
-  const sim::RayCaster caster(world.mesh);
+  const spatial::RayCaster caster(world.mesh);
   std::vector<Case> cases;
   const std::array<std::array<double, 2>, 3> spots = {{{30, 15}, {20, 8}, {45, 20}}};
   for (const auto& at : spots) {
@@ -79,7 +79,6 @@ int main(int argc, char** argv) {
     };
     for (const Setting& s : {Setting{"full", 0.0, 0.015, true}, Setting{"bounded 1.5cm", 0.95, 0.015, true}, Setting{"coarse 5cm", 0.95, 0.05, false}}) {
       terrain::ItmPipelineOptions p;
-      p.verify = false;
       p.decimation.target_ratio = s.target;
       p.decimation.max_error_m = s.error;
       p.decimation.along_line_of_sight = s.both;

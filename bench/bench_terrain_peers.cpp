@@ -1,7 +1,7 @@
 // Scan -> ITM against the peers, same scan, same process (median of N runs each):
 //   triangulation: ours (polar grid / Delaunay) vs vtkDelaunay2D on (az, el) vs CGAL Delaunay_triangulation_2
 //   decimation to the target: ours (bounded) vs vtkDecimatePro vs meshoptimizer vs OpenMesh (Hausdorff)
-// Every decimation's error is measured the same way (terrain::measureBound, both directions).
+// Every decimation's error is measured the same way (spatial::measureBound, both directions).
 // Usage: bench_terrain_peers [SCAN] [--runs N] [--target R] [--json FILE] [--ours-only]
 //   --ours-only: skip the peers (our stages timed alone, e.g. for profiling)
 //        (no SCAN: a sick360 scan of the MET preset at (30, 15), seed 1)
@@ -35,7 +35,7 @@
 #include "itmnav/sim/terrain.h"
 #include "itmnav/terrain/artifact_filters.h"
 #include "itmnav/terrain/decimation.h"
-#include "itmnav/terrain/mesh_distance.h"
+#include "itmnav/spatial/mesh_distance.h"
 #include "itmnav/terrain/polar_triangulation.h"
 #include "itmnav/terrain/itm.h"
 #include "itmnav/terrain/scan_to_itm.h"
@@ -134,7 +134,7 @@ int run(int argc, char** argv) {
   PolarScan scan;
   if (scan_path.empty()) {
     const sim::World w = sim::makeMetWorld(1);
-    const sim::RayCaster caster(w.mesh);
+    const spatial::RayCaster caster(w.mesh);
     scan = sim::simulateScan(caster, sim::sensorPoseAt(caster, 30, 15, 0, 0.8), sim::sensorPreset("sick360"));
     scan_path = "sick360 on MET seed 1 at (30,15)";
   } else {
@@ -191,7 +191,7 @@ int run(int argc, char** argv) {
   double ours_dec_ms = 0;
   auto report = [&](const char* name, double ms, const TriangleMesh& m) {
     if (ours_dec_ms == 0) ours_dec_ms = ms;
-    const terrain::BoundCheck b = terrain::measureBound(ref, m, 0.05);
+    const spatial::BoundCheck b = spatial::measureBound(ref, m, 0.05);
     std::printf("%-34s %10.1f %10zu %12.4f %12.4f %7.1fx\n", name, ms, m.triangles.size(), b.forward_max_m, b.reverse_max_m, ms / ours_dec_ms);
     dec[name] = {{"ms", ms}, {"triangles", m.triangles.size()}, {"max_error_m", b.forward_max_m}, {"max_error_reverse_m", b.reverse_max_m}};
   };
@@ -255,7 +255,6 @@ int run(int argc, char** argv) {
   // The whole pipeline as `itmnav mesh` and the missions run it: triangulation, filters,
   // decimation to the target under the bound both ways, and the Itm the planner reads.
   terrain::ItmPipelineOptions pipeline;
-  pipeline.verify = false;
   pipeline.decimation.target_ratio = target;
   std::size_t itm_cells = 0;
   const double scan_to_itm = medianMs(runs, [&] {

@@ -1,78 +1,87 @@
-add_library(itmnav_lib
-  core/errors.cpp
-  core/geometry.cpp
-  core/dem.cpp
-  io/atomic_file.cpp
-  io/text_parsing.cpp
-  io/ply.cpp
-  io/scan_io.cpp
-  io/scan_csv.cpp
-  io/scan_binary.cpp
-  io/dem_io.cpp
-  io/file_info.cpp
-  io/top_down_map.cpp
-  sim/random.cpp
-  sim/terrain.cpp
-  sim/world_io.cpp
-  sim/ray_caster.cpp
-  sim/lidar.cpp
-  sim/rover_sim.cpp
-)
-add_library(itmnav::itmnav ALIAS itmnav_lib)
-set_target_properties(itmnav_lib PROPERTIES OUTPUT_NAME itmnav)
-target_include_directories(itmnav_lib PUBLIC
-  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
-  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(itmnav_lib
-  PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
-  PRIVATE embree GDAL::GDAL TBB::tbb fmt::fmt)
-target_compile_definitions(itmnav_lib PUBLIC ITMNAV_VERSION="${PROJECT_VERSION}")
-itmnav_target_defaults(itmnav_lib)
+# One static library per module (DESIGN.md, "Module map"); each links only what it uses, so a
+# program built against itmnav::planning pulls in neither GDAL nor Embree. The include check
+# (tests/check_module_includes.py) holds the sources to the same table.
+include(GNUInstallDirs)
 
-target_sources(itmnav_lib PRIVATE
-  terrain/delaunay_2d.cpp
-  terrain/polar_mesh.cpp
-  terrain/polar_triangulation.cpp
-)
-target_sources(itmnav_lib PRIVATE
-  core/distance.cpp
-  terrain/artifact_filters.cpp
-  terrain/decimation.cpp
-  terrain/azimuth_order.cpp
-)
-target_sources(itmnav_lib PRIVATE
-  common/embree_scene.cpp
-  terrain/mesh_distance.cpp
-  terrain/itm.cpp
-  terrain/dem_mesh.cpp
-  terrain/scan_to_itm.cpp
-)
-target_sources(itmnav_lib PRIVATE
-  experiments/decimation_table.cpp
-  experiments/filter_quality.cpp
-  experiments/grid_vs_itm.cpp
-  experiments/planning_table.cpp
-  experiments/cost_functions.cpp
-  experiments/sim_mission.cpp
-  experiments/navigation_experiments.cpp
-)
-target_sources(itmnav_lib PRIVATE
-  planning/cell_locator.cpp
-  planning/cost_models.cpp
-  planning/footprint_grid.cpp
-  planning/footprint_row_kernel.cpp
-  planning/graph_search.cpp
-  planning/clearance_map.cpp
-  planning/corridor.cpp
-  planning/planner.cpp
-)
+set(ITMNAV_MODULES "" CACHE INTERNAL "")
+function(itmnav_module name)
+  cmake_parse_arguments(M "" "" "SOURCES;PUBLIC;PRIVATE" ${ARGN})
+  set(target itmnav_${name})
+  add_library(${target} ${M_SOURCES})
+  add_library(itmnav::${name} ALIAS ${target})
+  set_target_properties(${target} PROPERTIES OUTPUT_NAME itmnav_${name} EXPORT_NAME ${name}
+                                             POSITION_INDEPENDENT_CODE ON)
+  target_include_directories(${target} PUBLIC
+    $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+  target_link_libraries(${target} PUBLIC ${M_PUBLIC} PRIVATE ${M_PRIVATE})
+  itmnav_target_defaults(${target})
+  set(ITMNAV_MODULES ${ITMNAV_MODULES} ${target} CACHE INTERNAL "")
+endfunction()
+
+itmnav_module(core
+  SOURCES core/errors.cpp core/geometry.cpp core/dem.cpp core/distance.cpp core/se3.cpp
+  PUBLIC Eigen3::Eigen)
+target_compile_definitions(itmnav_core PUBLIC ITMNAV_VERSION="${PROJECT_VERSION}")
+
+itmnav_module(io
+  SOURCES io/atomic_file.cpp io/text_parsing.cpp io/ply.cpp io/scan_io.cpp io/scan_csv.cpp
+          io/scan_binary.cpp io/dem_io.cpp io/file_info.cpp io/top_down_map.cpp
+  PUBLIC itmnav::core nlohmann_json::nlohmann_json
+  PRIVATE GDAL::GDAL fmt::fmt)
+
+# Embree-backed queries on triangle meshes: ray casts and closest points.
+itmnav_module(spatial
+  SOURCES spatial/embree_scene.cpp spatial/ray_caster.cpp spatial/mesh_distance.cpp
+  PUBLIC itmnav::core
+  PRIVATE embree TBB::tbb)
+
+itmnav_module(terrain
+  SOURCES terrain/delaunay_2d.cpp terrain/polar_mesh.cpp terrain/polar_triangulation.cpp
+          terrain/artifact_filters.cpp terrain/decimation.cpp terrain/azimuth_order.cpp
+          terrain/itm.cpp terrain/dem_mesh.cpp terrain/scan_to_itm.cpp
+  PUBLIC itmnav::core
+  PRIVATE TBB::tbb)
+
+itmnav_module(planning
+  SOURCES planning/cell_locator.cpp planning/cost_models.cpp planning/footprint_grid.cpp
+          planning/footprint_row_kernel.cpp planning/graph_search.cpp planning/clearance_map.cpp
+          planning/corridor.cpp planning/planner.cpp
+  PUBLIC itmnav::core itmnav::terrain
+  PRIVATE fmt::fmt)
 # Finite inputs, any summation order (see the file): the row loops then vectorize.
 if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
   set_source_files_properties(planning/footprint_row_kernel.cpp PROPERTIES COMPILE_OPTIONS "-ffinite-math-only;-fno-signed-zeros;-fassociative-math;-fno-trapping-math")
 endif()
-target_sources(itmnav_lib PRIVATE
-  estimation/odometry.cpp
-  navigation/path_follower.cpp
-  navigation/segmentation.cpp
-  navigation/mission.cpp
-)
+
+itmnav_module(estimation
+  SOURCES estimation/odometry.cpp
+  PUBLIC itmnav::core)
+
+itmnav_module(navigation
+  SOURCES navigation/path_follower.cpp navigation/segmentation.cpp navigation/mission.cpp
+  PUBLIC itmnav::core itmnav::terrain itmnav::planning itmnav::estimation)
+
+itmnav_module(sim
+  SOURCES sim/random.cpp sim/terrain.cpp sim/world_io.cpp sim/lidar.cpp sim/rover_sim.cpp
+  PUBLIC itmnav::core itmnav::io itmnav::spatial nlohmann_json::nlohmann_json
+  PRIVATE TBB::tbb)
+
+# JSON forms of the typed results of terrain, planning and navigation.
+itmnav_module(report
+  SOURCES report/json.cpp
+  PUBLIC itmnav::core itmnav::terrain itmnav::planning itmnav::spatial nlohmann_json::nlohmann_json)
+
+itmnav_module(experiments
+  SOURCES experiments/decimation_table.cpp experiments/filter_quality.cpp experiments/grid_vs_itm.cpp
+          experiments/planning_table.cpp experiments/cost_functions.cpp experiments/sim_mission.cpp
+          experiments/navigation_experiments.cpp
+  PUBLIC itmnav::core itmnav::io itmnav::spatial itmnav::sim itmnav::terrain itmnav::planning
+         itmnav::estimation itmnav::navigation itmnav::report nlohmann_json::nlohmann_json
+  PRIVATE TBB::tbb fmt::fmt)
+
+# Everything, for programs that use the whole library (the CLI, the tests).
+add_library(itmnav_all INTERFACE)
+add_library(itmnav::itmnav ALIAS itmnav_all)
+set_target_properties(itmnav_all PROPERTIES EXPORT_NAME itmnav)
+target_link_libraries(itmnav_all INTERFACE itmnav::experiments)

@@ -23,7 +23,7 @@ add_executable(itmnav_tests
   planning_cli_test.cpp
   navigation_test.cpp
 )
-target_link_libraries(itmnav_tests PRIVATE itmnav_lib GTest::gtest TBB::tbb)
+target_link_libraries(itmnav_tests PRIVATE itmnav::itmnav GTest::gtest TBB::tbb)
 target_compile_definitions(itmnav_tests PRIVATE
   ITMNAV_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data"
   ITMNAV_CLI="$<TARGET_FILE:itmnav>")

@@ -89,6 +89,19 @@ TEST(Cli, MeshWritesItmAndReport) {
   for (const char* key : {"triangulate", "filter", "decimate", "total"}) EXPECT_TRUE(r["timings_ms"].contains(key)) << key;
   EXPECT_EQ(r["input_points"], 22591);
   EXPECT_LE(r["max_error_m"].get<double>(), 0.02 + 1e-6);
+  EXPECT_GT(r["max_error_m"].get<double>(), 0.0);
+  EXPECT_FALSE(r.contains("verified_max_error_m"));  // the independent check is opt-in
+  EXPECT_FALSE(r["timings_ms"].contains("verify"));
+  ASSERT_EQ(test::runCli("mesh " + scan + " --out " + dir.file("itm2.ply") + " --report " + dir.file("v.json") +
+                             " --target-ratio 0.9 --max-error 0.02 --verify", &out), 0) << out;
+  const auto v = nlohmann::json::parse(test::readText(dir.file("v.json")));
+  EXPECT_EQ(v["triangles_out"], r["triangles_out"]);  // --verify measures, it does not change the ITM
+  EXPECT_GT(v["reverse_samples"].get<double>(), 0);
+  EXPECT_LE(v["verified_max_error_m"].get<double>(), 0.02 + 1e-6);
+  EXPECT_LE(v["verified_max_error_reverse_m"].get<double>(), 0.02 + 1e-6);
+  // The construction's own figure never claims less than an exact point-to-ITM distance finds.
+  EXPECT_GE(v["max_error_m"].get<double>() + 1e-9, v["verified_max_error_m"].get<double>());
+  EXPECT_TRUE(v["timings_ms"].contains("verify"));
   ASSERT_EQ(test::runCli("info " + dir.file("itm.ply"), &out), 0) << out;
   EXPECT_NE(out.find("slope_deg"), std::string::npos);
   EXPECT_EQ(test::runCli("mesh " + dir.file("missing.csv") + " --out " + dir.file("x.ply"), &out), 1);

@@ -158,7 +158,7 @@ sim::TerrainOptions smallTerrain() {
 
 TEST(Odometry, NoiseFreeRunMatchesTheTruth) {
   const sim::World world = sim::makeMetWorld(5, smallTerrain());
-  const sim::RayCaster caster(world.mesh);
+  const spatial::RayCaster caster(world.mesh);
   sim::RoverSimOptions ro;
   ro.noise_free = true;
   ro.ground_clearance_m = 1e9;  // this test is about odometry, not rocks
@@ -190,7 +190,7 @@ TEST(Odometry, NoiseFreeRunMatchesTheTruth) {
 
 TEST(Mission, ShortMissionOnASmallTerrainReachesItsGoal) {
   const sim::World world = sim::makeMetWorld(5, smallTerrain());
-  const sim::RayCaster caster(world.mesh);
+  const spatial::RayCaster caster(world.mesh);
   experiments::SimMissionOptions o;
   o.lidar.azimuth_step_deg = 1.0;  // a coarser scan keeps the test quick
   o.lidar.elevation_step_deg = 0.66;

@@ -80,8 +80,11 @@ TEST(PlanningExperiments, TableTwoRunsOnAFewScans) {
   for (const auto& row : r["rows"]) {
     EXPECT_LE(row["found"].get<int>(), 2);
     if (row["found"].get<int>() == 0) continue;
-    EXPECT_NEAR(row["euclidean_m"][0].get<double>(), row["distance_m"].get<double>(), 1.5);  // from the snapped start
+    // From the requested start: the destinations are drawn at that distance (in xy; 3D adds the height change).
+    EXPECT_NEAR(row["euclidean_m"][0].get<double>(), row["distance_m"].get<double>(), 0.3);
     EXPECT_GE(row["length_m"][0].get<double>(), row["euclidean_m"][0].get<double>() - 1e-9);
+    EXPECT_GE(row["length_m"][0].get<double>(), row["length_planned_m"][0].get<double>());
+    EXPECT_GE(row["length_planned_m"][0].get<double>(), row["euclidean_snapped_m"][0].get<double>() - 1e-9);
   }
   EXPECT_NE(experiments::formatPlanningTable(r).find("5 m (mean)"), std::string::npos);
 }

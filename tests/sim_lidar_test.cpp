@@ -15,7 +15,7 @@ constexpr double kDeg = M_PI / 180;
 
 TEST(Lidar, FlatPlaneGivesAnalyticRangesWithinNoise) {
   const TriangleMesh plane = test::makePlane(40, 8, 0.0);
-  const sim::RayCaster caster(plane);
+  const spatial::RayCaster caster(plane);
   sim::LidarOptions o = sim::sensorPreset("sick360");
   o.azimuth_step_deg = 2;
   o.elevation_step_deg = 1;
@@ -57,7 +57,7 @@ TEST(Lidar, BoxOnPlaneCastsShadowOfExpectedExtent) {
   TriangleMesh world = test::makePlane(40, 8, 0.0);
   const double d = 5.0, w = 0.4, b = 0.5, hb = 0.4, h = 0.8;  // box x in [d, d+w], y in [-b, b]
   test::appendBox(world, Point(d, -b, -0.1), Point(d + w, b, hb));
-  const sim::RayCaster caster(world);
+  const spatial::RayCaster caster(world);
   sim::LidarOptions o = sim::sensorPreset("sick360");
   o.range_noise_m = 0;
   o.azimuth_step_deg = 0.5;
@@ -84,7 +84,7 @@ TEST(Lidar, BoxOnPlaneCastsShadowOfExpectedExtent) {
 
 TEST(Lidar, SamplesAreOrganizedAndSeedDeterministic) {
   const TriangleMesh plane = test::makePlane(20, 4, 0.0);
-  const sim::RayCaster caster(plane);
+  const spatial::RayCaster caster(plane);
   sim::LidarOptions o = sim::sensorPreset("ilris3d");
   o.azimuth_step_deg = o.elevation_step_deg = 1.0;
   const Pose pose = sim::sensorPoseAt(caster, 0, 0, 0.3, 1.0);
@@ -104,7 +104,7 @@ TEST(Lidar, SamplesAreOrganizedAndSeedDeterministic) {
 }
 
 TEST(Lidar, BadOptionsAndPositionsAreErrors) {
-  const sim::RayCaster caster(test::makePlane(5, 2, 0));
+  const spatial::RayCaster caster(test::makePlane(5, 2, 0));
   EXPECT_THROW(sim::sensorPreset("kinect"), InvalidArgument);
   EXPECT_THROW(sim::sensorPoseAt(caster, 50, 50, 0, 0.8), InvalidArgument);
   sim::LidarOptions o;
@@ -116,7 +116,7 @@ TEST(Lidar, Sick360OnMetTerrainIsPaperSized) {
   sim::TerrainOptions t;
   t.cell_m = 0.1;
   const sim::World w = sim::makeMetWorld(1, t);
-  const sim::RayCaster caster(w.mesh);
+  const spatial::RayCaster caster(w.mesh);
   const PolarScan s = sim::simulateScan(caster, sim::sensorPoseAt(caster, 30, 15, 0, 0.8), sim::sensorPreset("sick360"));
   // The paper's SICK scans: 111,000 points on average (std 10,300).
   EXPECT_GT(s.samples.size(), 80000u);
@@ -132,7 +132,7 @@ namespace {
 TEST(RayCaster, HeightAtNeverSlipsThroughSharedEdges) {
   // A vertical ray exactly on a diagonal or a grid line of a split-quad mesh hits it.
   const TriangleMesh plane = test::makePlane(2.0, 40, 0.25);
-  const sim::RayCaster caster(plane);
+  const spatial::RayCaster caster(plane);
   int misses = 0, casts = 0;
   for (int i = -39; i < 40; ++i)
     for (int j = -39; j < 40; ++j) {

@@ -15,7 +15,7 @@
 #include "itmnav/terrain/artifact_filters.h"
 #include "itmnav/terrain/decimation.h"
 #include "itmnav/terrain/itm.h"
-#include "itmnav/terrain/mesh_distance.h"
+#include "itmnav/spatial/mesh_distance.h"
 #include "itmnav/terrain/polar_triangulation.h"
 #include "mesh_checks.h"
 #include "test_util.h"
@@ -68,7 +68,7 @@ TEST(ArtifactFilters, EachFilterRemovesItsArtifactAndKeepsGoodGround) {
 PolarScan boxScan(double noise) {
   TriangleMesh world = test::makePlane(30, 6, 0.0);
   test::appendBox(world, Point(4.0, -0.6, -0.1), Point(4.5, 0.6, 0.4));
-  const sim::RayCaster caster(world);
+  const spatial::RayCaster caster(world);
   sim::LidarOptions o = sim::sensorPreset("sick360");
   o.range_noise_m = noise;
   o.azimuth_step_deg = 2.0;
@@ -102,11 +102,11 @@ TEST(Decimation, BoundHoldsOnEveryOriginalPointAndShadowStaysOpen) {
     EXPECT_LE(worst, o.max_error_m + 1e-9);
     EXPECT_LE(st.max_assigned_error_m, o.max_error_m);
     // And the other way: dense samples of the result (2 cm apart) near the filtered mesh.
-    const terrain::BoundCheck both = terrain::measureBound(filtered.mesh, dec.mesh, 0.02);
+    const spatial::BoundCheck both = spatial::measureBound(filtered.mesh, dec.mesh, 0.02);
     EXPECT_LE(both.reverse_max_m, o.max_error_m + 1e-6) << both.reverse_samples << " samples";
     // The shadow behind the box (ground from x = 4.5 to 9 m) stays a hole: nothing of either
     // mesh lies over it, while the ground beside it is still there.
-    const sim::RayCaster dec_caster(dec.mesh), filt_caster(filtered.mesh);
+    const spatial::RayCaster dec_caster(dec.mesh), filt_caster(filtered.mesh);
     for (double x : {5.5, 6.5, 7.5, 8.5}) {
       EXPECT_FALSE(filt_caster.heightAt(x, 0.0).has_value()) << x;
       EXPECT_FALSE(dec_caster.heightAt(x, 0.0).has_value()) << x;
@@ -120,7 +120,7 @@ TEST(Decimation, BoundHoldsOnEveryOriginalPointAndShadowStaysOpen) {
 terrain::PolarMesh groundWithBoxScan() {
   TriangleMesh world = test::makePlane(30, 6, 0.0);
   test::appendBox(world, Point(4.0, -0.6, -0.1), Point(4.5, 0.6, 0.4));
-  const sim::RayCaster caster(world);
+  const spatial::RayCaster caster(world);
   sim::LidarOptions lidar = sim::sensorPreset("sick360");
   lidar.range_noise_m = 0.005;
   lidar.azimuth_step_deg = 1.0;
@@ -144,7 +144,7 @@ TEST(Decimation, SectorsInParallelGiveTheSameMeshOnAnyThreadCount) {
   }
   EXPECT_LT(two.triangleCount(), filtered.triangleCount() / 3);
   EXPECT_EQ(test::checkEmbedding(two).total(), 0u);
-  const terrain::BoundCheck both = terrain::measureBound(filtered.mesh, two.mesh, 0.02);
+  const spatial::BoundCheck both = spatial::measureBound(filtered.mesh, two.mesh, 0.02);
   EXPECT_LE(both.forward_max_m, 0.015 + 1e-6);
   EXPECT_LE(both.reverse_max_m, 0.015 + 1e-6) << both.reverse_samples << " samples";
 }
@@ -187,7 +187,7 @@ TEST(Decimation, ResultIsMadeOfTheInputsVerticesWhateverTheirOrder) {
       ASSERT_EQ(dec.range[v], in->range[i]) << v;
     }
     EXPECT_EQ(test::checkEmbedding(dec).total(), 0u);
-    const terrain::BoundCheck both = terrain::measureBound(in->mesh, dec.mesh, 0.02);
+    const spatial::BoundCheck both = spatial::measureBound(in->mesh, dec.mesh, 0.02);
     EXPECT_LE(both.forward_max_m, 0.015 + 1e-6);
     EXPECT_LE(both.reverse_max_m, 0.015 + 1e-6) << both.reverse_samples << " samples";
   }
@@ -235,7 +235,7 @@ TEST(Decimation, StraightBoundaryThinsAndArcBoundaryChordsStayNearTheArc) {
   // 3D, so their vertices may go; its far edge (constant elevation, the last ring) is an arc,
   // whose chords cut into unseen ground by their sagitta and must stay within the bound of it.
   const TriangleMesh world = test::makePlane(40, 8, 0.0);
-  const sim::RayCaster caster(world);
+  const spatial::RayCaster caster(world);
   sim::LidarOptions lidar = sim::sensorPreset("sick360");
   lidar.range_noise_m = 0;
   lidar.azimuth_min_deg = -30;
@@ -257,7 +257,7 @@ TEST(Decimation, StraightBoundaryThinsAndArcBoundaryChordsStayNearTheArc) {
   EXPECT_GT(onSide(filtered), 40u);
   EXPECT_LT(onSide(dec), onSide(filtered) / 4) << "boundary vertices on a straight side should be decimated";
   // Every boundary edge of the result, sampled every 5 mm, within the bound of the filtered mesh.
-  const terrain::MeshDistance near(filtered.mesh);
+  const spatial::MeshDistance near(filtered.mesh);
   std::map<std::pair<int, int>, int> edges;
   for (const auto& t : dec.mesh.triangles)
     for (int k = 0; k < 3; ++k) ++edges[std::minmax(t[k], t[(k + 1) % 3])];
@@ -290,11 +290,11 @@ TEST(Decimation, BoundBothWaysOnRealScans) {
     terrain::DecimationOptions o;
     const auto dec = terrain::decimate(filtered, o);
     EXPECT_LT(dec.triangleCount(), filtered.triangleCount());
-    const terrain::MeshDistance distance(dec.mesh);
+    const spatial::MeshDistance distance(dec.mesh);
     double worst = 0;
     for (const auto& p : filtered.mesh.vertices) worst = std::max(worst, distance.distance(p));
     EXPECT_LE(worst, o.max_error_m + 1e-6);
-    const terrain::BoundCheck both = terrain::measureBound(filtered.mesh, dec.mesh, 0.05);
+    const spatial::BoundCheck both = spatial::measureBound(filtered.mesh, dec.mesh, 0.05);
     EXPECT_LE(both.reverse_max_m, o.max_error_m + 1e-6) << both.reverse_samples << " samples";
     EXPECT_EQ(test::checkEmbedding(dec).total(), 0u);
   }
@@ -303,7 +303,7 @@ TEST(Decimation, BoundBothWaysOnRealScans) {
 TEST(MeshDistance, MatchesBruteForce) {
   const PolarScan scan = boxScan(0.0);
   const auto m = terrain::filterArtifacts(terrain::triangulatePolar(scan));
-  const terrain::MeshDistance d(m.mesh);
+  const spatial::MeshDistance d(m.mesh);
   std::uint64_t state = 77;
   for (int i = 0; i < 200; ++i) {
     state = state * 6364136223846793005ULL + 1442695040888963407ULL;

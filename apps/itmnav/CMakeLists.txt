@@ -14,5 +14,5 @@ add_executable(itmnav
   cmd_experiment_planning.cpp
   cmd_experiment_navigation.cpp
 )
-target_link_libraries(itmnav PRIVATE itmnav_lib CLI11::CLI11 yaml-cpp fmt::fmt)
+target_link_libraries(itmnav PRIVATE itmnav::itmnav CLI11::CLI11 yaml-cpp fmt::fmt)
 itmnav_target_defaults(itmnav)

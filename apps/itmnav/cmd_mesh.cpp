@@ -2,11 +2,15 @@
 //                  [--filtered-out FILE.ply] [--frame sensor|world]
 #include <fmt/core.h>
 
+#include <chrono>
+
 #include "commands.h"
 #include "config.h"
 #include "itmnav/io/atomic_file.h"
 #include "itmnav/io/ply.h"
 #include "itmnav/io/scan_io.h"
+#include "itmnav/report/json.h"
+#include "itmnav/spatial/mesh_distance.h"
 #include "itmnav/terrain/itm.h"
 #include "itmnav/terrain/scan_to_itm.h"
 
@@ -32,6 +36,8 @@ void addMeshCommand(CLI::App& app, const GlobalOptions& global) {
   struct Args {
     std::string scan, out, report, filtered_out, frame = "sensor", bound;
     std::optional<double> max_error, target_ratio;
+    bool verify = false;
+    double verify_spacing = 0.05;
   };
   auto args = std::make_shared<Args>();
   auto* cmd = app.add_subcommand("mesh", "Scan -> ITM: polar Delaunay, shadow/frontier filters, bounded decimation (paper §4)");
@@ -46,6 +52,11 @@ void addMeshCommand(CLI::App& app, const GlobalOptions& global) {
                   "both (default): every point of the ITM within --max-error of a measured point on its own line of sight, "
                   "and every measured point within it of the ITM; points: only the latter (the paper's sense, decimates grazing terrain further)")
       ->check(CLI::IsMember({"both", "points"}));
+  cmd->add_flag("--verify", args->verify,
+                "Also measure the bound independently, both ways (every filtered point to the ITM; samples of the ITM "
+                "to the filtered mesh): verified_max_error_m / verified_max_error_reverse_m in the report. Slow");
+  cmd->add_option("--verify-spacing", args->verify_spacing, "Sample spacing on the ITM for --verify's reverse check, metres")
+      ->check(CLI::Range(0.001, 10.0));
   cmd->callback([args, &global] {
     PipelineConfig config = loadConfig(global.config_file);
     terrain::ItmPipelineOptions options = config.itm;
@@ -57,23 +68,30 @@ void addMeshCommand(CLI::App& app, const GlobalOptions& global) {
     const bool world = args->frame == "world";
     if (!args->filtered_out.empty()) io::writePly(args->filtered_out, meshForOutput(result.filtered, world));
     io::writePly(args->out, meshForOutput(result.decimated, world));
-    nlohmann::json report = result.report;
+    nlohmann::json report = report::toJson(result.report);
     report["scan"] = args->scan;
     report["frame"] = args->frame;
+    if (args->verify && result.decimated.triangleCount() > 0) {
+      const auto t0 = std::chrono::steady_clock::now();
+      const spatial::BoundCheck check = spatial::measureBound(result.filtered.mesh, result.decimated.mesh, args->verify_spacing);
+      report::addVerification(report, check, std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+    }
     if (!args->report.empty()) {
       io::AtomicFile file(args->report, false);
       file.stream() << report.dump(2) << "\n";
       file.commit();
     }
-    const auto& r = report;
+    const terrain::ItmReport& r = result.report;
+    const std::string verified =
+        report.contains("verified_max_error_m")
+            ? fmt::format("; verified {:.4f} m / reverse {:.4f} m", report["verified_max_error_m"].get<double>(),
+                          report["verified_max_error_reverse_m"].get<double>())
+            : "";
     fmt::print("{} points -> {} triangles ({}) -> {} after filters -> {} vertices, {} triangles ({:.1f}% removed); "
-               "max error {:.4f} m / reverse {:.4f} m (bound {:.4f}); {:.0f} ms -> {}\n",
-               r["input_points"].get<std::size_t>(), r["triangles_delaunay"].get<std::size_t>(),
-               r["triangulation"]["method"].get<std::string>(), r["triangles_filtered"].get<std::size_t>(),
-               r["vertices_out"].get<std::size_t>(), r["triangles_out"].get<std::size_t>(),
-               100 * r["decimation_ratio_triangles"].get<double>(), r["max_error_m"].is_null() ? 0.0 : r["max_error_m"].get<double>(),
-               r["max_error_reverse_m"].is_null() ? 0.0 : r["max_error_reverse_m"].get<double>(),
-               options.decimation.max_error_m, r["timings_ms"]["total"].get<double>(), args->out);
+               "max error {:.4f} m (bound {:.4f}, {}){}; {:.0f} ms -> {}\n",
+               r.input_points, r.triangles_delaunay, r.triangulation.method, r.triangles_filtered, r.vertices_out,
+               r.triangles_out, 100 * r.decimation_ratio_triangles, r.max_error_m, r.max_error_bound_m,
+               r.bound_both_ways ? "both ways" : "points to ITM", verified, r.timings_ms.total, args->out);
   });
 }
 

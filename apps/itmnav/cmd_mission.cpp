@@ -11,7 +11,6 @@ namespace itmnav::cli {
 experiments::SimMissionOptions simMissionOptions(const PipelineConfig& config, const std::string& rover_file, std::uint64_t seed) {
   experiments::SimMissionOptions o;
   o.mission.itm = config.itm;
-  o.mission.itm.verify = false;
   o.mission.local.rover = loadRover(rover_file, config.rover);
   o.mission.global.rover = o.mission.local.rover;
   o.lidar = lidarOptions(config, "sick360");
@@ -21,7 +20,7 @@ experiments::SimMissionOptions simMissionOptions(const PipelineConfig& config, c
 
 int runMissionCommand(const sim::World& world, const Point& from, const Point& to, const std::string& out,
                       const experiments::SimMissionOptions& o) {
-  const sim::RayCaster caster(world.mesh);
+  const spatial::RayCaster caster(world.mesh);
   progress(fmt::format("mission from ({:.1f}, {:.1f}) to ({:.1f}, {:.1f}), {:.1f} m straight", from.x(), from.y(), to.x(), to.y(),
                        std::hypot(to.x() - from.x(), to.y() - from.y())));
   const experiments::SimMissionResult r = experiments::runSimulatedMission(

@@ -10,6 +10,7 @@
 #include "itmnav/io/atomic_file.h"
 #include "itmnav/io/ply.h"
 #include "itmnav/planning/planner.h"
+#include "itmnav/report/json.h"
 
 namespace itmnav::cli {
 
@@ -44,7 +45,7 @@ void addPlanCommand(CLI::App& app, const GlobalOptions& global) {
     const Point from = parsePoint(args->from, "--from"), to = parsePoint(args->to, "--to");
     const terrain::Itm itm = terrain::buildItm(io::readPly(args->itm));
     const planning::PlanResult r = planning::plan(itm, from, to, o);
-    nlohmann::json j = planning::planToJson(r, itm);
+    nlohmann::json j = report::planToJson(r, itm);
     j["itm"] = args->itm;
     j["cost_model"] = args->cost;
     j["algorithm"] = args->algorithm;

@@ -13,7 +13,7 @@ namespace itmnav::cli {
 namespace {
 
 /// The true surface sampled from above, for the picture's hillshade.
-Dem surfaceGrid(const sim::World& world, const sim::RayCaster& caster, double cell) {
+Dem surfaceGrid(const sim::World& world, const spatial::RayCaster& caster, double cell) {
   Dem d;
   d.cols = std::max(1, static_cast<int>(std::ceil(world.width_m / cell)));
   d.rows = std::max(1, static_cast<int>(std::ceil(world.depth_m / cell)));
@@ -31,7 +31,7 @@ Dem surfaceGrid(const sim::World& world, const sim::RayCaster& caster, double ce
 
 }  // namespace
 
-nlohmann::json writeMissionDirectory(const std::string& dir, const sim::World& world, const sim::RayCaster& caster,
+nlohmann::json writeMissionDirectory(const std::string& dir, const sim::World& world, const spatial::RayCaster& caster,
                                      const experiments::SimMissionResult& result) {
   namespace fs = std::filesystem;
   fs::create_directories(dir);

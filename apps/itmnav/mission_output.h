@@ -9,7 +9,7 @@
 namespace itmnav::cli {
 
 /// Writes DIR/mission.json, DIR/itm_NNN.ply and DIR/map.png; returns mission.json's content.
-nlohmann::json writeMissionDirectory(const std::string& dir, const sim::World& world, const sim::RayCaster& caster,
+nlohmann::json writeMissionDirectory(const std::string& dir, const sim::World& world, const spatial::RayCaster& caster,
                                      const experiments::SimMissionResult& result);
 
 /// One progress line per leg.

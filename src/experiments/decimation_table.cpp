@@ -10,7 +10,7 @@
 #include "itmnav/core/errors.h"
 #include "itmnav/sim/lidar.h"
 #include "itmnav/sim/random.h"
-#include "itmnav/sim/ray_caster.h"
+#include "itmnav/spatial/ray_caster.h"
 #include "summary.h"
 
 namespace itmnav::experiments {
@@ -43,7 +43,7 @@ nlohmann::json runDecimationExperiment(const DecimationExperimentOptions& o,
                                        const std::function<void(int, int)>& progress) {
   if (o.sick_scans < 0 || o.ilris_scans < 0 || o.targets.empty()) throw InvalidArgument("decimation experiment: need scans and targets");
   const sim::World world = sim::makeMetWorld(o.seed, o.terrain);
-  const sim::RayCaster caster(world.mesh);
+  const spatial::RayCaster caster(world.mesh);
   struct Job {
     std::string sensor;
     std::uint64_t seed;

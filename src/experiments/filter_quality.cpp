@@ -8,7 +8,7 @@
 #include "itmnav/core/geometry.h"
 #include "itmnav/sim/lidar.h"
 #include "itmnav/sim/random.h"
-#include "itmnav/sim/ray_caster.h"
+#include "itmnav/spatial/ray_caster.h"
 #include "itmnav/terrain/polar_triangulation.h"
 
 namespace itmnav::experiments {
@@ -34,7 +34,7 @@ struct Accum {
 nlohmann::json runFilterQuality(const FilterQualityOptions& o) {
   const auto settings = o.settings.empty() ? defaultSettings() : o.settings;
   const sim::World world = sim::makeMetWorld(o.seed, o.terrain);
-  const sim::RayCaster caster(world.mesh);
+  const spatial::RayCaster caster(world.mesh);
   sim::Rng rng(sim::hashCombine(o.seed, 0xF11));
   std::vector<std::array<double, 3>> where;
   for (int i = 0; i < o.scans; ++i) where.push_back({rng.uniform(2, world.width_m - 2), rng.uniform(2, world.depth_m - 2), rng.uniform(0, 2 * M_PI)});

@@ -10,7 +10,7 @@
 #include "itmnav/core/geometry.h"
 #include "itmnav/sim/lidar.h"
 #include "itmnav/sim/random.h"
-#include "itmnav/sim/ray_caster.h"
+#include "itmnav/spatial/ray_caster.h"
 
 namespace itmnav::experiments {
 namespace {
@@ -32,7 +32,7 @@ struct Errors {
 
 nlohmann::json runGridVsItm(const GridVsItmOptions& o) {
   const sim::World world = sim::makeMetWorld(o.seed, o.terrain);
-  const sim::RayCaster truth(world.mesh);
+  const spatial::RayCaster truth(world.mesh);
   sim::Rng rng(sim::hashCombine(o.seed, 0x6219));
   std::vector<std::array<double, 3>> where;
   for (int i = 0; i < o.scans; ++i) where.push_back({rng.uniform(2, world.width_m - 2), rng.uniform(2, world.depth_m - 2), rng.uniform(0, 2 * M_PI)});
@@ -49,13 +49,12 @@ nlohmann::json runGridVsItm(const GridVsItmOptions& o) {
     const PolarScan scan = sim::simulateScan(truth, pose, lidar);
     const auto result = terrain::buildItmFromScan(scan, [&] {
       auto p = o.pipeline;
-      p.verify = false;
       return p;
     }());
     PerScan& r = per[s];
     r.itm_points = double(result.decimated.vertexCount());
     if (result.decimated.triangleCount() == 0) return;
-    const sim::RayCaster itm(terrain::worldFrameMesh(result.decimated));
+    const spatial::RayCaster itm(terrain::worldFrameMesh(result.decimated));
     // The grid: as many cells as ITM points over the 2R x 2R square about the sensor.
     const double R = o.effective_range_m;
     const int n = std::max(1, static_cast<int>(std::lround(std::sqrt(r.itm_points))));

@@ -23,7 +23,7 @@ sim::World makeWorld(std::uint64_t seed, const std::string& dem_file, const sim:
 }
 
 /// A level-enough spot: terrain under the rover's four corners, no tall rock within `clear`.
-bool goodSpot(const sim::World& world, const sim::RayCaster& caster, double x, double y, double clear) {
+bool goodSpot(const sim::World& world, const spatial::RayCaster& caster, double x, double y, double clear) {
   if (clear > 0)
     for (const auto& r : world.rocks)
       if (r.height > 0.05 && std::hypot(r.center.x() - x, r.center.y() - y) < r.radius + clear) return false;
@@ -39,7 +39,7 @@ bool goodSpot(const sim::World& world, const sim::RayCaster& caster, double x, d
 nlohmann::json runOdometryExperiment(const OdometryExperimentOptions& o) {
   if (o.runs < 1) throw InvalidArgument("odometry experiment: need at least one run");
   const sim::World world = sim::makeMetWorld(o.seed, o.terrain);
-  const sim::RayCaster caster(world.mesh);
+  const spatial::RayCaster caster(world.mesh);
   std::vector<nlohmann::json> runs(o.runs);
   tbb::parallel_for(0, o.runs, [&](int i) {
     sim::Rng rng(sim::hashCombine(o.seed, 0x0D0 + static_cast<std::uint64_t>(i)));
@@ -106,7 +106,7 @@ nlohmann::json runMissionsExperiment(const MissionsExperimentOptions& o,
                                      const std::function<void(int, int, const nlohmann::json&)>& progress) {
   if (o.count < 1) throw InvalidArgument("missions experiment: need at least one mission");
   const sim::World world = makeWorld(o.seed, o.dem_file, o.terrain);
-  const sim::RayCaster caster(world.mesh);
+  const spatial::RayCaster caster(world.mesh);
   const double diagonal = std::hypot(world.width_m, world.depth_m);
   if (diagonal < o.min_distance_m + 4) {
     throw InvalidArgument("missions experiment: the world (" + std::to_string(world.width_m) + " m x " + std::to_string(world.depth_m) +

@@ -12,7 +12,7 @@
 #include "itmnav/io/scan_io.h"
 #include "itmnav/sim/lidar.h"
 #include "itmnav/sim/random.h"
-#include "itmnav/sim/ray_caster.h"
+#include "itmnav/spatial/ray_caster.h"
 #include "itmnav/terrain/itm.h"
 #include "summary.h"
 
@@ -43,7 +43,7 @@ const nlohmann::json kPaper = {
             {"points", {14.5, 6.5}}, {"triangles", {7550, 1598}}, {"max_slope_deg", {34.8, 22.8}}, {"weighted_slope_deg", {1.3, 3.2}}}},
     {"astar_speedup", "3-6x"}};
 
-ScanJob simulatedJob(const sim::World& world, const sim::RayCaster& caster, std::uint64_t seed,
+ScanJob simulatedJob(const sim::World& world, const spatial::RayCaster& caster, std::uint64_t seed,
                      const terrain::ItmPipelineOptions& pipeline) {
   sim::Rng rng(seed);
   sim::LidarOptions lidar = sim::sensorPreset("sick360");
@@ -52,7 +52,6 @@ ScanJob simulatedJob(const sim::World& world, const sim::RayCaster& caster, std:
   const Pose pose = sim::sensorPoseAt(caster, x, y, yaw, lidar.mast_height_m);
   const PolarScan scan = sim::simulateScan(caster, pose, lidar);
   terrain::ItmPipelineOptions p = pipeline;
-  p.verify = false;
   const terrain::ItmPipelineResult r = terrain::buildItmFromScan(scan, p);
   return {"sim", terrain::buildItm(terrain::worldFrameMesh(r.decimated)), Point(x, y, NAN), true, rng.next()};
 }
@@ -60,7 +59,6 @@ ScanJob simulatedJob(const sim::World& world, const sim::RayCaster& caster, std:
 ScanJob realJob(const std::string& file, std::uint64_t seed, const terrain::ItmPipelineOptions& pipeline) {
   const PolarScan scan = io::readScan(file);
   terrain::ItmPipelineOptions p = pipeline;
-  p.verify = false;
   const terrain::ItmPipelineResult r = terrain::buildItmFromScan(scan, p);
   ScanJob job{file, terrain::buildItm(r.decimated.mesh), Point(0, 0, NAN), false, seed};
   // The start moves from the origin to the nearest ground: as far as the blind spot reaches.
@@ -76,14 +74,19 @@ ScanJob realJob(const std::string& file, std::uint64_t seed, const terrain::ItmP
 }
 
 nlohmann::json summarize(const std::vector<Query>& qs, double distance, int scans) {
-  std::vector<double> t, len, euc, pts, ms, ws, td, ratio_t, ratio_search, ratio_n;
+  std::vector<double> t, len, planned, euc, euc_snapped, pts, ms, ws, td, ratio_t, ratio_search, ratio_n;
   int found = 0;
   for (const Query& q : qs) {
     if (q.distance != distance || q.astar.status != planning::PlanStatus::ok) continue;
     ++found;
     t.push_back(q.astar.stats.time_ms);
-    len.push_back(q.astar.stats.length_m);
-    euc.push_back(q.astar.stats.euclidean_m);
+    // From the requested start, as the rover drives it: the blind drive to a snapped start, then the plan.
+    const planning::PlanResult& a = q.astar;
+    const double blind = a.start_requested ? (a.start - *a.start_requested).norm() : 0.0;
+    len.push_back(blind + a.stats.length_m);
+    planned.push_back(a.stats.length_m);
+    euc.push_back(a.stats.euclidean_m);
+    euc_snapped.push_back(a.stats.euclidean_snapped_m);
     pts.push_back(double(q.astar.waypoints.size()));
     ms.push_back(q.astar.stats.max_slope_deg);
     ws.push_back(q.astar.stats.weighted_slope_deg);
@@ -96,7 +99,8 @@ nlohmann::json summarize(const std::vector<Query>& qs, double distance, int scan
   }
   auto ms_pair = [](const std::vector<double>& v) { const Stats s = stats(v); return nlohmann::json{s.mean, s.std}; };
   return {{"found", found}, {"of", scans}, {"time_ms", ms_pair(t)}, {"time_ms_median", stats(t).median},
-          {"length_m", ms_pair(len)}, {"euclidean_m", ms_pair(euc)}, {"points", ms_pair(pts)},
+          {"length_m", ms_pair(len)}, {"euclidean_m", ms_pair(euc)},
+          {"length_planned_m", ms_pair(planned)}, {"euclidean_snapped_m", ms_pair(euc_snapped)}, {"points", ms_pair(pts)},
           {"max_slope_deg", ms_pair(ms)}, {"weighted_slope_deg", ms_pair(ws)},
           {"dijkstra_time_ms_median", stats(td).median}, {"dijkstra_over_astar_time_median", stats(ratio_t).median},
           {"dijkstra_over_astar_search_time_median", stats(ratio_search).median},
@@ -109,7 +113,7 @@ nlohmann::json summarize(const std::vector<Query>& qs, double distance, int scan
 nlohmann::json runPlanningExperiment(const PlanningExperimentOptions& o, const std::function<void(int, int)>& progress) {
   if (o.scans < 0 || o.distances.empty() || o.attempts < 1) throw InvalidArgument("planning experiment: need scans, distances and attempts >= 1");
   const sim::World world = sim::makeMetWorld(o.seed, o.terrain);
-  const sim::RayCaster caster(world.mesh);
+  const spatial::RayCaster caster(world.mesh);
   const int total = o.scans + static_cast<int>(o.real_scans.size());
   std::vector<ScanJob> jobs(total);
   std::atomic<int> done{0};

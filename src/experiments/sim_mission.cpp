@@ -4,9 +4,10 @@
 #include <cmath>
 
 #include "itmnav/core/geometry.h"
+#include "itmnav/report/json.h"
 
 namespace itmnav::experiments {
-SimMissionResult runSimulatedMission(const sim::World& world, const sim::RayCaster& caster, const Point& from, const Point& to,
+SimMissionResult runSimulatedMission(const sim::World& world, const spatial::RayCaster& caster, const Point& from, const Point& to,
                                      const SimMissionOptions& o,
                                      const std::function<void(const navigation::Leg&, const Pose&)>& on_leg) {
   const auto t0 = std::chrono::steady_clock::now();
@@ -45,7 +46,7 @@ SimMissionResult runSimulatedMission(const sim::World& world, const sim::RayCast
 
 nlohmann::json missionJson(const SimMissionResult& r) {
   nlohmann::json j = r.summary;
-  j["global_path"] = planning::pointsToJson(r.mission.global_plan.waypoints);
+  j["global_path"] = report::pointsToJson(r.mission.global_plan.waypoints);
   j["global_plan"] = {{"status", planning::statusName(r.mission.global_plan.status)},
                       {"length_m", r.mission.global_plan.stats.length_m},
                       {"time_ms", r.mission.global_plan.stats.time_ms}};
@@ -66,12 +67,12 @@ nlohmann::json missionJson(const SimMissionResult& r) {
                          {"plan_time_ms", c.plan.stats.time_ms},
                          {"plan_length_m", c.plan.stats.length_m},
                          {"plan_nodes_expanded", c.plan.stats.nodes_expanded},
-                         {"local_path", planning::pointsToJson(c.plan.waypoints)},
-                         {"spline", planning::pointsToJson(c.plan.spline)},
+                         {"local_path", report::pointsToJson(c.plan.waypoints)},
+                         {"spline", report::pointsToJson(c.plan.spline)},
                          {"outcome", leg.outcome}});
   }
-  j["travelled_true"] = planning::pointsToJson(r.true_track);
-  j["odometry_track"] = planning::pointsToJson(r.mission.odometry_track);
+  j["travelled_true"] = report::pointsToJson(r.true_track);
+  j["odometry_track"] = report::pointsToJson(r.mission.odometry_track);
   return j;
 }
 

@@ -11,7 +11,6 @@
 
 namespace itmnav::navigation {
 MissionOptions::MissionOptions() {
-  itm.verify = false;
   global.cost = planning::CostKind::slope;
   global.smoothing = planning::Smoothing::funnel;
   global.start_snap_radius_m = 3.0;

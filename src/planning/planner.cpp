@@ -210,7 +210,9 @@ PlanResult plan(PlanningContext& ctx, const Point& from, const Point& to, const 
   r.cells = s.cells;
   if (!start_ok) start_point = itm.centroid[r.cells.front()];
   r.start = start_point;
-  r.stats.euclidean_m = (goal_point - start_point).norm();
+  const Point requested = r.start_requested ? *r.start_requested : start_point;
+  r.stats.euclidean_m = std::isfinite(requested.z()) ? (goal_point - requested).norm() : xyDistance(goal_point, requested);
+  r.stats.euclidean_snapped_m = (goal_point - start_point).norm();
   r.stats.cost = s.cost;
   const CorridorPath path = corridorPath(itm, ctx.clearance, r.cells, start_point, goal_point, hw, o.smoothing);
   r.waypoints = path.points;
@@ -218,42 +220,6 @@ PlanResult plan(PlanningContext& ctx, const Point& from, const Point& to, const 
   r.spline = catmullRom(r.waypoints, o.spline_spacing_m);
   fillStats(r, itm);
   return finish(PlanStatus::ok, "");
-}
-
-nlohmann::json pointsToJson(const std::vector<Point>& points) {
-  nlohmann::json a = nlohmann::json::array();
-  for (const Point& p : points) a.push_back({p.x(), p.y(), p.z()});
-  return a;
-}
-
-nlohmann::json planToJson(const PlanResult& r, const terrain::Itm& itm) {
-  nlohmann::json j = {{"status", statusName(r.status)},
-                      {"message", r.message},
-                      {"cells", r.cells},
-                      {"waypoints", pointsToJson(r.waypoints)},
-                      {"spline", pointsToJson(r.spline)},
-                      {"smoothing", smoothingName(r.smoothing)},
-                      {"length_m", r.stats.length_m},
-                      {"euclidean_m", r.stats.euclidean_m},
-                      {"n_points", r.waypoints.size()},
-                      {"n_triangles", itm.cellCount()},
-                      {"max_slope_deg", r.stats.max_slope_deg},
-                      {"weighted_slope_deg", r.stats.weighted_slope_deg},
-                      {"cost", r.stats.cost},
-                      {"nodes_expanded", r.stats.nodes_expanded},
-                      {"footprints_computed", r.stats.footprints_computed},
-                      {"time_ms", r.stats.time_ms},
-                      {"setup_ms", r.stats.setup_ms},
-                      {"start_snapped", r.start_requested.has_value()}};
-  if (r.status == PlanStatus::ok || r.start_requested) {
-    j["start"] = {r.start.x(), r.start.y(), r.start.z()};
-    j["goal"] = {r.goal.x(), r.goal.y(), r.goal.z()};
-  }
-  if (r.start_requested) {
-    j["start_requested"] = {r.start_requested->x(), r.start_requested->y(), r.start_requested->z()};
-    j["start_snap_distance_m"] = std::hypot(r.start.x() - r.start_requested->x(), r.start.y() - r.start_requested->y());
-  }
-  return j;
 }
 
 }  // namespace itmnav::planning

@@ -45,7 +45,7 @@ LidarOptions sensorPreset(const std::string& name) {
   throw InvalidArgument("unknown sensor '" + name + "': expected sick360 or ilris3d");
 }
 
-Pose sensorPoseAt(const RayCaster& world, double x, double y, double yaw, double mast_height_m) {
+Pose sensorPoseAt(const spatial::RayCaster& world, double x, double y, double yaw, double mast_height_m) {
   const auto ground = world.heightAt(x, y);
   if (!ground) {
     throw InvalidArgument("no terrain under (" + std::to_string(x) + ", " + std::to_string(y) + "): the position is outside the world");
@@ -53,7 +53,7 @@ Pose sensorPoseAt(const RayCaster& world, double x, double y, double yaw, double
   return makePose(Point(x, y, *ground + mast_height_m), yaw);
 }
 
-PolarScan simulateScan(const RayCaster& world, const Pose& sensor_pose, const LidarOptions& o) {
+PolarScan simulateScan(const spatial::RayCaster& world, const Pose& sensor_pose, const LidarOptions& o) {
   validate(o);
   const bool full_turn = o.azimuth_fov_deg >= 360 - 1e-9;
   const int cols = steps(o.azimuth_fov_deg, o.azimuth_step_deg) + (full_turn ? 0 : 1);

@@ -20,7 +20,7 @@ double rectDistance(double px, double py, double hx, double hy) {
 
 }  // namespace
 
-SimulatedRover::SimulatedRover(const World& world, const RayCaster& caster, const LidarOptions& lidar, double x, double y,
+SimulatedRover::SimulatedRover(const World& world, const spatial::RayCaster& caster, const LidarOptions& lidar, double x, double y,
                                double yaw, const RoverSimOptions& options)
     : world_(world), caster_(caster), lidar_(lidar), options_(options), rng_(hashCombine(options.seed, 0xB0B)) {
   if (!options.noise_free) {

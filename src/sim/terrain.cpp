@@ -7,7 +7,7 @@
 
 #include "itmnav/core/errors.h"
 #include "itmnav/sim/random.h"
-#include "itmnav/sim/ray_caster.h"
+#include "itmnav/spatial/ray_caster.h"
 
 namespace itmnav::sim {
 namespace {
@@ -136,7 +136,7 @@ std::vector<Rock> scatterRocks(const std::vector<RockField>& fields, double back
 
 /// The global map: each cell the mean of the true surface (rocks included) sampled from above.
 Dem rasterizeGlobalDem(const TriangleMesh& mesh, double width, double depth, double cell) {
-  const RayCaster caster(mesh);
+  const spatial::RayCaster caster(mesh);
   Dem dem;
   dem.cols = std::max(1, static_cast<int>(std::floor(width / cell + 1e-9)));
   dem.rows = std::max(1, static_cast<int>(std::floor(depth / cell + 1e-9)));

@@ -32,7 +32,7 @@ struct SimMissionResult {
 };
 
 /// Start heading: towards the goal. `on_leg` gets each leg and the rover's true pose.
-SimMissionResult runSimulatedMission(const sim::World& world, const sim::RayCaster& caster, const Point& from, const Point& to,
+SimMissionResult runSimulatedMission(const sim::World& world, const spatial::RayCaster& caster, const Point& from, const Point& to,
                                      const SimMissionOptions& options = {},
                                      const std::function<void(const navigation::Leg&, const Pose& truth)>& on_leg = {});
 

@@ -8,8 +8,6 @@
 #include <string>
 #include <vector>
 
-#include <nlohmann/json.hpp>
-
 #include "itmnav/planning/cell_locator.h"
 #include "itmnav/planning/corridor.h"
 #include "itmnav/planning/graph_search.h"
@@ -40,7 +38,8 @@ struct PlanStats {
   double time_ms = 0;           ///< setup + search + trajectory
   double setup_ms = 0;          ///< locator, clearance map and footprint grid (0 with a reused context)
   double length_m = 0;          ///< along the way-points
-  double euclidean_m = 0;       ///< start to goal
+  double euclidean_m = 0;       ///< requested start to goal (3D when the start has a height)
+  double euclidean_snapped_m = 0;  ///< start as used (after snapping) to goal
   double max_slope_deg = 0;     ///< over the path's cells
   double weighted_slope_deg = 0;///< Eq. 11, area-weighted over the path's cells
 };
@@ -74,12 +73,5 @@ struct PlanningContext {
   std::unique_ptr<CostModel> cost;
 };
 PlanResult plan(PlanningContext& context, const Point& from, const Point& to, const std::function<bool()>& cancel = {});
-
-/// [[x, y, z], ...]
-nlohmann::json pointsToJson(const std::vector<Point>& points);
-
-/// PATH.json: status, message, cells, waypoints, spline, length_m, euclidean_m, n_points,
-/// n_triangles, max_slope_deg, weighted_slope_deg, cost, nodes_expanded, time_ms, ...
-nlohmann::json planToJson(const PlanResult& result, const terrain::Itm& itm);
 
 }  // namespace itmnav::planning

@@ -6,7 +6,7 @@
 #include <string>
 
 #include "itmnav/core/types.h"
-#include "itmnav/sim/ray_caster.h"
+#include "itmnav/spatial/ray_caster.h"
 
 namespace itmnav::sim {
 
@@ -32,10 +32,10 @@ LidarOptions sensorPreset(const std::string& name);
 
 /// Casts one ray per (row, col); misses and out-of-range returns are no-returns. The scan's
 /// pose is `sensor_pose`; samples are in the sensor frame. Deterministic for a given seed.
-PolarScan simulateScan(const RayCaster& world, const Pose& sensor_pose, const LidarOptions& options);
+PolarScan simulateScan(const spatial::RayCaster& world, const Pose& sensor_pose, const LidarOptions& options);
 
 /// The sensor pose of a levelled sensor `mast_height_m` above the surface at (x, y), heading
 /// `yaw`. Throws InvalidArgument when (x, y) has no surface under it.
-Pose sensorPoseAt(const RayCaster& world, double x, double y, double yaw, double mast_height_m);
+Pose sensorPoseAt(const spatial::RayCaster& world, double x, double y, double yaw, double mast_height_m);
 
 }  // namespace itmnav::sim

@@ -13,7 +13,7 @@
 #include "itmnav/core/rover_interface.h"
 #include "itmnav/sim/lidar.h"
 #include "itmnav/sim/random.h"
-#include "itmnav/sim/ray_caster.h"
+#include "itmnav/spatial/ray_caster.h"
 #include "itmnav/sim/terrain.h"
 
 namespace itmnav::sim {
@@ -43,7 +43,7 @@ struct RoverSimOptions {
 class SimulatedRover : public RoverInterface {
  public:
   /// Places the rover at (x, y) heading `yaw` on the world's surface.
-  SimulatedRover(const World& world, const RayCaster& caster, const LidarOptions& lidar, double x, double y, double yaw,
+  SimulatedRover(const World& world, const spatial::RayCaster& caster, const LidarOptions& lidar, double x, double y, double yaw,
                  const RoverSimOptions& options = {});
 
   PolarScan scan() override;
@@ -66,7 +66,7 @@ class SimulatedRover : public RoverInterface {
   void step(double v, double omega, double dt);
   void checkSafety();
   const World& world_;
-  const RayCaster& caster_;
+  const spatial::RayCaster& caster_;
   LidarOptions lidar_;
   RoverSimOptions options_;
   Rng rng_;

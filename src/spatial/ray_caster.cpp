@@ -1,4 +1,4 @@
-#include "itmnav/sim/ray_caster.h"
+#include "itmnav/spatial/ray_caster.h"
 
 #include <embree3/rtcore.h>
 
@@ -7,9 +7,9 @@
 
 #include "itmnav/core/errors.h"
 #include "itmnav/core/geometry.h"
-#include "../common/embree_scene.h"
+#include "embree_scene.h"
 
-namespace itmnav::sim {
+namespace itmnav::spatial {
 
 struct RayCaster::Impl {
   explicit Impl(const TriangleMesh& mesh) : embree(mesh) {}
@@ -62,4 +62,4 @@ std::optional<double> RayCaster::heightAt(double x, double y) const {
   return std::nullopt;
 }
 
-}  // namespace itmnav::sim
+}  // namespace itmnav::spatial

@@ -5,7 +5,7 @@
 
 #include "itmnav/core/types.h"
 
-namespace itmnav::terrain {
+namespace itmnav::spatial {
 
 class MeshDistance {
  public:
@@ -33,4 +33,4 @@ struct BoundCheck {
 /// `spacing_m` apart, 24 pieces per edge at most) against `reference`. Parallel.
 BoundCheck measureBound(const TriangleMesh& reference, const TriangleMesh& mesh, double spacing_m = 0.05);
 
-}  // namespace itmnav::terrain
+}  // namespace itmnav::spatial

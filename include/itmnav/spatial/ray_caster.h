@@ -6,7 +6,7 @@
 
 #include "itmnav/core/types.h"
 
-namespace itmnav::sim {
+namespace itmnav::spatial {
 
 struct RayHit {
   double distance = 0;    ///< metres along the (unit) direction
@@ -35,4 +35,4 @@ class RayCaster {
   Bounds bounds_;
 };
 
-}  // namespace itmnav::sim
+}  // namespace itmnav::spatial

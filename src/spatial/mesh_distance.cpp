@@ -1,4 +1,4 @@
-#include "itmnav/terrain/mesh_distance.h"
+#include "itmnav/spatial/mesh_distance.h"
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_reduce.h>
@@ -7,10 +7,10 @@
 #include <cmath>
 #include <limits>
 
-#include "../common/embree_scene.h"
+#include "embree_scene.h"
 #include "itmnav/core/distance.h"
 
-namespace itmnav::terrain {
+namespace itmnav::spatial {
 
 struct MeshDistance::Impl {
   explicit Impl(const TriangleMesh& m) : mesh(m), embree(m) {}
@@ -101,4 +101,4 @@ BoundCheck measureBound(const TriangleMesh& reference, const TriangleMesh& mesh,
   return out;
 }
 
-}  // namespace itmnav::terrain
+}  // namespace itmnav::spatial
