@@ -5,6 +5,7 @@ add_executable(itmnav_tests
   test_main.cpp
   test_util.cpp
   core_geometry_test.cpp
+  core_se3_test.cpp
   io_ply_test.cpp
   io_scan_test.cpp
   io_real_scans_test.cpp
@@ -30,3 +31,12 @@ target_compile_definitions(itmnav_tests PRIVATE
 add_dependencies(itmnav_tests itmnav)
 itmnav_target_defaults(itmnav_tests)
 gtest_discover_tests(itmnav_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+
+# The module map, enforced (DESIGN.md): includes and target links against the table, and a
+# program using planning alone carries neither GDAL nor Embree.
+find_package(Python3 COMPONENTS Interpreter REQUIRED)
+add_test(NAME ModuleIncludes COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_module_includes.py ${PROJECT_SOURCE_DIR})
+add_executable(planning_only_probe linkage/planning_only.cpp)
+target_link_libraries(planning_only_probe PRIVATE itmnav::planning)
+itmnav_target_defaults(planning_only_probe)
+add_test(NAME ModuleLinkage COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/linkage/check_linkage.sh $<TARGET_FILE:planning_only_probe>)
