@@ -59,7 +59,7 @@ itmnav_module(estimation
   PUBLIC itmnav::core)
 
 itmnav_module(navigation
-  SOURCES navigation/path_follower.cpp navigation/segmentation.cpp navigation/mission.cpp
+  SOURCES navigation/path_follower.cpp navigation/segmentation.cpp navigation/map_store.cpp navigation/mission.cpp
   PUBLIC itmnav::core itmnav::terrain itmnav::planning itmnav::estimation)
 
 itmnav_module(sim

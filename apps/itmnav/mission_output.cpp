@@ -38,9 +38,9 @@ nlohmann::json writeMissionDirectory(const std::string& dir, const sim::World& w
   nlohmann::json j = experiments::missionJson(result);
   for (std::size_t k = 0; k < result.mission.legs.size(); ++k) {
     const auto& leg = result.mission.legs[k];
-    if (leg.itm.triangles.empty()) continue;
+    if (leg.map.mesh.triangles.empty()) continue;
     const std::string name = fmt::format("itm_{:03d}.ply", k);
-    io::writePly((fs::path(dir) / name).string(), leg.itm);
+    io::writePly((fs::path(dir) / name).string(), leg.map.worldMesh());
     j["legs"][k]["itm_file"] = name;
   }
   // Fig. 16h: hillshade, global path green, travelled (true) red, odometry black.

@@ -50,6 +50,12 @@ Vector rollPitchYaw(const Eigen::Matrix3d& r) {
   return {std::atan2(r(2, 1), r(2, 2)), std::asin(std::clamp(-r(2, 0), -1.0, 1.0)), std::atan2(r(1, 0), r(0, 0))};
 }
 
+TriangleMesh transformed(const TriangleMesh& mesh, const Pose& pose) {
+  TriangleMesh out = mesh;
+  for (auto& v : out.vertices) v = pose * v;
+  return out;
+}
+
 Pose makePose(const Point& translation, double yaw, double pitch, double roll) {
   Pose pose = Pose::Identity();
   pose.linear() = (Eigen::AngleAxisd(yaw, Vector::UnitZ()) *

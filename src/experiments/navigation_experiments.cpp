@@ -2,12 +2,14 @@
 
 #include <tbb/parallel_for.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <mutex>
 #include <sstream>
 
 #include "itmnav/core/errors.h"
+#include "itmnav/core/se3.h"
 #include "itmnav/core/geometry.h"
 #include "itmnav/io/dem_io.h"
 #include "itmnav/planning/corridor.h"
@@ -79,26 +81,47 @@ nlohmann::json runOdometryExperiment(const OdometryExperimentOptions& o) {
     rover.rest(1.0);
     odo.update(rover.read());
     const double err = (odo.pose().translation() - rover.truePose().translation()).head<2>().norm();
+    // The covariance's check: the body-frame error and its square normalised by the covariance.
+    const PoseWithCovariance estimate = odo.estimate();
+    const Tangent6 error = se3Log(estimate.pose.inverse() * rover.truePose());
+    std::vector<double> per_axis(6);
+    for (int k = 0; k < 6; ++k) per_axis[k] = error[k] * error[k] / estimate.covariance(k, k);
     runs[i] = {{"x", x}, {"y", y}, {"width_m", w}, {"height_m", h}, {"travelled_m", rover.distanceTravelled()}, {"error_m", err},
-               {"error_pct", 100 * err / std::max(1e-9, rover.distanceTravelled())}, {"halted", rover.halted().value_or("")}};
+               {"error_pct", 100 * err / std::max(1e-9, rover.distanceTravelled())}, {"halted", rover.halted().value_or("")},
+               {"error_body", std::vector<double>(error.data(), error.data() + 6)},
+               {"sigma_body", std::vector<double>{std::sqrt(estimate.covariance(0, 0)), std::sqrt(estimate.covariance(1, 1)),
+                                                  std::sqrt(estimate.covariance(2, 2)), std::sqrt(estimate.covariance(3, 3)),
+                                                  std::sqrt(estimate.covariance(4, 4)), std::sqrt(estimate.covariance(5, 5))}},
+               {"normalised_error_squared", normalisedErrorSquared(estimate, rover.truePose())},
+               {"normalised_error_squared_per_axis", per_axis}};
   });
-  std::vector<double> pct, dist;
+  std::vector<double> pct, dist, nees;
+  std::vector<double> axis_mean(6, 0.0);
   for (const auto& r : runs) {
     pct.push_back(r["error_pct"].get<double>());
     dist.push_back(r["travelled_m"].get<double>());
+    nees.push_back(r["normalised_error_squared"].get<double>());
+    for (int k = 0; k < 6; ++k) axis_mean[k] += r["normalised_error_squared_per_axis"][k].get<double>() / double(runs.size());
   }
   return {{"seed", o.seed}, {"runs", runs}, {"error_pct_mean", stats(pct).mean}, {"error_pct_std", stats(pct).std},
           {"error_pct_median", stats(pct).median}, {"travelled_m_mean", stats(dist).mean},
+          {"nees_mean", stats(nees).mean}, {"nees_median", stats(nees).median}, {"nees_dof", 6},
+          {"nees_per_axis_mean", axis_mean},
           {"paper", {{"error_pct_mean", 2.19}, {"error_pct_std", 2.25}, {"runs", 29}}}};
 }
 
 std::string formatOdometryExperiment(const nlohmann::json& r) {
-  char line[256];
+  char line[640];
   std::snprintf(line, sizeof line,
                 "Odometry on %zu closed loops (world seed %llu), mean loop %.1f m: error %.2f %% +- %.2f %% of distance (median %.2f %%); "
-                "paper 2.19 %% +- 2.25 %% over 29 runs\n",
+                "paper 2.19 %% +- 2.25 %% over 29 runs\n"
+                "Covariance check: normalised error squared mean %.2f (median %.2f; 6 when the covariance is right); per axis "
+                "(x y z roll pitch yaw, 1 each) %.2f %.2f %.2f %.2f %.2f %.2f\n",
                 r["runs"].size(), static_cast<unsigned long long>(r["seed"].get<std::uint64_t>()), r["travelled_m_mean"].get<double>(),
-                r["error_pct_mean"].get<double>(), r["error_pct_std"].get<double>(), r["error_pct_median"].get<double>());
+                r["error_pct_mean"].get<double>(), r["error_pct_std"].get<double>(), r["error_pct_median"].get<double>(),
+                r["nees_mean"].get<double>(), r["nees_median"].get<double>(), r["nees_per_axis_mean"][0].get<double>(),
+                r["nees_per_axis_mean"][1].get<double>(), r["nees_per_axis_mean"][2].get<double>(), r["nees_per_axis_mean"][3].get<double>(),
+                r["nees_per_axis_mean"][4].get<double>(), r["nees_per_axis_mean"][5].get<double>());
   return line;
 }
 
@@ -149,10 +172,14 @@ nlohmann::json runMissionsExperiment(const MissionsExperimentOptions& o,
       progress(n, static_cast<int>(pairs.size()), s);
     }
   });
-  int reached = 0, collisions = 0, tipovers = 0;
-  std::vector<double> err, ratio, wall, odo;
+  int reached = 0, collisions = 0, tipovers = 0, within_0_5 = 0, within_1 = 0, within_2 = 0;
+  std::vector<double> err, ratio, wall, odo, heading;
   for (const auto& s : results) {
     reached += s.value("reached", false);
+    within_0_5 += s.value("within_0_5_m", false);
+    within_1 += s.value("within_1_m", false);
+    within_2 += s.value("within_2_m", false);
+    if (s.contains("final_heading_error_deg")) heading.push_back(s["final_heading_error_deg"].get<double>());
     collisions += s.value("collisions", 0);
     tipovers += s.value("tipovers", 0);
     if (s.contains("final_error_m")) err.push_back(s["final_error_m"].get<double>());
@@ -162,7 +189,12 @@ nlohmann::json runMissionsExperiment(const MissionsExperimentOptions& o,
   }
   return {{"seed", o.seed}, {"world", o.dem_file.empty() ? "met" : o.dem_file}, {"count", results.size()},
           {"reached", reached}, {"success_rate", double(reached) / results.size()}, {"collisions", collisions}, {"tipovers", tipovers},
-          {"final_error_m_mean", stats(err).mean}, {"final_error_m_median", stats(err).median},
+          {"within_0_5_m", within_0_5}, {"within_1_m", within_1}, {"within_2_m", within_2},
+          {"success_rate_0_5_m", double(within_0_5) / results.size()}, {"success_rate_1_m", double(within_1) / results.size()},
+          {"success_rate_2_m", double(within_2) / results.size()},
+          {"final_error_m_mean", stats(err).mean}, {"final_error_m_median", stats(err).median}, {"final_error_m_p95", stats(err).p95},
+          {"final_error_m_max", err.empty() ? 0.0 : *std::max_element(err.begin(), err.end())},
+          {"final_heading_error_deg_mean", stats(heading).mean}, {"final_heading_error_deg_p95", stats(heading).p95},
           {"travelled_over_straight_mean", stats(ratio).mean}, {"odometry_error_pct_mean", stats(odo).mean},
           {"wall_time_s_median", stats(wall).median}, {"wall_time_s_mean", stats(wall).mean}, {"missions", results}};
 }
@@ -177,6 +209,16 @@ std::string formatMissionsExperiment(const nlohmann::json& r) {
                 r["reached"].get<int>(), 100 * r["success_rate"].get<double>(), r["collisions"].get<int>(), r["tipovers"].get<int>(),
                 r["final_error_m_mean"].get<double>(), r["final_error_m_median"].get<double>(), r["travelled_over_straight_mean"].get<double>(),
                 r["odometry_error_pct_mean"].get<double>(), r["wall_time_s_median"].get<double>());
+  s << line;
+  const int n = r["count"].get<int>();
+  std::snprintf(line, sizeof line,
+                "  true final position within 0.5 m of the goal: %d/%d (%.0f %%); within 1 m: %d/%d (%.0f %%); within 2 m: %d/%d (%.0f %%)\n"
+                "  final error: mean %.2f m, median %.2f m, 95th percentile %.2f m, max %.2f m; heading error mean %.2f deg (p95 %.2f deg)\n",
+                r["within_0_5_m"].get<int>(), n, 100 * r["success_rate_0_5_m"].get<double>(), r["within_1_m"].get<int>(), n,
+                100 * r["success_rate_1_m"].get<double>(), r["within_2_m"].get<int>(), n, 100 * r["success_rate_2_m"].get<double>(),
+                r["final_error_m_mean"].get<double>(), r["final_error_m_median"].get<double>(), r["final_error_m_p95"].get<double>(),
+                r["final_error_m_max"].get<double>(), r["final_heading_error_deg_mean"].get<double>(),
+                r["final_heading_error_deg_p95"].get<double>());
   s << line;
   for (const auto& m : r["missions"]) {
     if (m.value("reached", false)) continue;

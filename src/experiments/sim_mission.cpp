@@ -26,9 +26,20 @@ SimMissionResult runSimulatedMission(const sim::World& world, const spatial::Ray
   const double odo_error = (est - truth).head<2>().norm();
   const double allowed = o.reach_tolerance_m + o.reach_drift_fraction * travelled;
   const bool reached = r.mission.arrived && final_error <= allowed;
+  // Heading: the estimate's yaw against the true yaw, wrapped to [0, 180] degrees.
+  const double yaw_true = rollPitchYaw(rover.truePose().linear()).z();
+  const double yaw_est = rollPitchYaw(r.mission.final_estimate.linear()).z();
+  const double heading_error_deg = std::abs(wrapPi(yaw_est - yaw_true)) * 180 / M_PI;
+  const Matrix6& cov = r.mission.final_estimate_with_covariance.covariance;
   r.summary = {{"reached", reached},
+               {"within_0_5_m", final_error <= 0.5},
+               {"within_1_m", final_error <= 1.0},
+               {"within_2_m", final_error <= 2.0},
+               {"final_heading_error_deg", heading_error_deg},
                {"arrived_by_estimate", r.mission.arrived},
                {"outcome", r.mission.outcome},
+               {"outcome_code", navigation::outcomeName(r.mission.status)},
+               {"odometry_sigma_xy_m", std::sqrt(std::max(0.0, cov(0, 0) + cov(1, 1)))},
                {"from", {from.x(), from.y()}},
                {"to", {to.x(), to.y()}},
                {"final_error_m", final_error},
@@ -69,7 +80,9 @@ nlohmann::json missionJson(const SimMissionResult& r) {
                          {"plan_nodes_expanded", c.plan.stats.nodes_expanded},
                          {"local_path", report::pointsToJson(c.plan.waypoints)},
                          {"spline", report::pointsToJson(c.plan.spline)},
-                         {"outcome", leg.outcome}});
+                         {"outcome", leg.outcome},
+                         {"outcome_code", navigation::outcomeName(leg.status)},
+                         {"map_id", leg.map_id}});
   }
   j["travelled_true"] = report::pointsToJson(r.true_track);
   j["odometry_track"] = report::pointsToJson(r.mission.odometry_track);

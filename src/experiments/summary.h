@@ -8,10 +8,11 @@
 namespace itmnav::experiments {
 
 struct Stats {
-  double mean = 0, std = 0, median = 0;
+  double mean = 0, std = 0, median = 0, p95 = 0;
 };
 
-/// Mean, sample standard deviation and median; zeros for an empty list.
+/// Mean, sample standard deviation, median and 95th percentile (linear between the order
+/// statistics, as numpy's default); zeros for an empty list.
 inline Stats stats(std::vector<double> v) {
   Stats s;
   if (v.empty()) return s;
@@ -21,6 +22,9 @@ inline Stats stats(std::vector<double> v) {
   s.std = v.size() > 1 ? std::sqrt(s.std / double(v.size() - 1)) : 0.0;
   std::sort(v.begin(), v.end());
   s.median = v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
+  const double rank = 0.95 * double(v.size() - 1);
+  const std::size_t lo = static_cast<std::size_t>(std::floor(rank)), hi = std::min(lo + 1, v.size() - 1);
+  s.p95 = v[lo] + (rank - double(lo)) * (v[hi] - v[lo]);
   return s;
 }
 

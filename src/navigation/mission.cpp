@@ -3,7 +3,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
-#include <memory>
+#include <optional>
 
 #include "itmnav/core/planar.h"
 #include "itmnav/terrain/dem_mesh.h"
@@ -16,153 +16,245 @@ MissionOptions::MissionOptions() {
   global.start_snap_radius_m = 3.0;
 }
 
+const char* outcomeName(LegOutcome o) {
+  switch (o) {
+    case LegOutcome::goal_reached: return "goal_reached";
+    case LegOutcome::waypoint_reached: return "waypoint_reached";
+    case LegOutcome::rescan: return "rescan";
+    case LegOutcome::timeout: return "timeout";
+    case LegOutcome::safety_stop: return "safety_stop";
+    case LegOutcome::no_waypoint: return "no_waypoint";
+  }
+  return "?";
+}
+
+const char* outcomeName(MissionOutcome o) {
+  switch (o) {
+    case MissionOutcome::arrived: return "arrived";
+    case MissionOutcome::arrived_nearest_safe: return "arrived_nearest_safe";
+    case MissionOutcome::arrived_as_close_as_safe: return "arrived_as_close_as_safe";
+    case MissionOutcome::no_global_path: return "no_global_path";
+    case MissionOutcome::safety_stop: return "safety_stop";
+    case MissionOutcome::no_waypoint: return "no_waypoint";
+    case MissionOutcome::leg_limit: return "leg_limit";
+  }
+  return "?";
+}
+
 planning::PlannerOptions globalPlannerOptions(const MissionOptions& o) {
   planning::PlannerOptions g = o.global;
   g.rover.slope_max_deg = std::min(g.rover.slope_max_deg, std::max(o.local.rover.theta_max_deg, -o.local.rover.theta_min_deg));
   return g;
 }
 
-MissionResult runMission(RoverInterface& rover, const Dem& global_map, const Pose& initial, const Point& goal,
-                         const MissionOptions& o, const std::function<void(const Leg&)>& on_leg) {
-  MissionResult m;
-  // Local plans are made in the frame of the leg's scan and driven on odometry, which drifts
-  // ~2 % of the way before the next scan: the footprint is widened by that much.
-  planning::PlannerOptions local = o.local;
-  local.rover.footprint_radius_m += o.drift_margin_m;
-  estimation::OdometryOptions odo_options = o.odometry;
-  odo_options.track_m = rover.trackWidth();
-  estimation::Odometry odometry(initial, rover.read(), odo_options);
-  m.odometry_track.push_back(odometry.pose().translation());
+namespace {
 
-  // Global path (§6): the global map as an ITM, the fast distance-and-slope cost.
-  const terrain::Itm global_itm = terrain::buildItm(terrain::demToMesh(global_map));
-  m.global_plan = planning::plan(global_itm, initial.translation(), goal, globalPlannerOptions(o));
-  if (m.global_plan.status != planning::PlanStatus::ok) {
-    m.outcome = std::string("no global path: ") + m.global_plan.message;
-    return m;
+/// One mission, step by step: the global path once, then per leg: rest and locate, check for
+/// arrival, scan and mesh, choose the way-point, drive.
+class MissionRun {
+ public:
+  MissionRun(RoverInterface& rover, estimation::PoseSource& pose, MapStore& maps, const Dem& global_map, const Point& goal,
+             const MissionOptions& o)
+      : rover_(rover), pose_(pose), maps_(maps), global_map_(global_map), goal_(goal), o_(o), local_(o.local) {
+    // Local plans are made in the frame of the leg's scan and driven on odometry, which drifts
+    // ~2 % of the way before the next scan: the footprint is widened by that much.
+    local_.rover.footprint_radius_m += o.drift_margin_m;
   }
-  // The global map's cost-to-goal, for detours when the global path cannot be followed.
-  planning::PlanningContext global_context(global_itm, globalPlannerOptions(o));
-  const int goal_cell = global_context.locator.locate(goal.x(), goal.y());
-  std::vector<double> to_goal;
-  if (goal_cell >= 0) to_goal = planning::costToGoal(global_itm, *global_context.cost, goal_cell);
-  GlobalKnowledge knowledge;
-  knowledge.known = [&](double x, double y) { return std::isfinite(global_map.heightAt(x, y)); };
-  knowledge.cost_to_goal = [&](double x, double y) {
-    const int c = global_context.locator.locate(x, y);
-    return c >= 0 && !to_goal.empty() ? to_goal[c] : std::numeric_limits<double>::infinity();
-  };
-  std::vector<Point> global_path = m.global_plan.waypoints;
-  global_path.back() = Point(goal.x(), goal.y(), global_path.back().z());
-  std::size_t progress = 0;
-  std::unique_ptr<terrain::Itm> previous_itm;
 
-  for (int leg_index = 0; leg_index < o.max_legs; ++leg_index) {
-    if (const auto why = rover.halted()) {
-      m.outcome = "safety stop: " + *why;
-      break;
+  MissionResult run(const std::function<void(const Leg&)>& on_leg) {
+    m_.odometry_track.push_back(pose_.pose().translation());
+    if (planGlobalPath()) {
+      for (int leg_index = 0; leg_index < o_.max_legs && !finished_; ++leg_index) runLeg(leg_index, on_leg);
     }
+    if (!finished_) finish(MissionOutcome::leg_limit, "leg limit reached");
+    m_.final_estimate_with_covariance = pose_.estimate();
+    m_.final_estimate = m_.final_estimate_with_covariance.pose;
+    m_.odometry_distance_m = pose_.distance();
+    return std::move(m_);
+  }
+
+ private:
+  void finish(MissionOutcome status, std::string message) {
+    m_.status = status;
+    m_.outcome = std::move(message);
+    m_.arrived = status == MissionOutcome::arrived || status == MissionOutcome::arrived_nearest_safe ||
+                 status == MissionOutcome::arrived_as_close_as_safe;
+    finished_ = true;
+  }
+
+  /// §6: the global map as an ITM, the fast distance-and-slope cost; its cost-to-goal guides
+  /// detours when the global path cannot be followed.
+  bool planGlobalPath() {
+    global_itm_ = terrain::buildItm(terrain::demToMesh(global_map_));
+    m_.global_plan = planning::plan(global_itm_, pose_.pose().translation(), goal_, globalPlannerOptions(o_));
+    if (m_.global_plan.status != planning::PlanStatus::ok) {
+      finish(MissionOutcome::no_global_path, std::string("no global path: ") + m_.global_plan.message);
+      return false;
+    }
+    global_context_.emplace(global_itm_, globalPlannerOptions(o_));
+    const int goal_cell = global_context_->locator.locate(goal_.x(), goal_.y());
+    if (goal_cell >= 0) to_goal_ = planning::costToGoal(global_itm_, *global_context_->cost, goal_cell);
+    knowledge_.known = [this](double x, double y) { return std::isfinite(global_map_.heightAt(x, y)); };
+    knowledge_.cost_to_goal = [this](double x, double y) {
+      const int c = global_context_->locator.locate(x, y);
+      return c >= 0 && !to_goal_.empty() ? to_goal_[c] : std::numeric_limits<double>::infinity();
+    };
+    global_path_ = m_.global_plan.waypoints;
+    global_path_.back() = Point(goal_.x(), goal_.y(), global_path_.back().z());
+    return true;
+  }
+
+  void runLeg(int leg_index, const std::function<void(const Leg&)>& on_leg) {
+    if (const auto why = rover_.halted()) return finish(MissionOutcome::safety_stop, "safety stop: " + *why);
     Leg leg;
     leg.index = leg_index;
-    rover.rest(o.rest_s);
-    odometry.update(rover.read());
-    const Pose est = odometry.pose();
+    rover_.rest(o_.rest_s);
+    pose_.update(rover_.read());
+    const Pose est = pose_.pose();
     leg.start_estimate = est.translation();
-    if (xyDistance(est.translation(), goal) <= o.goal_tolerance_m) {
-      m.arrived = true;
-      m.outcome = "arrived";
-      break;
-    }
-    // The goal itself was off limits and the last leg reached the nearest safe cell to it.
-    if (!m.legs.empty() && m.legs.back().choice.to_goal && m.legs.back().outcome == "goal reached" &&
-        xyDistance(est.translation(), m.legs.back().choice.waypoint) <= o.goal_tolerance_m) {
-      m.arrived = true;
-      m.outcome = "arrived at the nearest safe cell to the goal";
-      break;
-    }
-    // Scan -> ITM, placed with the estimated pose.
-    PolarScan scan = rover.scan();
-    scan.sensor_pose = est * rover.sensorMount();
-    leg.scan_returns = scan.samples.size();
-    const auto t0 = std::chrono::steady_clock::now();
-    const terrain::ItmPipelineResult built = terrain::buildItmFromScan(scan, o.itm);
-    const terrain::Itm itm = terrain::buildItm(terrain::worldFrameMesh(built.decimated));
-    leg.itm_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-    leg.itm_triangles = itm.cellCount();
-    // Way-point and local plan. When this scan offers none (the goal or the way ahead in the
-    // blind spot under the mast, say), the previous scan, which saw this spot from afar, may.
-    planning::PlanningContext context(itm, local);
-    std::size_t progress_before = progress;
-    leg.choice = chooseWaypoint(context, global_path, est.translation(), goal, o.segmentation, &progress, knowledge);
-    if (!leg.choice.found && previous_itm) {
-      planning::PlanningContext earlier(*previous_itm, local);
-      std::size_t p = progress_before;
-      WaypointChoice again = chooseWaypoint(earlier, global_path, est.translation(), goal, o.segmentation, &p, knowledge);
-      if (again.found) {
-        again.message = "planned on the previous scan's ITM";
-        leg.choice = std::move(again);
-        progress = p;
-      }
-    }
-    if (o.keep_itms) leg.itm = itm.mesh;
-    if (!leg.choice.found && xyDistance(est.translation(), goal) <= o.segmentation.search_radius_m + o.goal_tolerance_m) {
-      m.arrived = true;  // nothing the rover may stand on lies closer to the goal
-      m.outcome = "arrived as close as is safe";
-      break;
+    if (checkArrival(est)) return;
+    scanAndMesh(leg, est);
+    chooseLeg(leg, est);
+    if (!leg.choice.found && xyDistance(est.translation(), goal_) <= o_.near_goal_radius_m) {
+      return finish(MissionOutcome::arrived_as_close_as_safe, "arrived as close as is safe");  // nothing the rover may stand on lies closer
     }
     if (!leg.choice.found) {
+      leg.status = LegOutcome::no_waypoint;
       leg.outcome = leg.choice.message;
-      m.outcome = "stopped: " + leg.choice.message;
-      m.legs.push_back(std::move(leg));
-      if (on_leg) on_leg(m.legs.back());
-      break;
+      finish(MissionOutcome::no_waypoint, "stopped: " + leg.choice.message);
+      return record(std::move(leg), on_leg);
     }
-    // Drive the spline, open loop between scans (odometry only). A start snapped out of the
-    // blind spot is driven to first: following the spline from afar cuts the corner towards the
-    // look-ahead target, off the cells whose footprints the plan checked (a rover 0.9 m from its
-    // snapped start clipped a rock 0.5 m beside the path that way).
+    drive(leg, est);
+    record(std::move(leg), on_leg);
+    if (const auto why = rover_.halted()) finish(MissionOutcome::safety_stop, "safety stop: " + *why);
+  }
+
+  void record(Leg leg, const std::function<void(const Leg&)>& on_leg) {
+    m_.legs.push_back(std::move(leg));
+    if (on_leg) on_leg(m_.legs.back());
+  }
+
+  bool checkArrival(const Pose& est) {
+    if (xyDistance(est.translation(), goal_) <= o_.goal_tolerance_m) {
+      finish(MissionOutcome::arrived, "arrived");
+      return true;
+    }
+    // The goal itself was off limits and the last leg reached the nearest safe cell to it.
+    if (!m_.legs.empty() && m_.legs.back().choice.to_goal && m_.legs.back().status == LegOutcome::goal_reached &&
+        xyDistance(est.translation(), m_.legs.back().choice.waypoint) <= o_.goal_tolerance_m) {
+      finish(MissionOutcome::arrived_nearest_safe, "arrived at the nearest safe cell to the goal");
+      return true;
+    }
+    return false;
+  }
+
+  /// Scan -> ITM, kept in the sensor frame and placed with the estimated pose.
+  void scanAndMesh(Leg& leg, const Pose& est) {
+    PolarScan scan = rover_.scan();
+    scan.sensor_pose = est * rover_.sensorMount();
+    leg.scan_returns = scan.samples.size();
+    const auto t0 = std::chrono::steady_clock::now();
+    terrain::ItmPipelineResult built = terrain::buildItmFromScan(scan, o_.itm);
+    leg.map_id = maps_.add(std::move(built.decimated.mesh), built.decimated.sensor_pose);
+    leg.itm_triangles = maps_.worldItm(leg.map_id).cellCount();
+    leg.itm_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    if (o_.keep_itms) leg.map = maps_.map(leg.map_id);
+  }
+
+  /// The way-point and the local plan. When this scan offers none (the goal or the way ahead
+  /// in the blind spot under the mast, say), the newest earlier map covering the rover, which
+  /// saw this spot from afar, may.
+  void chooseLeg(Leg& leg, const Pose& est) {
+    planning::PlanningContext context(maps_.worldItm(leg.map_id), local_);
+    const std::size_t progress_before = progress_;
+    leg.choice = chooseWaypoint(context, global_path_, est.translation(), goal_, o_.segmentation, &progress_, knowledge_);
+    if (leg.choice.found) return;
+    for (int id : maps_.mapsCovering(est.translation().x(), est.translation().y(), local_.start_snap_radius_m)) {
+      if (id == leg.map_id) continue;
+      planning::PlanningContext earlier(maps_.worldItm(id), local_);
+      std::size_t p = progress_before;
+      WaypointChoice again = chooseWaypoint(earlier, global_path_, est.translation(), goal_, o_.segmentation, &p, knowledge_);
+      if (again.found) {
+        again.message = "planned on an earlier scan's ITM (map " + std::to_string(id) + ")";
+        leg.choice = std::move(again);
+        progress_ = p;
+      }
+      break;  // the newest earlier map only: older ones saw this place from further away
+    }
+  }
+
+  /// Drives the spline, open loop between scans (odometry only). A start snapped out of the
+  /// blind spot is driven to first: following the spline from afar cuts the corner towards the
+  /// look-ahead target, off the cells whose footprints the plan checked (a rover 0.9 m from its
+  /// snapped start clipped a rock 0.5 m beside the path that way).
+  void drive(Leg& leg, const Pose& est) {
     std::vector<Point> route = leg.choice.plan.spline;
     if (!route.empty() && xyDistance(est.translation(), route.front()) > 0.05) {
       const Point from = est.translation(), to = route.front();
-      const int steps = static_cast<int>(std::ceil(xyDistance(from, to) / local.spline_spacing_m));
+      const int steps = static_cast<int>(std::ceil(xyDistance(from, to) / local_.spline_spacing_m));
       for (int k = steps - 1; k >= 0; --k) route.insert(route.begin(), from + (to - from) * (double(k) / steps));
     }
-    PathFollower follower(route, o.controller);
+    PathFollower follower(route, o_.controller);
+    leg.status = LegOutcome::timeout;
     leg.outcome = "timeout";
-    const double distance_at_start = odometry.distance();
+    const double distance_at_start = pose_.distance();
     const double path_length = leg.choice.plan.stats.length_m;
-    for (double t = 0; t < o.max_leg_time_s; t += o.control_dt_s) {
-      const ControlCommand c = follower.update(odometry.pose());
+    for (double t = 0; t < o_.max_leg_time_s; t += o_.control_dt_s) {
+      const ControlCommand c = follower.update(pose_.pose());
       if (c.done) {
+        leg.status = leg.choice.to_goal ? LegOutcome::goal_reached : LegOutcome::waypoint_reached;
         leg.outcome = leg.choice.to_goal ? "goal reached" : "way-point reached";
         break;
       }
-      const double driven = odometry.distance() - distance_at_start;
-      if (o.max_drive_m > 0 && driven >= o.max_drive_m && path_length - driven > 1.0) {
-        leg.outcome = "re-scan after " + std::to_string(static_cast<int>(o.max_drive_m)) + " m";
+      const double driven = pose_.distance() - distance_at_start;
+      if (o_.max_drive_m > 0 && driven >= o_.max_drive_m && path_length - driven > 1.0) {
+        leg.status = LegOutcome::rescan;
+        leg.outcome = "re-scan after " + std::to_string(static_cast<int>(o_.max_drive_m)) + " m";
         break;
       }
-      rover.drive(c.v, c.omega, o.control_dt_s);
-      odometry.update(rover.read());
-      leg.driven_estimate.push_back(odometry.pose().translation());
-      m.odometry_track.push_back(odometry.pose().translation());
-      if (const auto why = rover.halted()) {
+      rover_.drive(c.v, c.omega, o_.control_dt_s);
+      pose_.update(rover_.read());
+      leg.driven_estimate.push_back(pose_.pose().translation());
+      m_.odometry_track.push_back(pose_.pose().translation());
+      if (const auto why = rover_.halted()) {
+        leg.status = LegOutcome::safety_stop;
         leg.outcome = "safety stop: " + *why;
         break;
       }
     }
-    previous_itm = std::make_unique<terrain::Itm>(itm);
-    m.legs.push_back(std::move(leg));
-    if (on_leg) on_leg(m.legs.back());
-    if (rover.halted()) {
-      m.outcome = "safety stop: " + *rover.halted();
-      break;
-    }
   }
-  if (m.outcome.empty()) m.outcome = "leg limit reached";
-  m.final_estimate = odometry.pose();
-  m.odometry_distance_m = odometry.distance();
-  return m;
+
+  RoverInterface& rover_;
+  estimation::PoseSource& pose_;
+  MapStore& maps_;
+  const Dem& global_map_;
+  const Point goal_;
+  const MissionOptions& o_;
+  planning::PlannerOptions local_;
+  terrain::Itm global_itm_;
+  std::optional<planning::PlanningContext> global_context_;
+  std::vector<double> to_goal_;
+  GlobalKnowledge knowledge_;
+  std::vector<Point> global_path_;
+  std::size_t progress_ = 0;
+  MissionResult m_;
+  bool finished_ = false;
+};
+
+}  // namespace
+
+MissionResult runMission(RoverInterface& rover, estimation::PoseSource& pose, MapStore& maps, const Dem& global_map,
+                         const Point& goal, const MissionOptions& options, const std::function<void(const Leg&)>& on_leg) {
+  return MissionRun(rover, pose, maps, global_map, goal, options).run(on_leg);
+}
+
+MissionResult runMission(RoverInterface& rover, const Dem& global_map, const Pose& initial, const Point& goal,
+                         const MissionOptions& options, const std::function<void(const Leg&)>& on_leg) {
+  estimation::OdometryOptions odo_options = options.odometry;
+  odo_options.track_m = rover.trackWidth();
+  estimation::Odometry odometry(initial, rover.read(), odo_options);
+  InMemoryMapStore maps;
+  return runMission(rover, odometry, maps, global_map, goal, options, on_leg);
 }
 
 }  // namespace itmnav::navigation

@@ -1,5 +1,7 @@
 #include "itmnav/terrain/polar_mesh.h"
 
+#include "itmnav/core/geometry.h"
+
 namespace itmnav::terrain {
 
 PolarMesh withTriangles(const PolarMesh& in, std::vector<Triangle> triangles) {
@@ -39,10 +41,6 @@ PolarMesh subsetTriangles(const PolarMesh& in, const std::vector<int>& keep) {
   return withTriangles(in, std::move(triangles));
 }
 
-TriangleMesh worldFrameMesh(const PolarMesh& m) {
-  TriangleMesh out = m.mesh;
-  for (auto& v : out.vertices) v = m.sensor_pose * v;
-  return out;
-}
+TriangleMesh worldFrameMesh(const PolarMesh& m) { return transformed(m.mesh, m.sensor_pose); }
 
 }  // namespace itmnav::terrain

@@ -17,6 +17,8 @@ double wrapTwoPi(double angle);
 double wrapPi(double angle);
 
 Bounds meshBounds(const TriangleMesh& mesh);
+/// A copy of `mesh` with its vertices moved by `pose` (attributes copied unchanged).
+TriangleMesh transformed(const TriangleMesh& mesh, const Pose& pose);
 /// Bounds of the scan's returns in the world frame.
 Bounds scanBounds(const PolarScan& scan);
 

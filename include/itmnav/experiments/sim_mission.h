@@ -28,7 +28,10 @@ struct SimMissionOptions {
 struct SimMissionResult {
   navigation::MissionResult mission;
   std::vector<Point> true_track;
-  nlohmann::json summary;  ///< reached, final_error_m, distance_travelled_m, n_scans, collisions, tipovers, ...
+  /// reached, within_0_5_m / within_1_m / within_2_m (true final xy distance to the goal, arrived
+  /// or not), final_heading_error_deg, final_error_m, distance_travelled_m, n_scans, collisions,
+  /// tipovers, odometry_error_m, ...
+  nlohmann::json summary;
 };
 
 /// Start heading: towards the goal. `on_leg` gets each leg and the rover's true pose.

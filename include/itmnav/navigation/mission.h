@@ -10,6 +10,8 @@
 #include "itmnav/core/dem.h"
 #include "itmnav/core/rover_interface.h"
 #include "itmnav/estimation/odometry.h"
+#include "itmnav/estimation/pose_source.h"
+#include "itmnav/navigation/map_store.h"
 #include "itmnav/navigation/path_follower.h"
 #include "itmnav/navigation/segmentation.h"
 #include "itmnav/terrain/scan_to_itm.h"
@@ -24,6 +26,10 @@ struct MissionOptions {
   ControllerOptions controller;
   estimation::OdometryOptions odometry;
   double goal_tolerance_m = 0.5;            ///< the executive stops when its estimate is this close
+  /// When no cell near the goal may be stood on (the goal on a rock, say), the executive stops
+  /// once its estimate is this close: "arrived as close as is safe". The default is the
+  /// way-point search radius (1.0 m) plus `goal_tolerance_m`.
+  double near_goal_radius_m = 1.5;
   int max_legs = 60;
   double control_dt_s = 0.1;
   double max_leg_time_s = 180;
@@ -35,10 +41,22 @@ struct MissionOptions {
   /// `max_drive_m`), and a rover turning in place at a re-scan stop 0.6 m from a 26 cm rock,
   /// 0.75 m away in its plan, clipped it (its body reaches 0.42 m from its centre).
   double drift_margin_m = 0.1;
-  bool keep_itms = true;                    ///< keep each leg's ITM (world frame) in the result
+  bool keep_itms = true;                    ///< keep each leg's map (sensor frame + pose) in the result
 
   MissionOptions();
 };
+
+/// How a leg ended.
+enum class LegOutcome { goal_reached, waypoint_reached, rescan, timeout, safety_stop, no_waypoint };
+/// How a mission ended. The `arrived*` outcomes are the executive's belief (its estimate).
+enum class MissionOutcome {
+  arrived,                   ///< the estimate within goal_tolerance_m of the goal
+  arrived_nearest_safe,      ///< the goal was off limits; at the nearest cell the rover may stand on
+  arrived_as_close_as_safe,  ///< no way-point left, within near_goal_radius_m of the goal
+  no_global_path, safety_stop, no_waypoint, leg_limit
+};
+const char* outcomeName(LegOutcome outcome);
+const char* outcomeName(MissionOutcome outcome);
 
 struct Leg {
   int index = 0;
@@ -46,28 +64,38 @@ struct Leg {
   WaypointChoice choice;
   std::size_t scan_returns = 0, itm_triangles = 0;
   double itm_ms = 0;
-  TriangleMesh itm;                    ///< world frame (estimated pose), when kept
+  int map_id = -1;                     ///< this leg's map in the mission's MapStore
+  LocalMap map;                        ///< a copy (sensor frame + pose), when kept
   std::vector<Point> driven_estimate;  ///< odometry during the leg
-  std::string outcome;                 ///< "arrived", "way-point reached", "timeout", or the halt reason
+  LegOutcome status = LegOutcome::timeout;
+  std::string outcome;                 ///< "goal reached", "way-point reached", "timeout", "re-scan after N m", or the halt reason
 };
 
 struct MissionResult {
   bool arrived = false;                ///< the executive believes it is at the goal
-  std::string outcome;
+  MissionOutcome status = MissionOutcome::leg_limit;
+  std::string outcome;                 ///< in words, with the reason
   planning::PlanResult global_plan;
   std::vector<Leg> legs;
   std::vector<Point> odometry_track;
   double odometry_distance_m = 0;
   Pose final_estimate = Pose::Identity();
+  PoseWithCovariance final_estimate_with_covariance;
 };
 
 /// The global planner's options: `global`, with the acceptable slope no steeper than the
 /// rover's climb limit (a global path the local planner would refuse is no guide).
 planning::PlannerOptions globalPlannerOptions(const MissionOptions& options);
 
-/// Runs a mission from `initial` (the rover's known start pose) to `goal` over `global_map`.
-/// `on_leg` (optional) is called after each leg.
+/// Runs a mission from `initial` (the rover's known start pose) to `goal` over `global_map`,
+/// on odometry. `on_leg` (optional) is called after each leg.
 MissionResult runMission(RoverInterface& rover, const Dem& global_map, const Pose& initial, const Point& goal,
                          const MissionOptions& options = {}, const std::function<void(const Leg&)>& on_leg = {});
+
+/// The same with the pose taken from `pose` (already started at the rover's pose) and the
+/// maps kept in `maps` (which may hold earlier maps: those covering the rover are fall-backs).
+MissionResult runMission(RoverInterface& rover, estimation::PoseSource& pose, MapStore& maps, const Dem& global_map,
+                         const Point& goal, const MissionOptions& options = {},
+                         const std::function<void(const Leg&)>& on_leg = {});
 
 }  // namespace itmnav::navigation
