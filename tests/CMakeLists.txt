@@ -23,6 +23,8 @@ add_executable(itmnav_tests
   planning_shortcuts_test.cpp
   planning_cli_test.cpp
   navigation_test.cpp
+  navigation_executive_test.cpp
+  estimation_odometry_test.cpp
 )
 target_link_libraries(itmnav_tests PRIVATE itmnav::itmnav GTest::gtest TBB::tbb)
 target_compile_definitions(itmnav_tests PRIVATE

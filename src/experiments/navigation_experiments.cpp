@@ -58,7 +58,7 @@ nlohmann::json runOdometryExperiment(const OdometryExperimentOptions& o) {
       for (double s = 0; s < perimeter && ok; s += 0.5) {
         const double px = s < w ? x + s : s < w + h ? x + w : s < 2 * w + h ? x + w - (s - w - h) : x;
         const double py = s < w ? y : s < w + h ? y + (s - w) : s < 2 * w + h ? y + h : y + h - (s - 2 * w - h);
-        ok = goodSpot(world, caster, px, py, 0.0);
+        ok = goodSpot(world, caster, px, py, 0.35);  // no rock under the wheels: the rover would stall on it
       }
       if (ok) break;
     }
@@ -66,6 +66,7 @@ nlohmann::json runOdometryExperiment(const OdometryExperimentOptions& o) {
     ro.seed = rng.next();
     ro.ground_clearance_m = 1e9;  // the loop is blind: this measures odometry, not obstacle avoidance
     sim::SimulatedRover rover(world, caster, sim::sensorPreset("sick360"), x, y, 0.0, ro);
+    rover.rest(1.0);  // as before every leg of a mission: level, compass, gyro bias
     estimation::OdometryOptions oo = o.odometry;
     oo.track_m = rover.trackWidth();
     estimation::Odometry odo(makePose(rover.truePose().translation(), 0.0), rover.read(), oo);

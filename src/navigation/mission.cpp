@@ -154,6 +154,11 @@ class MissionRun {
     scan.sensor_pose = est * rover_.sensorMount();
     leg.scan_returns = scan.samples.size();
     const auto t0 = std::chrono::steady_clock::now();
+    if (scan.samples.size() < 3) {  // nothing to mesh (a blind sensor, a fault): an empty map
+      leg.map_id = maps_.add(TriangleMesh{}, scan.sensor_pose);
+      leg.itm_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+      return;
+    }
     terrain::ItmPipelineResult built = terrain::buildItmFromScan(scan, o_.itm);
     leg.map_id = maps_.add(std::move(built.decimated.mesh), built.decimated.sensor_pose);
     leg.itm_triangles = maps_.worldItm(leg.map_id).cellCount();
@@ -165,10 +170,14 @@ class MissionRun {
   /// in the blind spot under the mast, say), the newest earlier map covering the rover, which
   /// saw this spot from afar, may.
   void chooseLeg(Leg& leg, const Pose& est) {
-    planning::PlanningContext context(maps_.worldItm(leg.map_id), local_);
     const std::size_t progress_before = progress_;
-    leg.choice = chooseWaypoint(context, global_path_, est.translation(), goal_, o_.segmentation, &progress_, knowledge_);
-    if (leg.choice.found) return;
+    if (maps_.map(leg.map_id).mesh.triangles.empty()) {
+      leg.choice.message = "the scan has no returns to mesh";
+    } else {
+      planning::PlanningContext context(maps_.worldItm(leg.map_id), local_);
+      leg.choice = chooseWaypoint(context, global_path_, est.translation(), goal_, o_.segmentation, &progress_, knowledge_);
+      if (leg.choice.found) return;
+    }
     for (int id : maps_.mapsCovering(est.translation().x(), est.translation().y(), local_.start_snap_radius_m)) {
       if (id == leg.map_id) continue;
       planning::PlanningContext earlier(maps_.worldItm(id), local_);

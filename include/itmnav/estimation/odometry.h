@@ -19,14 +19,14 @@
 namespace itmnav::estimation {
 
 struct OdometryNoise {
-  double sigma_along = 0.035;        ///< m / sqrt(m): along-track (slip), random walk per metre
-  double sigma_lateral = 0.012;      ///< m / sqrt(m)
+  double sigma_along = 0.045;        ///< m / sqrt(m): along-track (slip), random walk per metre
+  double sigma_lateral = 0.017;      ///< m / sqrt(m)
   double sigma_vertical = 0.02;      ///< m / sqrt(m)
-  double sigma_tilt = 0.002;         ///< rad / sqrt(m): roll and pitch while driving
+  double sigma_tilt = 0.007;         ///< rad / sqrt(m): roll and pitch while driving
   double sigma_yaw_per_m = 0.002;    ///< rad / sqrt(m)
   double sigma_yaw_per_rad = 0.01;   ///< rad / sqrt(rad turned)
-  double level_sigma_rad = 0.003;    ///< roll and pitch after levelling at rest
-  double compass_sigma_rad = 0.012;  ///< yaw after the compass at rest
+  double level_sigma_rad = 0.0026;   ///< roll and pitch after levelling at rest
+  double compass_sigma_rad = 0.0095;  ///< yaw after the compass at rest
   double initial_sigma_m = 0.0;      ///< the start pose's position uncertainty
   double initial_sigma_rad = 0.0;    ///< ... and attitude
 };
