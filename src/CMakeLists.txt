@@ -46,7 +46,7 @@ itmnav_module(terrain
 itmnav_module(planning
   SOURCES planning/cell_locator.cpp planning/cost_models.cpp planning/footprint_grid.cpp
           planning/footprint_row_kernel.cpp planning/graph_search.cpp planning/clearance_map.cpp
-          planning/corridor.cpp planning/planner.cpp
+          planning/corridor.cpp planning/planner.cpp planning/rover.cpp
   PUBLIC itmnav::core itmnav::terrain
   PRIVATE fmt::fmt)
 # Finite inputs, any summation order (see the file): the row loops then vectorize.

@@ -55,6 +55,45 @@ TEST(Cli, BadInputIsOneLineAndNonZero) {
   EXPECT_NE(out.find("--at"), std::string::npos) << out;
 }
 
+TEST(Cli, ConfigReachesTheExecutiveTheSimulatorAndThePlanner) {
+  test::TempDir dir;
+  std::string out;
+  // rover_sim and odometry reach the odometry experiment: a noise-free rover has no drift.
+  test::writeText(dir.file("exact.yaml"), "rover_sim:\n  noise_free: true\nodometry:\n  compass_at_rest: true\n");
+  ASSERT_EQ(runCli("--config " + dir.file("exact.yaml") + " experiment odometry --runs 2 --seed 3 --out " + dir.file("o.json"), &out), 0)
+      << out;
+  const auto o = nlohmann::json::parse(test::readText(dir.file("o.json")));
+  EXPECT_LT(o["error_pct_mean"].get<double>(), 0.2) << out;
+  ASSERT_EQ(runCli("experiment odometry --runs 2 --seed 3 --out " + dir.file("o2.json"), &out), 0) << out;
+  EXPECT_GT(nlohmann::json::parse(test::readText(dir.file("o2.json")))["error_pct_mean"].get<double>(),
+            o["error_pct_mean"].get<double>());
+  // mission reaches the executive: one scan only, so an over-the-horizon goal is not reached.
+  test::writeText(dir.file("w.yaml"), "terrain:\n  cell_m: 0.2\n");
+  ASSERT_EQ(runCli("--config " + dir.file("w.yaml") + " terrain --preset met --seed 4 --out " + dir.file("w"), &out), 0) << out;
+  test::writeText(dir.file("one.yaml"), "mission:\n  max_legs: 1\ncontroller:\n  max_speed: 0.3\n");
+  EXPECT_EQ(runCli("--config " + dir.file("one.yaml") + " mission --world " + dir.file("w") + " --from 2,27 --to 57,3 --out " +
+                       dir.file("m"), &out), 4) << out;
+  const auto m = nlohmann::json::parse(test::readText(dir.file("m/mission.json")));
+  EXPECT_EQ(m["n_scans"], 1);
+  EXPECT_EQ(m["outcome_code"], "leg_limit");
+  // Wrong types, unknown names and out-of-range rovers name the file and the key.
+  const std::vector<std::pair<std::string, std::string>> bad = {
+      {"controller:\n  max_speed: fast\n", "controller.max_speed"},
+      {"planner:\n  smoothing: wiggly\n", "planner.smoothing"},
+      {"rover_sim:\n  slipperiness: 1\n", "rover_sim.slipperiness"},
+      {"odometry_noise:\n  sigma_along: [1]\n", "odometry_noise.sigma_along"},
+      {"mission:\n  keep_itms: maybe\n", "mission.keep_itms"},
+      {"rover:\n  theta_max_deg: 95\n", "theta_max_deg"},
+      {"navigation:\n  x: 1\n", "unknown section 'navigation'"}};
+  for (const auto& [yaml, key] : bad) {
+    test::writeText(dir.file("bad.yaml"), yaml);
+    EXPECT_EQ(runCli("--config " + dir.file("bad.yaml") + " mission --world " + dir.file("w") + " --from 2,27 --to 57,3 --out " +
+                         dir.file("m2"), &out), 1) << yaml;
+    EXPECT_NE(out.find(key), std::string::npos) << out;
+    EXPECT_NE(out.find("bad.yaml"), std::string::npos) << out;
+  }
+}
+
 TEST(Cli, ScanOutsideWorldKeepsExistingOutput) {
   test::TempDir dir;
   test::writeText(dir.file("cfg.yaml"), "terrain:\n  cell_m: 0.2\n");

@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "itmnav/core/errors.h"
 #include "itmnav/core/planar.h"
 #include "itmnav/planning/footprint_grid.h"
 #include "itmnav/planning/cell_locator.h"
@@ -410,6 +411,29 @@ TEST(PlanningSpline, StaysNearThePolylineAtSharpCorners) {
     worst = std::max(worst, best);
   }
   EXPECT_LT(worst, 0.15);
+}
+
+}  // namespace
+}  // namespace itmnav
+
+namespace itmnav {
+namespace {
+
+TEST(PlanningRover, AnOutOfRangeRoverIsRefusedByThePlannerNamingTheField) {
+  const terrain::Itm itm = test::heightFieldItm(20, 0.25, [](double, double) { return 0.0; });
+  planning::PlannerOptions o;
+  o.rover.theta_max_deg = 95;
+  try {
+    planning::PlanningContext context(itm, o);
+    FAIL() << "accepted theta_max_deg = 95";
+  } catch (const InvalidArgument& e) {
+    EXPECT_NE(std::string(e.what()).find("theta_max_deg"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("95"), std::string::npos) << e.what();
+  }
+  o.rover = planning::RoverModel();
+  o.rover.footprint_radius_m = 0;
+  EXPECT_THROW(planning::plan(itm, Point(1, 1, NAN), Point(3, 3, NAN), o), InvalidArgument);
+  EXPECT_NO_THROW(planning::validateRover(planning::RoverModel()));
 }
 
 }  // namespace

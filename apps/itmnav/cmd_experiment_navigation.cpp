@@ -26,6 +26,9 @@ void addNavigationExperiments(CLI::App* cmd, const GlobalOptions& global) {
     o.runs = a->runs;
     o.seed = a->seed;
     o.terrain = config.terrain;
+    o.rover = config.rover_sim;
+    o.controller = config.mission.controller;
+    o.odometry = config.mission.odometry;
     const auto start = std::chrono::steady_clock::now();
     const nlohmann::json r = experiments::runOdometryExperiment(o);
     finishExperiment(experiments::formatOdometryExperiment(r), r, a->out, start);

@@ -26,7 +26,7 @@ void addPlanningExperiments(CLI::App* cmd, const GlobalOptions& global) {
   pl->add_option("--cost", a->cost, "distance | slope | footprint (default)")->check(CLI::IsMember({"distance", "slope", "footprint"}));
   pl->add_option("--rover", a->rover, "Rover YAML")->check(CLI::ExistingFile);
   pl->add_option("--out", a->out, "Write the results as JSON");
-  pl->callback([a, &global] {
+  pl->callback([a, pl, &global] {
     const PipelineConfig config = loadConfig(global.config_file);
     experiments::PlanningExperimentOptions o;
     o.scans = a->scans;
@@ -34,8 +34,9 @@ void addPlanningExperiments(CLI::App* cmd, const GlobalOptions& global) {
     o.real_scans = a->real;
     o.terrain = config.terrain;
     o.pipeline = config.itm;
+    o.planner = config.mission.local;
     o.planner.rover = loadRover(a->rover, config.rover);
-    o.planner.cost = planning::parseCostKind(a->cost);
+    if (pl->count("--cost")) o.planner.cost = planning::parseCostKind(a->cost);
     std::printf("seed %llu\n", static_cast<unsigned long long>(o.seed));
     const auto start = std::chrono::steady_clock::now();
     const nlohmann::json r = experiments::runPlanningExperiment(o, [](int done, int total) {

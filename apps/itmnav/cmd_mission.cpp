@@ -10,10 +10,11 @@ namespace itmnav::cli {
 
 experiments::SimMissionOptions simMissionOptions(const PipelineConfig& config, const std::string& rover_file, std::uint64_t seed) {
   experiments::SimMissionOptions o;
-  o.mission.itm = config.itm;
+  o.mission = config.mission;
   o.mission.local.rover = loadRover(rover_file, config.rover);
   o.mission.global.rover = o.mission.local.rover;
   o.lidar = lidarOptions(config, "sick360");
+  o.rover = config.rover_sim;
   o.rover.seed = seed;
   return o;
 }
@@ -50,10 +51,10 @@ void addMissionCommand(CLI::App& app, const GlobalOptions& global) {
   cmd->add_option("--seed", a->seed, "Rover seed (slip, sensor noise, scan noise)");
   cmd->add_option("--rover", a->rover, "Rover YAML (planning model)")->check(CLI::ExistingFile);
   cmd->add_option("--max-legs", a->max_legs, "Give up after this many scans (default 60)");
-  cmd->callback([a, &global] {
+  cmd->callback([a, cmd, &global] {
     const PipelineConfig config = loadConfig(global.config_file);
     experiments::SimMissionOptions o = simMissionOptions(config, a->rover, a->seed);
-    o.mission.max_legs = a->max_legs;
+    if (cmd->count("--max-legs")) o.mission.max_legs = a->max_legs;
     const sim::World world = sim::readWorld(a->world);
     const Point from = parsePoint(a->from, "--from"), to = parsePoint(a->to, "--to");
     const int rc = runMissionCommand(world, from, to, a->out, o);

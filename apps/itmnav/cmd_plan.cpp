@@ -33,15 +33,18 @@ void addPlanCommand(CLI::App& app, const GlobalOptions& global) {
       ->check(CLI::ExistingFile);
   cmd->add_option("--snap-radius", args->snap, "A start on no good cell moves to the nearest one this close (default 2 m)");
   cmd->add_option("--time-limit-ms", args->time_limit_ms, "Stop the search after this long (default: none)");
-  cmd->callback([args, &global] {
+  cmd->callback([args, cmd, &global] {
     const PipelineConfig config = loadConfig(global.config_file);
-    planning::PlannerOptions o;
+    // The config's planner section, then the flags given on the command line over it.
+    planning::PlannerOptions o = config.mission.local;
     o.rover = loadRover(args->rover, config.rover);
-    o.cost = planning::parseCostKind(args->cost);
-    o.algorithm = planning::parseSearchAlgorithm(args->algorithm);
-    o.smoothing = planning::parseSmoothing(args->smoothing);
-    o.start_snap_radius_m = args->snap;
-    o.time_limit_ms = args->time_limit_ms;
+    if (cmd->count("--cost")) o.cost = planning::parseCostKind(args->cost);
+    if (cmd->count("--algorithm")) o.algorithm = planning::parseSearchAlgorithm(args->algorithm);
+    if (cmd->count("--smoothing")) o.smoothing = planning::parseSmoothing(args->smoothing);
+    if (cmd->count("--snap-radius")) o.start_snap_radius_m = args->snap;
+    if (cmd->count("--time-limit-ms")) o.time_limit_ms = args->time_limit_ms;
+    args->cost = planning::costKindName(o.cost);
+    args->algorithm = o.algorithm == planning::SearchAlgorithm::astar ? "astar" : "dijkstra";
     const Point from = parsePoint(args->from, "--from"), to = parsePoint(args->to, "--to");
     const terrain::Itm itm = terrain::buildItm(io::readPly(args->itm));
     const planning::PlanResult r = planning::plan(itm, from, to, o);

@@ -1,6 +1,8 @@
 #include "config.h"
 
+#include <algorithm>
 #include <set>
+#include <vector>
 
 #include "itmnav/core/errors.h"
 
@@ -21,7 +23,20 @@ class SectionBinder {
     try {
       value = node_[key].as<T>();
     } catch (const YAML::Exception&) {
-      fail(section_ + "." + key, std::is_same_v<T, std::string> ? "a string" : "a number");
+      fail(section_ + "." + key, std::is_same_v<T, std::string> ? "a string" : std::is_same_v<T, bool> ? "true or false" : "a number");
+    }
+  }
+  /// A named choice (an enum) read as a string and parsed by `parse`, which throws
+  /// InvalidArgument on an unknown name.
+  template <class E>
+  void choice(const char* key, E& value, E (*parse)(const std::string&)) {
+    std::string name;
+    field(key, name);
+    if (name.empty()) return;
+    try {
+      value = parse(name);
+    } catch (const InvalidArgument& e) {
+      fail(section_ + "." + key, e.what());
     }
   }
   void finish() const {
@@ -128,18 +143,109 @@ YAML::Node loadYaml(const std::string& path, const char* what) {
 }
 
 void checkRover(const planning::RoverModel& r, const std::string& file) {
-  auto need = [&](bool ok, const char* key, const char* expected) {
-    if (!ok) throw ConfigError(file + ": key '" + key + "': expected " + expected);
-  };
-  need(r.footprint_radius_m > 0, "footprint_radius_m", "a positive radius");
-  need(r.width_m > 0, "width_m", "a positive width");
-  need(r.theta_max_deg > 0 && r.theta_max_deg < 90, "theta_max_deg", "an angle in (0, 90)");
-  need(r.theta_min_deg < 0 && r.theta_min_deg > -90, "theta_min_deg", "an angle in (-90, 0)");
-  need(r.phi_max_deg > 0 && r.phi_max_deg < 90, "phi_max_deg", "an angle in (0, 90)");
-  need(r.delta_max_m > 0, "delta_max_m", "a positive height");
-  need(r.ka >= 0, "ka", "a non-negative factor");
-  need(r.slope_max_deg > 0 && r.slope_max_deg <= 90, "slope_max_deg", "an angle in (0, 90]");
-  need(r.slope_weight >= 0, "slope_weight", "a non-negative factor");
+  try {
+    planning::validateRover(r);
+  } catch (const InvalidArgument& e) {
+    throw ConfigError(file + ": " + e.what());
+  }
+}
+
+void bind(SectionBinder& b, planning::PlannerOptions& o) {  // all but the rover (its own section)
+  b.choice("cost", o.cost, &planning::parseCostKind);
+  b.choice("area_term", o.area_term, &planning::parseAreaTerm);
+  b.choice("algorithm", o.algorithm, &planning::parseSearchAlgorithm);
+  b.choice("smoothing", o.smoothing, &planning::parseSmoothing);
+  b.field("start_snap_radius_m", o.start_snap_radius_m);
+  b.field("start_snap_max_dz_m", o.start_snap_max_dz_m);
+  b.field("spline_spacing_m", o.spline_spacing_m);
+  b.field("time_limit_ms", o.time_limit_ms);
+  b.finish();
+}
+
+void bind(SectionBinder& b, navigation::SegmentationOptions& o) {
+  b.field("open_range_m", o.open_range_m);
+  b.field("cluttered_range_m", o.cluttered_range_m);
+  b.field("min_coverage", o.min_coverage);
+  b.field("coverage_inner_m", o.coverage_inner_m);
+  b.field("search_radius_m", o.search_radius_m);
+  b.field("step_back_m", o.step_back_m);
+  b.finish();
+}
+
+void bind(SectionBinder& b, navigation::ControllerOptions& o) {
+  b.field("k_rho", o.k_rho);
+  b.field("k_alpha", o.k_alpha);
+  b.field("k_beta", o.k_beta);
+  b.field("max_speed", o.max_speed);
+  b.field("uphill_boost", o.uphill_boost);
+  b.field("uphill_deg", o.uphill_deg);
+  b.field("max_turn_rate", o.max_turn_rate);
+  b.field("lookahead_m", o.lookahead_m);
+  b.field("turn_in_place_deg", o.turn_in_place_deg);
+  b.field("goal_tolerance_m", o.goal_tolerance_m);
+  b.finish();
+}
+
+void bind(SectionBinder& b, estimation::OdometryOptions& o) {  // track_m comes from the rover
+  b.field("use_gyro", o.use_gyro);
+  b.field("level_at_rest", o.level_at_rest);
+  b.field("compass_at_rest", o.compass_at_rest);
+  b.field("gyro_bias_at_rest", o.gyro_bias_at_rest);
+  b.finish();
+}
+
+void bind(SectionBinder& b, estimation::OdometryNoise& o) {
+  b.field("sigma_along", o.sigma_along);
+  b.field("sigma_lateral", o.sigma_lateral);
+  b.field("sigma_vertical", o.sigma_vertical);
+  b.field("sigma_tilt", o.sigma_tilt);
+  b.field("sigma_yaw_per_m", o.sigma_yaw_per_m);
+  b.field("sigma_yaw_per_rad", o.sigma_yaw_per_rad);
+  b.field("level_sigma_rad", o.level_sigma_rad);
+  b.field("compass_sigma_rad", o.compass_sigma_rad);
+  b.field("initial_sigma_m", o.initial_sigma_m);
+  b.field("initial_sigma_rad", o.initial_sigma_rad);
+  b.finish();
+}
+
+void bind(SectionBinder& b, navigation::MissionOptions& o) {  // the executive's own scalars
+  b.field("goal_tolerance_m", o.goal_tolerance_m);
+  b.field("near_goal_radius_m", o.near_goal_radius_m);
+  b.field("max_legs", o.max_legs);
+  b.field("control_dt_s", o.control_dt_s);
+  b.field("max_leg_time_s", o.max_leg_time_s);
+  b.field("rest_s", o.rest_s);
+  b.field("max_drive_m", o.max_drive_m);
+  b.field("drift_margin_m", o.drift_margin_m);
+  b.field("keep_itms", o.keep_itms);
+  b.finish();
+}
+
+void bind(SectionBinder& b, sim::RoverSimOptions& o) {
+  b.field("length_m", o.length_m);
+  b.field("width_m", o.width_m);
+  b.field("track_m", o.track_m);
+  b.field("ground_clearance_m", o.ground_clearance_m);
+  b.field("body_margin_m", o.body_margin_m);
+  b.field("max_speed", o.max_speed);
+  b.field("max_turn_rate", o.max_turn_rate);
+  b.field("slip_straight", o.slip_straight);
+  b.field("slip_per_slope", o.slip_per_slope);
+  b.field("slip_turn", o.slip_turn);
+  b.field("slip_noise", o.slip_noise);
+  b.field("gyro_bias_rad_s", o.gyro_bias_rad_s);
+  b.field("gyro_noise_rad_s", o.gyro_noise_rad_s);
+  b.field("accel_bias_m_s2", o.accel_bias_m_s2);
+  b.field("accel_noise_m_s2", o.accel_noise_m_s2);
+  b.field("compass_noise_rad", o.compass_noise_rad);
+  b.field("encoder_counts_per_m", o.encoder_counts_per_m);
+  b.field("rest_settle_s", o.rest_settle_s);
+  b.field("tip_roll_deg", o.tip_roll_deg);
+  b.field("tip_pitch_deg", o.tip_pitch_deg);
+  b.field("stuck_after_s", o.stuck_after_s);
+  b.field("max_climb_deg", o.max_climb_deg);
+  b.field("noise_free", o.noise_free);
+  b.finish();
 }
 
 }  // namespace
@@ -160,11 +266,15 @@ PipelineConfig loadConfig(const std::string& path) {
   YAML::Node root = loadYaml(path, "configuration file");  // non-const: a missing section reads as undefined
   if (root.IsNull()) return config;
   if (!root.IsMap()) throw ConfigError(path + ": expected a mapping of sections (terrain, lidar)");
+  static const std::vector<std::string> sections = {"terrain",    "lidar",   "triangulation", "filters",        "decimation",
+                                                     "rover",      "planner", "global_planner", "segmentation", "controller",
+                                                     "odometry",   "odometry_noise", "mission", "rover_sim"};
   for (const auto& kv : root) {
     const auto key = kv.first.as<std::string>();
-    static const std::set<std::string> sections = {"terrain", "lidar", "triangulation", "filters", "decimation", "rover"};
-    if (!sections.count(key)) {
-      throw ConfigError(path + ": unknown section '" + key + "': expected terrain, lidar, triangulation, filters, decimation or rover");
+    if (std::find(sections.begin(), sections.end(), key) == sections.end()) {
+      std::string list;
+      for (const auto& k : sections) list += (list.empty() ? "" : ", ") + k;
+      throw ConfigError(path + ": unknown section '" + key + "': expected one of " + list);
     }
   }
   SectionBinder terrain(root["terrain"], "terrain", path);
@@ -182,6 +292,23 @@ PipelineConfig loadConfig(const std::string& path) {
   SectionBinder rover(root["rover"], "rover", path);
   bind(rover, config.rover);
   checkRover(config.rover, path);
+  SectionBinder planner(root["planner"], "planner", path);
+  bind(planner, config.mission.local);
+  SectionBinder global_planner(root["global_planner"], "global_planner", path);
+  bind(global_planner, config.mission.global);
+  SectionBinder segmentation(root["segmentation"], "segmentation", path);
+  bind(segmentation, config.mission.segmentation);
+  SectionBinder controller(root["controller"], "controller", path);
+  bind(controller, config.mission.controller);
+  SectionBinder odometry(root["odometry"], "odometry", path);
+  bind(odometry, config.mission.odometry);
+  SectionBinder odometry_noise(root["odometry_noise"], "odometry_noise", path);
+  bind(odometry_noise, config.mission.odometry.noise);
+  SectionBinder mission(root["mission"], "mission", path);
+  bind(mission, config.mission);
+  SectionBinder rover_sim(root["rover_sim"], "rover_sim", path);
+  bind(rover_sim, config.rover_sim);
+  config.mission.itm = config.itm;
   return config;
 }
 

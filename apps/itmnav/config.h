@@ -6,6 +6,14 @@
 //   filters: { min_range_ratio: 0.8 }                                 # terrain::FilterOptions
 //   decimation: { max_error_m: 0.015, target_ratio: 0.95 }            # terrain::DecimationOptions
 //   rover:   { footprint_radius_m: 0.4, theta_max_deg: 20 }           # planning::RoverModel
+//   planner: { smoothing: greedy, start_snap_radius_m: 1.5 }          # planning::PlannerOptions (local; not its rover)
+//   global_planner: { cost: slope }                                   # planning::PlannerOptions (the mission's global path)
+//   segmentation: { open_range_m: 8 }                                 # navigation::SegmentationOptions
+//   controller: { max_speed: 0.3 }                                    # navigation::ControllerOptions
+//   odometry: { compass_at_rest: false }                              # estimation::OdometryOptions
+//   odometry_noise: { sigma_along: 0.05 }                             # estimation::OdometryNoise
+//   mission: { goal_tolerance_m: 0.3, max_drive_m: 4 }                # navigation::MissionOptions (its scalars)
+//   rover_sim: { slip_straight: 0.03, gyro_bias_rad_s: 0.001 }        # sim::RoverSimOptions (not its seed)
 //
 // Unknown sections or keys, and values of the wrong type, are ConfigErrors naming the file and key.
 #pragma once
@@ -15,7 +23,9 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "itmnav/navigation/mission.h"
 #include "itmnav/planning/rover.h"
+#include "itmnav/sim/rover_sim.h"
 #include "itmnav/sim/lidar.h"
 #include "itmnav/sim/terrain.h"
 #include "itmnav/terrain/scan_to_itm.h"
@@ -28,6 +38,11 @@ struct PipelineConfig {
   YAML::Node lidar;  ///< applied over the sensor preset chosen at run time
   terrain::ItmPipelineOptions itm;  ///< sections triangulation, filters, decimation
   planning::RoverModel rover;       ///< section rover
+  /// Sections planner, global_planner, segmentation, controller, odometry, odometry_noise and
+  /// mission; `itm` copied in. The rover model is applied by the command (a --rover file may
+  /// override it).
+  navigation::MissionOptions mission;
+  sim::RoverSimOptions rover_sim;   ///< section rover_sim
 };
 
 /// A rover file: a flat mapping of RoverModel keys applied over `rover`; returns `rover` when

@@ -111,7 +111,7 @@ const char* statusName(PlanStatus s) {
 }
 
 PlanningContext::PlanningContext(const terrain::Itm& itm_in, const PlannerOptions& o)
-    : itm(itm_in), options(o), locator(itm_in), clearance(itm_in, o.rover),
+    : itm(itm_in), options((validateRover(o.rover), o)), locator(itm_in), clearance(itm_in, o.rover),
       cost(std::make_unique<ClearedCost>(makeCostModel(o.cost, itm_in, o.rover, o.area_term), itm_in, clearance, o.rover.halfWidth())) {}
 
 PlanResult plan(const terrain::Itm& itm, const Point& from, const Point& to, const PlannerOptions& options,

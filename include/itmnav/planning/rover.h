@@ -26,4 +26,9 @@ struct RoverModel {
   double halfWidth() const { return 0.5 * width_m; }
 };
 
+/// Throws InvalidArgument naming the first field out of range ("rover model: key
+/// 'theta_max_deg': expected an angle in (0, 90), got 95"). The planner calls it on every
+/// context it builds.
+void validateRover(const RoverModel& rover);
+
 }  // namespace itmnav::planning
