@@ -92,6 +92,38 @@ TEST(Segmentation, DetourGoesToTheBestCellTheRoverCanReach) {
   EXPECT_EQ(w.plan.status, planning::PlanStatus::ok);
 }
 
+TEST(Segmentation, DetourReachIsJudgedInTheDirectionTheRoverDrives) {
+  // A 14-degree slope falling towards +x; the rover may descend 25 degrees but climb only 10.
+  // Unseen terrain covers the global path beyond the blind spot, so only the detour is left,
+  // and the cells the global map prefers lie downhill: reachable driving down, not up. A reach
+  // computed the other way round (cell -> rover, uphill) would find none.
+  const double g = std::tan(14 * M_PI / 180);
+  const terrain::Itm itm = test::heightFieldItm(
+      120, 0.25, [g](double x, double) { return -g * x; },
+      [](double x, double y) { return inDisc(x, y, 5, 15, 0.6) || (x > 5.6 && std::abs(y - 15) < 1.2); });
+  planning::PlannerOptions po;
+  po.rover.theta_max_deg = 10;
+  po.rover.theta_min_deg = -25;
+  planning::PlanningContext ctx(itm, po);
+  const std::vector<Point> path = {Point(5, 15, -g * 5), Point(28, 15, -g * 28)};
+  navigation::GlobalKnowledge global;
+  global.cost_to_goal = [](double x, double y) { return std::hypot(x - 28, y - 15); };
+  navigation::SegmentationOptions o;
+  o.search_radius_m = 0.3;
+  std::size_t progress = 0;
+  const auto w = navigation::chooseWaypoint(ctx, path, Point(5, 15, -g * 5), Point(28, 15, -g * 28), o, &progress, global);
+  ASSERT_TRUE(w.found) << w.message;
+  EXPECT_NE(w.message.find("detour"), std::string::npos) << w.message;
+  EXPECT_GT(w.waypoint.x(), 6.5);  // downhill, towards the goal
+  // The two reaches differ on this slope: from the rover's cell downhill is open, uphill not.
+  const int rover_cell = ctx.locator.locate(4.0, 15);
+  const int below = ctx.locator.locate(9.0, 17.5);
+  ASSERT_GE(rover_cell, 0);
+  ASSERT_GE(below, 0);
+  EXPECT_TRUE(std::isfinite(planning::costFromStart(itm, *ctx.cost, rover_cell)[below]));
+  EXPECT_FALSE(std::isfinite(planning::costToGoal(itm, *ctx.cost, rover_cell)[below]));
+}
+
 TEST(Segmentation, GoalInsideTheRangeIsPlannedDirectly) {
   const terrain::Itm itm = flatWith([](double x, double y) { return inDisc(x, y, 5, 15, 0.6); });
   planning::PlanningContext ctx(itm, {});

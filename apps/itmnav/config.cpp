@@ -169,6 +169,12 @@ void bind(SectionBinder& b, navigation::SegmentationOptions& o) {
   b.field("coverage_inner_m", o.coverage_inner_m);
   b.field("search_radius_m", o.search_radius_m);
   b.field("step_back_m", o.step_back_m);
+  b.field("min_leg_m", o.min_leg_m);
+  b.field("level_dz_m", o.level_dz_m);
+  b.field("detour_min_distance_m", o.detour_min_distance_m);
+  b.field("detour_spacing_m", o.detour_spacing_m);
+  b.field("detour_min_gain", o.detour_min_gain);
+  b.field("detour_max_plans", o.detour_max_plans);
   b.finish();
 }
 

@@ -85,53 +85,56 @@ int pickWaypointCell(planning::PlanningContext& ctx, const Point& at, double rad
   return best_level >= 0 ? best_level : best;
 }
 
-WaypointChoice chooseWaypoint(planning::PlanningContext& ctx, const std::vector<Point>& path, const Point& from,
-                              const Point& goal, const SegmentationOptions& o, std::size_t* progress,
-                              const GlobalKnowledge& global) {
-  WaypointChoice w;
-  w.coverage = scanCoverage(ctx.locator, from, o.coverage_inner_m, o.open_range_m, global.known);
-  w.range_m = w.coverage >= o.min_coverage ? o.open_range_m : o.cluttered_range_m;
-  // The goal inside the range: plan to it, or, when the rover may not stand on it, to the
-  // nearest cell within the search radius it may stand on.
-  if (xyDistance(goal, from) <= w.range_m) {
-    w.plan = planning::plan(ctx, from, goal);
-    if (w.plan.status == planning::PlanStatus::goal_not_traversable || w.plan.status == planning::PlanStatus::goal_outside_map) {
-      for (int c : ctx.locator.cellsNear(goal.x(), goal.y(), o.search_radius_m)) {
-        if (!ctx.cost->cellTraversable(c)) continue;
-        w.plan = planning::plan(ctx, from, ctx.itm.centroid[c]);
-        if (w.plan.status == planning::PlanStatus::ok) w.message = "the goal is not traversable: heading for the nearest safe cell";
-        break;
-      }
-    }
-    if (w.plan.status == planning::PlanStatus::ok) {
-      w.found = w.to_goal = true;
-      w.cut = w.waypoint = w.plan.goal;
-      return w;
+namespace {
+
+/// Strategy 1: the goal inside the range. Plan to it, or, when the rover may not stand on it,
+/// to the nearest cell within the search radius it may stand on.
+bool planToGoalInRange(planning::PlanningContext& ctx, const Point& from, const Point& goal, const SegmentationOptions& o,
+                       WaypointChoice& w) {
+  if (xyDistance(goal, from) > w.range_m) return false;
+  w.plan = planning::plan(ctx, from, goal);
+  if (w.plan.status == planning::PlanStatus::goal_not_traversable || w.plan.status == planning::PlanStatus::goal_outside_map) {
+    for (int c : ctx.locator.cellsNear(goal.x(), goal.y(), o.search_radius_m)) {
+      if (!ctx.cost->cellTraversable(c)) continue;
+      w.plan = planning::plan(ctx, from, ctx.itm.centroid[c]);
+      if (w.plan.status == planning::PlanStatus::ok) w.message = "the goal is not traversable: heading for the nearest safe cell";
+      break;
     }
   }
-  w.cut = cutPath(path, from, w.range_m, progress);
-  // Back along the global path towards the rover, one step at a time.
-  std::vector<Point> candidates{w.cut};
-  {
-    std::size_t k = progress ? *progress : 0;
-    std::vector<Point> back;  // the path from the nearest segment to the cut
-    back.push_back(from);
-    for (std::size_t j = k + 1; j < path.size() && xyDistance(path[j], from) < xyDistance(w.cut, from) + 1e-9; ++j) back.push_back(path[j]);
-    back.push_back(w.cut);
-    for (std::size_t j = back.size() - 1; j > 0; --j) {
-      const Point a = back[j], b = back[j - 1];
-      const double len = xyDistance(a, b);
-      for (double s = o.step_back_m; s < len; s += o.step_back_m) candidates.push_back(a + (b - a) * (s / len));
-      candidates.push_back(b);
-    }
+  if (w.plan.status != planning::PlanStatus::ok) return false;
+  w.found = w.to_goal = true;
+  w.cut = w.waypoint = w.plan.goal;
+  return true;
+}
+
+/// The cut, then points back along the global path towards the rover, `step_back_m` apart.
+std::vector<Point> stepBackCandidates(const std::vector<Point>& path, const Point& from, const Point& cut, std::size_t first_segment,
+                                      const SegmentationOptions& o) {
+  std::vector<Point> candidates{cut};
+  std::vector<Point> back;  // the path from the nearest segment to the cut
+  back.push_back(from);
+  for (std::size_t j = first_segment + 1; j < path.size() && xyDistance(path[j], from) < xyDistance(cut, from) + 1e-9; ++j)
+    back.push_back(path[j]);
+  back.push_back(cut);
+  for (std::size_t j = back.size() - 1; j > 0; --j) {
+    const Point a = back[j], b = back[j - 1];
+    const double len = xyDistance(a, b);
+    for (double s = o.step_back_m; s < len; s += o.step_back_m) candidates.push_back(a + (b - a) * (s / len));
+    candidates.push_back(b);
   }
-  // Pass 1: cells at the global path's height only (a rim above the path's canyon floor is
-  // not the path); pass 2: any height.
+  return candidates;
+}
+
+/// Strategy 2 and 3: a cell at a candidate point of the global path that the rover can reach.
+/// Pass 1 takes cells at the global path's height only (a rim above the path's canyon floor is
+/// not the path); pass 2 (strategy 3) any height.
+bool waypointOnGlobalPath(planning::PlanningContext& ctx, const std::vector<Point>& candidates, const Point& from,
+                          const SegmentationOptions& o, WaypointChoice& w) {
   for (const bool level_only : {true, false}) {
     for (const Point& at : candidates) {
-      if (xyDistance(at, from) < 1.0) break;  // too close to be worth a leg
-      const int cell = pickWaypointCell(ctx, at, o.search_radius_m, level_only ? 0.5 : INFINITY);
-      if (cell < 0 || (level_only && !(std::abs(ctx.itm.centroid[cell].z() - at.z()) <= 0.5))) {
+      if (xyDistance(at, from) < o.min_leg_m) break;  // too close to be worth a leg
+      const int cell = pickWaypointCell(ctx, at, o.search_radius_m, level_only ? o.level_dz_m : INFINITY);
+      if (cell < 0 || (level_only && !(std::abs(ctx.itm.centroid[cell].z() - at.z()) <= o.level_dz_m))) {
         ++w.step_backs;
         continue;
       }
@@ -141,42 +144,63 @@ WaypointChoice chooseWaypoint(planning::PlanningContext& ctx, const std::vector<
         w.found = true;
         w.cell = cell;
         w.waypoint = target;
-        return w;
+        return true;
       }
       ++w.step_backs;
     }
   }
-  // Fall-back: the cell of this scan, within the range, the global map likes best.
-  if (global.cost_to_goal) {
-    const double here = global.cost_to_goal(from.x(), from.y());
-    // Only cells the rover can reach count: one search over the scan from the rover's cell (the
-    // nearest it may stand on) to every cell, instead of plans to the best-ranked cells one by
-    // one, which on a ridge all lay beyond a step.
-    const auto start = ctx.locator.nearestCell(from.x(), from.y(), ctx.options.start_snap_radius_m, [&](int c) { return ctx.cost->cellTraversable(c); });
-    std::vector<double> to_rover;
-    if (start.first >= 0) to_rover = planning::costToGoal(ctx.itm, *ctx.cost, start.first);
-    std::vector<std::pair<double, int>> ranked;
-    BinSet bins(0.5);
-    for (int c : ctx.locator.cellsNear(from.x(), from.y(), w.range_m)) {
-      const Point& q = ctx.itm.centroid[c];
-      if (xyDistance(q, from) < 1.5 || bins.contains(q)) continue;
-      if (!to_rover.empty() && !std::isfinite(to_rover[c])) continue;
-      const double v = global.cost_to_goal(q.x(), q.y());
-      if (!(v < here - 1.0) || !ctx.cost->cellTraversable(c)) continue;
-      bins.insert(q);
-      ranked.emplace_back(v, c);
-    }
-    std::sort(ranked.begin(), ranked.end());
-    for (std::size_t k = 0; k < ranked.size() && k < 12; ++k) {
-      w.plan = planning::plan(ctx, from, ctx.itm.centroid[ranked[k].second]);
-      if (w.plan.status != planning::PlanStatus::ok) continue;
-      w.found = true;
-      w.cell = ranked[k].second;
-      w.waypoint = ctx.itm.centroid[w.cell];
-      w.message = "detour: no point of the global path reachable, heading for the scan's cell with the lowest global cost-to-goal";
-      return w;
-    }
+  return false;
+}
+
+/// Strategy 4: the cell of this scan, within the range, that the global map likes best. Only
+/// cells the rover can reach count: one search over the scan from the rover's cell (the nearest
+/// it may stand on) outwards, in the direction the rover drives, instead of plans to the
+/// best-ranked cells one by one, which on a ridge all lay beyond a step.
+bool detourByGlobalCost(planning::PlanningContext& ctx, const Point& from, const SegmentationOptions& o, const GlobalKnowledge& global,
+                        WaypointChoice& w) {
+  if (!global.cost_to_goal) return false;
+  const double here = global.cost_to_goal(from.x(), from.y());
+  const auto start =
+      ctx.locator.nearestCell(from.x(), from.y(), ctx.options.start_snap_radius_m, [&](int c) { return ctx.cost->cellTraversable(c); });
+  std::vector<double> from_rover;
+  if (start.first >= 0) from_rover = planning::costFromStart(ctx.itm, *ctx.cost, start.first);
+  std::vector<std::pair<double, int>> ranked;
+  BinSet bins(o.detour_spacing_m);
+  for (int c : ctx.locator.cellsNear(from.x(), from.y(), w.range_m)) {
+    const Point& q = ctx.itm.centroid[c];
+    if (xyDistance(q, from) < o.detour_min_distance_m || bins.contains(q)) continue;
+    if (!from_rover.empty() && !std::isfinite(from_rover[c])) continue;
+    const double v = global.cost_to_goal(q.x(), q.y());
+    if (!(v < here - o.detour_min_gain) || !ctx.cost->cellTraversable(c)) continue;
+    bins.insert(q);
+    ranked.emplace_back(v, c);
   }
+  std::sort(ranked.begin(), ranked.end());
+  for (std::size_t k = 0; k < ranked.size() && static_cast<int>(k) < o.detour_max_plans; ++k) {
+    w.plan = planning::plan(ctx, from, ctx.itm.centroid[ranked[k].second]);
+    if (w.plan.status != planning::PlanStatus::ok) continue;
+    w.found = true;
+    w.cell = ranked[k].second;
+    w.waypoint = ctx.itm.centroid[w.cell];
+    w.message = "detour: no point of the global path reachable, heading for the scan's cell with the lowest global cost-to-goal";
+    return true;
+  }
+  return false;
+}
+
+}  // namespace
+
+WaypointChoice chooseWaypoint(planning::PlanningContext& ctx, const std::vector<Point>& path, const Point& from,
+                              const Point& goal, const SegmentationOptions& o, std::size_t* progress,
+                              const GlobalKnowledge& global) {
+  WaypointChoice w;
+  w.coverage = scanCoverage(ctx.locator, from, o.coverage_inner_m, o.open_range_m, global.known);
+  w.range_m = w.coverage >= o.min_coverage ? o.open_range_m : o.cluttered_range_m;
+  if (planToGoalInRange(ctx, from, goal, o, w)) return w;
+  w.cut = cutPath(path, from, w.range_m, progress);
+  const std::vector<Point> candidates = stepBackCandidates(path, from, w.cut, progress ? *progress : 0, o);
+  if (waypointOnGlobalPath(ctx, candidates, from, o, w)) return w;
+  if (detourByGlobalCost(ctx, from, o, global, w)) return w;
   w.message = "no way-point on the global path within " + std::to_string(w.range_m) + " m is reachable in this scan";
   return w;
 }

@@ -14,16 +14,20 @@ namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
 struct Backward {
-  std::vector<double> g;  ///< cost from the cell to the goal
+  std::vector<double> g;  ///< cost from the cell to the goal (from the root to the cell: Moves::away_from_root)
   std::vector<int> next;  ///< the next cell towards the goal
   SearchResult result;
 };
+
+/// Which way the rover drives over the edges the search relaxes: towards the search's root
+/// (the goal: plans and cost-to-goal) or away from it (reach from a start).
+enum class Moves { towards_root, away_from_root };
 
 /// Dijkstra / A* from the goal. Starts are entries into a virtual source: reaching start s
 /// offers the total g(s) + initial(s); the search ends when nothing left in the queue can beat
 /// the best offer (with starts), or when the queue is empty (without).
 Backward searchBackward(const terrain::Itm& itm, CostModel& cost, const SearchStarts* starts, int goal, SearchAlgorithm algorithm,
-                        const std::function<bool()>& cancel) {
+                        const std::function<bool()>& cancel, Moves moves = Moves::towards_root) {
   const int n = static_cast<int>(itm.cellCount());
   if (goal < 0 || goal >= n) throw InvalidArgument("searchCells: the goal is not a cell");
   Backward b;
@@ -82,7 +86,8 @@ Backward searchBackward(const terrain::Itm& itm, CostModel& cost, const SearchSt
     for (int k = 0; k < 3; ++k) {
       const int nb = itm.neighbours[c][k];
       if (nb < 0 || closed[nb]) continue;
-      const double step = cost.edgeCost(nb, c);  // the move nb -> c, towards the goal
+      // The move nb -> c towards the goal; or c -> nb, away from the root, for reach.
+      const double step = moves == Moves::towards_root ? cost.edgeCost(nb, c) : cost.edgeCost(c, nb);
       if (!std::isfinite(step)) continue;
       const double cand = b.g[c] + step;
       if (cand < b.g[nb]) {
@@ -121,6 +126,10 @@ SearchResult searchCells(const terrain::Itm& itm, CostModel& cost, const SearchS
 
 std::vector<double> costToGoal(const terrain::Itm& itm, CostModel& cost, int goal) {
   return searchBackward(itm, cost, nullptr, goal, SearchAlgorithm::dijkstra, {}).g;
+}
+
+std::vector<double> costFromStart(const terrain::Itm& itm, CostModel& cost, int start) {
+  return searchBackward(itm, cost, nullptr, start, SearchAlgorithm::dijkstra, {}, Moves::away_from_root).g;
 }
 
 }  // namespace itmnav::planning

@@ -26,6 +26,14 @@ struct SegmentationOptions {
   double coverage_inner_m = 1.5;
   double search_radius_m = 1.0;     ///< cells with a corner this close to the cut are candidates
   double step_back_m = 0.5;         ///< spacing of the fall-back points along the global path
+  double min_leg_m = 1.0;           ///< a way-point closer to the rover than this is not worth a leg
+  double level_dz_m = 0.5;          ///< first pass: cells within this height of the global path only
+  // The detour (no point of the global path reachable): the scan's reachable cells ranked by
+  // the global map's cost-to-goal.
+  double detour_min_distance_m = 1.5;  ///< not closer to the rover than this
+  double detour_spacing_m = 0.5;       ///< one candidate per bin of this size
+  double detour_min_gain = 1.0;        ///< the cell's cost-to-goal at least this much below the rover's
+  int detour_max_plans = 12;           ///< plans tried, best-ranked first
 };
 
 /// Share of the annulus [inner, outer] around `at` (xy) covered by the ITM, counting only
@@ -64,7 +72,10 @@ struct GlobalKnowledge {
   std::function<double(double, double)> cost_to_goal;
 };
 
-/// The next way-point and the local plan to it. When no point of the global path is reachable
+/// The next way-point and the local plan to it, by four strategies in turn: (1) the goal when
+/// it lies inside the effective range; (2) the global path cut at the range, stepping back
+/// along it towards the rover, cells at the path's height; (3) the same at any height; (4)
+/// the detour below. When no point of the global path is reachable
 /// in this scan (the path dives into a canyon the rover sees only from its rim, say) and the
 /// cost-to-goal is given, the fall-back is the reachable cell of the scan with the lowest
 /// cost-to-goal that is lower than the rover's own: a detour the global map approves of.

@@ -58,4 +58,8 @@ SearchResult searchCells(const terrain::Itm& itm, CostModel& cost, const SearchS
 /// end); infinity where the goal cannot be reached.
 std::vector<double> costToGoal(const terrain::Itm& itm, CostModel& cost, int goal);
 
+/// Cost of the cheapest drive from `start` to every cell; infinity where it cannot go. Differs
+/// from costToGoal(start) where the cost is not symmetric (climb and descent limits differ).
+std::vector<double> costFromStart(const terrain::Itm& itm, CostModel& cost, int start);
+
 }  // namespace itmnav::planning
