@@ -42,3 +42,18 @@ add_executable(planning_only_probe linkage/planning_only.cpp)
 target_link_libraries(planning_only_probe PRIVATE itmnav::planning)
 itmnav_target_defaults(planning_only_probe)
 add_test(NAME ModuleLinkage COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/linkage/check_linkage.sh $<TARGET_FILE:planning_only_probe>)
+
+# Oracles from CGAL (GPL): a test program of their own, so nothing GPL reaches the library,
+# the CLI or the main test program. Without CGAL the tests are built and skip, saying why.
+set(CGAL_DO_NOT_WARN_ABOUT_CMAKE_BUILD_TYPE TRUE)
+find_package(CGAL QUIET)
+add_executable(itmnav_oracle_tests test_main.cpp test_util.cpp oracle_cgal_test.cpp)
+target_link_libraries(itmnav_oracle_tests PRIVATE itmnav::itmnav GTest::gtest TBB::tbb)
+if(CGAL_FOUND)
+  target_link_libraries(itmnav_oracle_tests PRIVATE CGAL::CGAL)
+  target_compile_definitions(itmnav_oracle_tests PRIVATE ITMNAV_HAVE_CGAL=1)
+endif()
+target_compile_definitions(itmnav_oracle_tests PRIVATE ITMNAV_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data"
+                                                       ITMNAV_CLI="$<TARGET_FILE:itmnav>")
+itmnav_target_defaults(itmnav_oracle_tests)
+gtest_discover_tests(itmnav_oracle_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)

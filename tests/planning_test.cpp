@@ -321,6 +321,28 @@ TEST(PlanningPlan, WeightedSlopeIsEq11) {
   ASSERT_EQ(r.status, planning::PlanStatus::ok);
   EXPECT_NEAR(r.stats.weighted_slope_deg, 8, 1e-6);
   EXPECT_NEAR(r.stats.max_slope_deg, 8, 1e-6);
+  // Where the area weighting differs from a plain mean: 4 degrees for x < 2 m, 40 beyond, on
+  // a grid of equal xy cells, so a steep cell has 1.3x the area of a gentle one.
+  const double g1 = std::tan(4 * kDeg), g2 = std::tan(40 * kDeg);
+  const terrain::Itm two = test::heightFieldItm(40, 0.1, [&](double x, double) { return x < 2 ? g1 * x : g1 * 2 + g2 * (x - 2); });
+  planning::PlannerOptions o;
+  o.cost = planning::CostKind::distance;  // the footprint's limits aside: this is about the statistic
+  const planning::PlanResult q = planning::plan(two, Point(0.5, 2.0, NAN), Point(3.5, 2.0, NAN), o);
+  ASSERT_EQ(q.status, planning::PlanStatus::ok) << q.message;
+  double num = 0, den = 0, plain = 0;
+  int gentle = 0, steep = 0;
+  for (int c : q.cells) {
+    num += two.area[c] * two.slope[c];
+    den += two.area[c];
+    plain += two.slope[c];
+    (two.slope[c] < 10 * kDeg ? gentle : steep) += 1;
+  }
+  ASSERT_GT(gentle, 3);
+  ASSERT_GT(steep, 3);
+  plain /= double(q.cells.size());
+  EXPECT_NEAR(q.stats.weighted_slope_deg, num / den / kDeg, 1e-9);
+  EXPECT_GT(q.stats.weighted_slope_deg - plain / kDeg, 0.5);  // a plain mean would not pass
+  EXPECT_NEAR(q.stats.max_slope_deg, 40, 1e-6);
 }
 
 TEST(PlanningSpline, CatmullRomEveryHalfMetreThroughTheEnds) {
@@ -342,6 +364,23 @@ TEST(PlanningSpline, CatmullRomEveryHalfMetreThroughTheEnds) {
 
 namespace itmnav {
 namespace {
+
+/// Eq. 9 over the vertices whose xy-bin (the footprint grid's: `bin` square from the lowest x
+/// and y) lies in the digital disk of radius r around x_j's bin, against the plane through
+/// x_j with normal n.
+double sameBinsRoughness(const terrain::Itm& itm, double bin, double r, int cell, const Vector& n) {
+  double x0 = INFINITY, y0 = INFINITY;
+  for (const Point& p : itm.mesh.vertices) x0 = std::min(x0, p.x()), y0 = std::min(y0, p.y());
+  const Point& xj = itm.centroid[cell];
+  const int i0 = static_cast<int>((xj.x() - x0) / bin), j0 = static_cast<int>((xj.y() - y0) / bin);
+  double worst = 0;
+  for (const Point& p : itm.mesh.vertices) {
+    const int i = static_cast<int>((p.x() - x0) / bin), j = static_cast<int>((p.y() - y0) / bin);
+    if (std::hypot(i - i0, j - j0) * bin > r) continue;
+    worst = std::max(worst, std::abs(n.dot(p - xj)));
+  }
+  return worst;
+}
 
 TEST(PlanningFootprint, BinnedTermsBoundTheExactOnes) {
   // Oracle: the binned footprint's roughness is never below the exact Eq. 9 value over the
@@ -365,6 +404,9 @@ TEST(PlanningFootprint, BinnedTermsBoundTheExactOnes) {
       // can rise by bin * slope; the bound itself adds bin * sin(tilt).
       EXPECT_GT(binned.roughness_m, exact.roughness_m - 0.03) << m << " " << c;
       EXPECT_LT(binned.roughness_m, exact.roughness_m + 0.06) << m << " " << c;
+      // The header's promise, exactly: over the vertices of the disk's own bins, Eq. 9 against
+      // the binned mean plane through x_j is never above the binned delta.
+      EXPECT_GE(binned.roughness_m, sameBinsRoughness(itm, grid.binSize(), 0.4, c, binned.mean_normal)) << m << " " << c;
     }
   }
   // On a plane both are exact: every bin's vertices lie on it.
@@ -386,6 +428,9 @@ TEST(PlanningPlan, ExactAndBinnedFootprintsFindPathsOfSimilarCost) {
     if (e.status != planning::PlanStatus::ok || f.status != planning::PlanStatus::ok) continue;
     ++both;
     EXPECT_LT(std::abs(e.stats.length_m - f.stats.length_m), 0.25 * e.stats.length_m + 0.5);
+    // Costs too: the binned terms move a path's cost by the bin at the disk's rim (measured:
+    // binned / exact 0.88-1.04 on these queries).
+    EXPECT_LT(std::abs(f.stats.cost - e.stats.cost), 0.15 * e.stats.cost) << q;
   }
   EXPECT_GT(both, 3);
 }

@@ -92,14 +92,20 @@ TEST(Terrain, WorldFromRealMarsDem) {
   EXPECT_NEAR(w.depth_m, 120 * 1.01, 1e-9);
   // The fine surface follows the DEM within the added detail, away from rocks.
   int checked = 0;
+  double sum = 0;
   for (int r = 5; r < dem.rows - 5; r += 17) {
     for (int c = 5; c < dem.cols - 5; c += 13) {
       const double x = (c + 0.5) * dem.cell_x, y = w.depth_m - (r + 0.5) * dem.cell_y;
-      EXPECT_NEAR(w.global_dem.heightAt(x, y), dem.at(r, c), 1.0) << r << "," << c;
+      // The global map is the DEM plus the fine detail the world adds (amplitude
+      // dem_detail_m; rocks sit on top); measured max 0.11 m, mean 0.03 m.
+      const double d = std::abs(w.global_dem.heightAt(x, y) - dem.at(r, c));
+      EXPECT_LT(d, 3 * o.dem_detail_m) << r << "," << c;
+      sum += d;
       ++checked;
     }
   }
   EXPECT_GT(checked, 10);
+  EXPECT_LT(sum / checked, o.dem_detail_m);
   EXPECT_GT(w.rocks.size(), 50u);
 }
 

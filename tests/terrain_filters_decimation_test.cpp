@@ -275,30 +275,30 @@ TEST(Decimation, StraightBoundaryThinsAndArcBoundaryChordsStayNearTheArc) {
   EXPECT_LE(worst, 0.015 + 1e-6);
 }
 
-TEST(Decimation, BoundBothWaysOnRealScans) {
+class DecimationOnRealScan : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(DecimationOnRealScan, HoldsTheBoundBothWays) {
   // The OS0-128 capture caught a decimated surface 1.52 cm from the measurements when the
   // points were measured against their new triangles by the plain point-to-triangle distance.
-  for (const char* file : {"mrpt-vlp16-single-rotation/vlp16_scan.polar.csv", "ouster-sdk-range-images/OS-1-32-G_v2.1.1_1024x10.polar.csv",
-                           "ouster-sdk-range-images/OS-0-128-U1_v2.3.0_1024x10.polar.csv"}) {
-    SCOPED_TRACE(file);
-    const std::string path = test::sharedData(file);
-    if (path.empty()) {
-      std::printf("[  SKIPPED ] ../shared/data/%s is absent\n", file);
-      continue;
-    }
-    const auto filtered = terrain::filterArtifacts(terrain::triangulatePolar(io::readScan(path)));
-    terrain::DecimationOptions o;
-    const auto dec = terrain::decimate(filtered, o);
-    EXPECT_LT(dec.triangleCount(), filtered.triangleCount());
-    const spatial::MeshDistance distance(dec.mesh);
-    double worst = 0;
-    for (const auto& p : filtered.mesh.vertices) worst = std::max(worst, distance.distance(p));
-    EXPECT_LE(worst, o.max_error_m + 1e-6);
-    const spatial::BoundCheck both = spatial::measureBound(filtered.mesh, dec.mesh, 0.05);
-    EXPECT_LE(both.reverse_max_m, o.max_error_m + 1e-6) << both.reverse_samples << " samples";
-    EXPECT_EQ(test::checkEmbedding(dec).total(), 0u);
-  }
+  const std::string path = test::sharedData(GetParam());
+  if (path.empty()) GTEST_SKIP() << "../shared/data/" << GetParam() << " is absent";
+  const auto filtered = terrain::filterArtifacts(terrain::triangulatePolar(io::readScan(path)));
+  terrain::DecimationOptions o;
+  const auto dec = terrain::decimate(filtered, o);
+  EXPECT_LT(dec.triangleCount(), filtered.triangleCount());
+  const spatial::MeshDistance distance(dec.mesh);
+  double worst = 0;
+  for (const auto& p : filtered.mesh.vertices) worst = std::max(worst, distance.distance(p));
+  EXPECT_LE(worst, o.max_error_m + 1e-6);
+  const spatial::BoundCheck both = spatial::measureBound(filtered.mesh, dec.mesh, 0.05);
+  EXPECT_LE(both.reverse_max_m, o.max_error_m + 1e-6) << both.reverse_samples << " samples";
+  EXPECT_EQ(test::checkEmbedding(dec).total(), 0u);
 }
+
+INSTANTIATE_TEST_SUITE_P(SharedData, DecimationOnRealScan,
+                         ::testing::Values("mrpt-vlp16-single-rotation/vlp16_scan.polar.csv",
+                                           "ouster-sdk-range-images/OS-1-32-G_v2.1.1_1024x10.polar.csv",
+                                           "ouster-sdk-range-images/OS-0-128-U1_v2.3.0_1024x10.polar.csv"));
 
 TEST(MeshDistance, MatchesBruteForce) {
   const PolarScan scan = boxScan(0.0);

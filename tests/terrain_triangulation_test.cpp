@@ -168,32 +168,30 @@ TEST(PolarTriangulation, UnorganizedScanUsesDelaunay) {
   EXPECT_EQ(test::checkEmbedding(m).total(), 0u);
 }
 
-TEST(PolarTriangulation, RealScansTriangulateWithoutOverlaps) {
-  const char* files[] = {"ouster-sdk-range-images/OS-1-32-G_v2.1.1_1024x10.polar.csv",
-                         "ouster-sdk-range-images/OS-0-128-U1_v2.3.0_1024x10.polar.csv",
-                         "mrpt-vlp16-single-rotation/vlp16_scan.polar.csv"};
-  int seen = 0;
-  for (const char* rel : files) {
-    const std::string path = test::sharedData(rel);
-    if (path.empty()) continue;
-    ++seen;
-    SCOPED_TRACE(rel);
-    const PolarScan scan = io::readScan(path);
-    terrain::TriangulationStats st;
-    const auto m = terrain::triangulatePolar(scan, {}, &st);
-    EXPECT_EQ(st.method, "grid") << st.grid_rejected;
-    EXPECT_TRUE(st.full_turn);
-    EXPECT_GT(m.triangleCount(), m.vertexCount());
-    const auto defects = test::checkEmbedding(m);
-    EXPECT_EQ(defects.total(), 0u) << defects.misoriented << " " << defects.bad_edges << " " << defects.bad_vertex_turns << " " << defects.boundary_crossings;
-    terrain::TriangulationOptions o;
-    o.method = "delaunay";
-    const auto d = terrain::triangulatePolar(scan, o);
-    const auto dd = test::checkEmbedding(d);
-    EXPECT_EQ(dd.total(), 0u) << dd.misoriented << " " << dd.bad_edges << " " << dd.bad_vertex_turns << " " << dd.boundary_crossings;
-  }
-  if (seen == 0) GTEST_SKIP() << "../shared/data scans are absent";
+class PolarTriangulationOnRealScan : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(PolarTriangulationOnRealScan, TriangulatesWithoutOverlaps) {
+  const std::string path = test::sharedData(GetParam());
+  if (path.empty()) GTEST_SKIP() << "../shared/data/" << GetParam() << " is absent";
+  const PolarScan scan = io::readScan(path);
+  terrain::TriangulationStats st;
+  const auto m = terrain::triangulatePolar(scan, {}, &st);
+  EXPECT_EQ(st.method, "grid") << st.grid_rejected;
+  EXPECT_TRUE(st.full_turn);
+  EXPECT_GT(m.triangleCount(), m.vertexCount());
+  const auto defects = test::checkEmbedding(m);
+  EXPECT_EQ(defects.total(), 0u) << defects.misoriented << " " << defects.bad_edges << " " << defects.bad_vertex_turns << " " << defects.boundary_crossings;
+  terrain::TriangulationOptions o;
+  o.method = "delaunay";
+  const auto d = terrain::triangulatePolar(scan, o);
+  const auto dd = test::checkEmbedding(d);
+  EXPECT_EQ(dd.total(), 0u) << dd.misoriented << " " << dd.bad_edges << " " << dd.bad_vertex_turns << " " << dd.boundary_crossings;
 }
+
+INSTANTIATE_TEST_SUITE_P(SharedData, PolarTriangulationOnRealScan,
+                         ::testing::Values("ouster-sdk-range-images/OS-1-32-G_v2.1.1_1024x10.polar.csv",
+                                           "ouster-sdk-range-images/OS-0-128-U1_v2.3.0_1024x10.polar.csv",
+                                           "mrpt-vlp16-single-rotation/vlp16_scan.polar.csv"));
 
 }  // namespace
 }  // namespace itmnav
