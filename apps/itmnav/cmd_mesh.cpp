@@ -63,12 +63,22 @@ void addMeshCommand(CLI::App& app, const GlobalOptions& global) {
     if (args->max_error) options.decimation.max_error_m = *args->max_error;
     if (args->target_ratio) options.decimation.target_ratio = *args->target_ratio;
     if (!args->bound.empty()) options.decimation.along_line_of_sight = args->bound == "both";
+    using Clock = std::chrono::steady_clock;
+    auto msSince = [](Clock::time_point t) { return std::chrono::duration<double, std::milli>(Clock::now() - t).count(); };
+    const auto t_read = Clock::now();  // the command's own timer starts here
     const PolarScan scan = io::readScan(args->scan);
+    const double read_ms = msSince(t_read);
     const terrain::ItmPipelineResult result = terrain::buildItmFromScan(scan, options);
+    const auto t_write = Clock::now();
     const bool world = args->frame == "world";
     if (!args->filtered_out.empty()) io::writePly(args->filtered_out, meshForOutput(result.filtered, world));
     io::writePly(args->out, meshForOutput(result.decimated, world));
+    const double write_ms = msSince(t_write);
     nlohmann::json report = report::toJson(result.report);
+    // Beyond the pipeline: reading the scan and writing the meshes (the command's own time
+    // before main() -- loading the shared libraries -- is outside every timer).
+    report["timings_ms"]["read_scan"] = read_ms;
+    report["timings_ms"]["write_meshes"] = write_ms;
     report["scan"] = args->scan;
     report["frame"] = args->frame;
     if (args->verify && result.decimated.triangleCount() > 0) {
@@ -76,6 +86,7 @@ void addMeshCommand(CLI::App& app, const GlobalOptions& global) {
       const spatial::BoundCheck check = spatial::measureBound(result.filtered.mesh, result.decimated.mesh, args->verify_spacing);
       report::addVerification(report, check, std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
     }
+    report["timings_ms"]["command"] = msSince(t_read);  // read + pipeline + write (+ --verify), not library loading
     if (!args->report.empty()) {
       io::AtomicFile file(args->report, false);
       file.stream() << report.dump(2) << "\n";

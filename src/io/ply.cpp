@@ -420,14 +420,30 @@ void writePly(const std::string& path, const TriangleMesh& mesh, const PlyWriteO
 
   const std::size_t per_vertex = (options.double_coordinates ? 24 : 12) + 8 * mesh.vertex_attributes.size();
   out.reserve(out.size() + mesh.vertices.size() * per_vertex + mesh.triangles.size() * 13);
+  // Each column's canonical type, resolved once (per value it was most of the write's time).
+  struct Column {
+    std::string type;
+    const std::vector<double>* values;
+  };
+  auto columns = [](const std::map<std::string, Attribute>& attributes) {
+    std::vector<Column> c;
+    for (const auto& [name, attr] : attributes) c.push_back({canonicalType(attr.type), &attr.values});
+    return c;
+  };
+  // Binary float columns (all that itmnav writes) go straight in; the rest through putScalar.
+  auto put = [&](const Column& column, std::size_t i) {
+    if (bin && column.type == "float") putBinary(out, static_cast<float>((*column.values)[i]));
+    else putScalar(out, column.type, (*column.values)[i], bin);
+  };
+  const std::vector<Column> vertex_columns = columns(mesh.vertex_attributes), face_columns = columns(mesh.face_attributes);
   for (std::size_t v = 0; v < mesh.vertices.size(); ++v) {
     for (int c = 0; c < 3; ++c) {
       if (!bin && c) out += ' ';
       putScalar(out, coord, mesh.vertices[v][c], bin);
     }
-    for (const auto& [name, attr] : mesh.vertex_attributes) {
+    for (const Column& column : vertex_columns) {
       if (!bin) out += ' ';
-      putScalar(out, canonicalType(attr.type), attr.values[v], bin);
+      put(column, v);
     }
     if (!bin) out += '\n';
   }
@@ -445,9 +461,9 @@ void writePly(const std::string& path, const TriangleMesh& mesh, const PlyWriteO
     } else {
       out += "3 " + std::to_string(t[0]) + " " + std::to_string(t[1]) + " " + std::to_string(t[2]);
     }
-    for (const auto& [name, attr] : mesh.face_attributes) {
+    for (const Column& column : face_columns) {
       if (!bin) out += ' ';
-      putScalar(out, canonicalType(attr.type), attr.values[f], bin);
+      put(column, f);
     }
     if (!bin) out += '\n';
   }

@@ -145,6 +145,7 @@ PolarScan readScanCsvText(const std::string& path, const std::string& text) {
   bool have_header = false;
   std::int32_t max_row = -1, max_col = -1;
   std::vector<int> velodyne_lasers;  // laser id per sample, mapped to rows at the end
+  std::vector<std::string_view> fields;
   while (lines.next(line)) {
     line = trim(line);
     if (line.empty()) continue;
@@ -152,7 +153,7 @@ PolarScan readScanCsvText(const std::string& path, const std::string& text) {
       if (!have_header) readComment(line, scan, lines);
       continue;
     }
-    const auto fields = splitFields(line, ',');
+    splitFields(line, ',', fields);
     if (!have_header) {
       if (!identify(fields, c)) {
         throw ParseError(lines.location(), "header",
@@ -169,15 +170,15 @@ PolarScan readScanCsvText(const std::string& path, const std::string& text) {
       throw ParseError(lines.location(), "columns", std::to_string(c.count) + " comma-separated fields",
                        std::to_string(fields.size()) + " fields");
     }
-    const auto at = lines.location();
+    const LineReader& at = lines;  // the location is built only for an error
     const double range = parseDouble(fields[c.range], at, "range_m");
-    if (range < 0) throw ParseError(at, "range_m", "a non-negative range (0 = no return)", std::string(fields[c.range]));
+    if (range < 0) throw ParseError(at.location(), "range_m", "a non-negative range (0 = no return)", std::string(fields[c.range]));
     const char* az_name = c.layout == Layout::Itmnav ? "azimuth_rad" : "azimuth_deg";
     const char* el_name = c.layout == Layout::Itmnav ? "elevation_rad" : "elevation_deg";
     const double az = parseDouble(fields[c.azimuth], at, az_name) * c.angle_scale;
     const double el = parseDouble(fields[c.elevation], at, el_name) * c.angle_scale;
     if (std::abs(el) > M_PI / 2 + 1e-9) {
-      throw ParseError(at, el_name, "an elevation within [-90, 90] degrees", std::string(fields[c.elevation]));
+      throw ParseError(at.location(), el_name, "an elevation within [-90, 90] degrees", std::string(fields[c.elevation]));
     }
     PolarSample s;
     s.range = range;
@@ -191,7 +192,7 @@ PolarScan readScanCsvText(const std::string& path, const std::string& text) {
       const auto firing = parseInt(fields[c.firing], at, "firing_seq");
       s.col = static_cast<std::int32_t>(packet * 24 + block * 2 + firing);
       const int laser = static_cast<int>(parseInt(fields[c.laser], at, "laser_id"));
-      if (laser < 0 || laser > 255) throw ParseError(at, "laser_id", "an id in [0, 255]", std::string(fields[c.laser]));
+      if (laser < 0 || laser > 255) throw ParseError(at.location(), "laser_id", "an id in [0, 255]", std::string(fields[c.laser]));
       if (static_cast<int>(velodyne_lasers.size()) <= laser) velodyne_lasers.resize(laser + 1, 0);
       if (range > 0) s.row = laser;  // remapped below
     } else if (c.row >= 0 && c.col >= 0) {

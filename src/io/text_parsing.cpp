@@ -2,15 +2,28 @@
 
 #include <charconv>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
+#include <optional>
 #include <sstream>
+#include <type_traits>
 
 namespace itmnav::io {
 
 std::string readWholeFile(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw FileError(path, "cannot open file (missing or unreadable)");
-  std::ostringstream buffer;
+  std::error_code ec;
+  if (std::filesystem::is_regular_file(path, ec)) {  // one read into a buffer of the file's size
+    const auto size = std::filesystem::file_size(path, ec);
+    if (!ec) {
+      std::string data(static_cast<std::size_t>(size), '\0');
+      in.read(data.data(), static_cast<std::streamsize>(size));
+      if (in.bad() || static_cast<std::uintmax_t>(in.gcount()) != size) throw FileError(path, "read failed");
+      return data;
+    }
+  }
+  std::ostringstream buffer;  // a pipe or a device: read until the end
   buffer << in.rdbuf();
   if (in.bad()) throw FileError(path, "read failed");
   return std::move(buffer).str();
@@ -33,8 +46,8 @@ std::string_view trim(std::string_view s) {
   return s;
 }
 
-std::vector<std::string_view> splitFields(std::string_view line, char sep) {
-  std::vector<std::string_view> out;
+void splitFields(std::string_view line, char sep, std::vector<std::string_view>& out) {
+  out.clear();
   std::size_t start = 0;
   while (true) {
     const std::size_t end = line.find(sep, start);
@@ -42,6 +55,11 @@ std::vector<std::string_view> splitFields(std::string_view line, char sep) {
     if (end == std::string_view::npos) break;
     start = end + 1;
   }
+}
+
+std::vector<std::string_view> splitFields(std::string_view line, char sep) {
+  std::vector<std::string_view> out;
+  splitFields(line, sep, out);
   return out;
 }
 
@@ -58,26 +76,48 @@ std::vector<std::string_view> splitWhitespace(std::string_view line) {
   return out;
 }
 
-double parseDouble(std::string_view token, const FileLocation& where, const std::string& field) {
+namespace {
+/// The number in `token`, or nullopt with `expected` set to what it should have been.
+template <class T>
+std::optional<T> parseNumber(std::string_view& token, const char*& expected) {
   token = trim(token);
-  if (!token.empty() && token.front() == '+') token.remove_prefix(1);
-  double value = 0;
-  const auto [ptr, ec] = std::from_chars(token.data(), token.data() + token.size(), value);
-  if (token.empty() || ec != std::errc() || ptr != token.data() + token.size()) {
-    throw ParseError(where, field, "a number", std::string(token));
+  if constexpr (std::is_floating_point_v<T>) {
+    if (!token.empty() && token.front() == '+') token.remove_prefix(1);
   }
-  if (!std::isfinite(value)) throw ParseError(where, field, "a finite number", std::string(token));
+  T value = 0;
+  const auto [ptr, ec] = std::from_chars(token.data(), token.data() + token.size(), value);
+  expected = std::is_floating_point_v<T> ? "a number" : "an integer";
+  if (token.empty() || ec != std::errc() || ptr != token.data() + token.size()) return std::nullopt;
+  if constexpr (std::is_floating_point_v<T>) {
+    expected = "a finite number";
+    if (!std::isfinite(value)) return std::nullopt;
+  }
   return value;
 }
 
-std::int64_t parseInt(std::string_view token, const FileLocation& where, const std::string& field) {
-  token = trim(token);
-  std::int64_t value = 0;
-  const auto [ptr, ec] = std::from_chars(token.data(), token.data() + token.size(), value);
-  if (token.empty() || ec != std::errc() || ptr != token.data() + token.size()) {
-    throw ParseError(where, field, "an integer", std::string(token));
+template <class T, class Where>
+T parseOrThrow(std::string_view token, const Where& where, std::string_view field) {
+  const char* expected = nullptr;
+  if (const auto v = parseNumber<T>(token, expected)) return *v;
+  if constexpr (std::is_same_v<Where, LineReader>) {
+    throw ParseError(where.location(), std::string(field), expected, std::string(token));
+  } else {
+    throw ParseError(where, std::string(field), expected, std::string(token));
   }
-  return value;
+}
+}  // namespace
+
+double parseDouble(std::string_view token, const FileLocation& where, std::string_view field) {
+  return parseOrThrow<double>(token, where, field);
+}
+std::int64_t parseInt(std::string_view token, const FileLocation& where, std::string_view field) {
+  return parseOrThrow<std::int64_t>(token, where, field);
+}
+double parseDouble(std::string_view token, const LineReader& where, std::string_view field) {
+  return parseOrThrow<double>(token, where, field);
+}
+std::int64_t parseInt(std::string_view token, const LineReader& where, std::string_view field) {
+  return parseOrThrow<std::int64_t>(token, where, field);
 }
 
 }  // namespace itmnav::io

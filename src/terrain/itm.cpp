@@ -18,13 +18,7 @@ Itm buildItm(TriangleMesh mesh, const Vector& up) {
   itm.area.resize(n);
   itm.normal.resize(n);
   itm.slope.resize(n);
-  auto edgeKey = [](int u, int v) {
-    if (u > v) std::swap(u, v);
-    return (static_cast<std::uint64_t>(u) << 32) | static_cast<std::uint32_t>(v);
-  };
-  // Pass 1: cell properties and edge use counts; pass 2: link edges used exactly twice.
-  std::unordered_map<std::uint64_t, int> uses;
-  uses.reserve(3 * n);
+  // Pass 1: cell properties.
   for (std::size_t t = 0; t < n; ++t) {
     const auto& tri = mesh.triangles[t];
     for (int k = 0; k < 3; ++k) {
@@ -41,20 +35,37 @@ Itm buildItm(TriangleMesh mesh, const Vector& up) {
     itm.normal[t] = nrm;
     itm.slope[t] = std::acos(std::clamp(nrm.dot(itm.up), -1.0, 1.0));
     itm.centroid[t] = (a + b + c) / 3;
-    for (int k = 0; k < 3; ++k) ++uses[edgeKey(tri[k], tri[(k + 1) % 3])];
   }
-  std::unordered_map<std::uint64_t, std::pair<int, int>> first;  // edge -> (triangle, edge index)
-  first.reserve(3 * n);
-  for (std::size_t t = 0; t < n; ++t) {
-    const auto& tri = mesh.triangles[t];
+  // Pass 2: edges bucketed by their lower vertex (counting sort), then matched by the higher
+  // one within each bucket; an edge used exactly twice links its two triangles.
+  const std::size_t nv = mesh.vertices.size();
+  std::vector<int> first(nv + 1, 0);
+  for (const auto& tri : mesh.triangles)
+    for (int k = 0; k < 3; ++k) ++first[std::min(tri[k], tri[(k + 1) % 3]) + 1];
+  for (std::size_t v = 0; v < nv; ++v) first[v + 1] += first[v];
+  struct EdgeUse {
+    int other;      // the higher vertex
+    int half_edge;  // 3 * triangle + k
+  };
+  std::vector<EdgeUse> uses(3 * n);
+  std::vector<int> fill(first.begin(), first.end() - 1);
+  for (std::size_t t = 0; t < n; ++t)
     for (int k = 0; k < 3; ++k) {
-      const auto key = edgeKey(tri[k], tri[(k + 1) % 3]);
-      if (uses[key] != 2) continue;  // boundary, or non-manifold: treated as boundary
-      const auto [it, fresh] = first.emplace(key, std::make_pair(static_cast<int>(t), k));
-      if (!fresh) {
-        itm.neighbours[t][k] = it->second.first;
-        itm.neighbours[it->second.first][it->second.second] = static_cast<int>(t);
+      const int u = mesh.triangles[t][k], v = mesh.triangles[t][(k + 1) % 3];
+      uses[fill[std::min(u, v)]++] = {std::max(u, v), static_cast<int>(3 * t + k)};
+    }
+  for (std::size_t v = 0; v < nv; ++v) {
+    const auto b = uses.begin() + first[v], e = uses.begin() + first[v + 1];
+    std::sort(b, e, [](const EdgeUse& x, const EdgeUse& y) { return x.other != y.other ? x.other < y.other : x.half_edge < y.half_edge; });
+    for (auto i = b; i != e;) {
+      auto j = i;
+      while (j != e && j->other == i->other) ++j;
+      if (j - i == 2) {  // else a boundary, or non-manifold: treated as boundary
+        const int h0 = i->half_edge, h1 = (i + 1)->half_edge;
+        itm.neighbours[h0 / 3][h0 % 3] = h1 / 3;
+        itm.neighbours[h1 / 3][h1 % 3] = h0 / 3;
       }
+      i = j;
     }
   }
   itm.mesh = std::move(mesh);

@@ -34,12 +34,18 @@ class LineReader {
 
 /// Splits on `sep`, trimming spaces and tabs around each field.
 std::vector<std::string_view> splitFields(std::string_view line, char sep);
+/// The same into `out` (cleared first), reusing its storage line after line.
+void splitFields(std::string_view line, char sep, std::vector<std::string_view>& out);
 /// Splits on runs of whitespace.
 std::vector<std::string_view> splitWhitespace(std::string_view line);
 std::string_view trim(std::string_view s);
 
 /// Strict number parsing: the whole token must be a finite number, else ParseError.
-double parseDouble(std::string_view token, const FileLocation& where, const std::string& field);
-std::int64_t parseInt(std::string_view token, const FileLocation& where, const std::string& field);
+double parseDouble(std::string_view token, const FileLocation& where, std::string_view field);
+std::int64_t parseInt(std::string_view token, const FileLocation& where, std::string_view field);
+/// The same at the reader's current line; the location is only built for an error (a reader
+/// parsing a million lines spends no allocation per number on it).
+double parseDouble(std::string_view token, const LineReader& where, std::string_view field);
+std::int64_t parseInt(std::string_view token, const LineReader& where, std::string_view field);
 
 }  // namespace itmnav::io
