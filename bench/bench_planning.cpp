@@ -91,6 +91,7 @@ int main(int argc, char** argv) {
                                          {"A* exact", planning::SearchAlgorithm::astar, true},
                                          {"Dijkstra exact", planning::SearchAlgorithm::dijkstra, true}};
   nlohmann::json out = nlohmann::json::array();
+  std::printf("threads: 1 (planning is serial; the ITMs are built beforehand on TBB's default)\n");
   std::printf("%-14s %5s %8s %-16s %10s %10s %12s %8s\n", "ITM", "goal", "cells", "variant", "query ms", "setup ms", "expanded", "found");
   for (const std::string name : {"full", "bounded 1.5cm", "coarse 5cm"}) {
     if (!only.empty() && name.rfind(only, 0) != 0) continue;

@@ -30,6 +30,8 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include <tbb/global_control.h>
+
 #include "itmnav/io/scan_io.h"
 #include "itmnav/sim/lidar.h"
 #include "itmnav/sim/terrain.h"
@@ -140,8 +142,16 @@ int run(int argc, char** argv) {
   } else {
     scan = io::readScan(scan_path);
   }
-  std::printf("scan: %s, %zu returns, median of %d runs\n\n", scan_path.c_str(), scan.samples.size(), runs);
-  nlohmann::json out = {{"scan", scan_path}, {"returns", scan.samples.size()}, {"runs", runs}, {"target_ratio", target}};
+  const int threads = static_cast<int>(tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism));
+  std::printf("scan: %s, %zu returns, median of %d runs\n"
+              "threads: ours on %d (TBB's default here) and on 1 (rows marked 1 thread); the peers run on 1 (their own code is serial)\n\n",
+              scan_path.c_str(), scan.samples.size(), runs, threads);
+  nlohmann::json out = {{"scan", scan_path}, {"returns", scan.samples.size()}, {"runs", runs}, {"target_ratio", target},
+                        {"threads_default", threads}};
+  auto onOneThread = [](const std::function<void()>& f) {
+    tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
+    f();
+  };
 
   // --- Triangulation (+ filters for ours) ---
   terrain::PolarMesh full, filtered;
@@ -176,29 +186,44 @@ int run(int argc, char** argv) {
     std::printf("%-34s %10.1f %10zu %7.1fx\n", name, ms, tris, ms / ref);
   };
   const double ours_tf = ours_tri + ours_filter;
+  double ours_tf_1 = 0;
+  onOneThread([&] {
+    ours_tf_1 = medianMs(runs, [&] { full = terrain::triangulatePolar(scan); }) + medianMs(runs, [&] { filtered = terrain::filterArtifacts(full); });
+  });
   row("ours: polar triangulation+filters", ours_tf, filtered.triangleCount(), ours_tf);
+  row("ours, 1 thread", ours_tf_1, filtered.triangleCount(), ours_tf);
   row("ours: general Delaunay (no grid)", ours_general, ours_general_tris, ours_tf);
   row("vtkDelaunay2D on (az, el)", vtk_tri, vtk_tris, ours_tf);
   row("CGAL Delaunay_triangulation_2", cgal_tri, cgal_tris, ours_tf);
-  out["triangulation"] = {{"ours_ms", ours_tf}, {"ours_general_ms", ours_general}, {"vtk_ms", vtk_tri}, {"cgal_ms", cgal_tri},
-                          {"vtk_over_ours", vtk_tri / ours_tf}, {"cgal_over_ours", cgal_tri / ours_tf}};
+  std::printf("%-34s %10s %10s %7.1fx %7.1fx  (vtkDelaunay2D, CGAL over ours at 1 thread)\n", "", "", "", vtk_tri / ours_tf_1, cgal_tri / ours_tf_1);
+  out["triangulation"] = {{"ours_ms", ours_tf}, {"ours_1_thread_ms", ours_tf_1}, {"ours_general_ms", ours_general}, {"vtk_ms", vtk_tri},
+                          {"cgal_ms", cgal_tri}, {"vtk_over_ours", vtk_tri / ours_tf}, {"cgal_over_ours", cgal_tri / ours_tf},
+                          {"vtk_over_ours_1_thread", vtk_tri / ours_tf_1}, {"cgal_over_ours_1_thread", cgal_tri / ours_tf_1}};
 
   // --- Decimation of the filtered mesh to the target ---
   const TriangleMesh& ref = filtered.mesh;
   const auto target_tris = static_cast<std::size_t>((1 - target) * double(ref.triangles.size()));
-  std::printf("\n%-34s %10s %10s %12s %12s %8s\n", "decimation (bound 0.015 m)", "ms", "triangles", "max err m", "reverse m", "vs ours");
+  std::printf("\n%-34s %10s %10s %12s %12s %8s %8s\n", "decimation (bound 0.015 m)", "ms", "triangles", "max err m", "reverse m", "vs ours",
+              "vs ours@1");
   nlohmann::json dec = nlohmann::json::object();
-  double ours_dec_ms = 0;
+  double ours_dec_ms = 0, ours_dec_1 = 0;
   auto report = [&](const char* name, double ms, const TriangleMesh& m) {
     if (ours_dec_ms == 0) ours_dec_ms = ms;
     const spatial::BoundCheck b = spatial::measureBound(ref, m, 0.05);
-    std::printf("%-34s %10.1f %10zu %12.4f %12.4f %7.1fx\n", name, ms, m.triangles.size(), b.forward_max_m, b.reverse_max_m, ms / ours_dec_ms);
-    dec[name] = {{"ms", ms}, {"triangles", m.triangles.size()}, {"max_error_m", b.forward_max_m}, {"max_error_reverse_m", b.reverse_max_m}};
+    const double vs_one = ours_dec_1 > 0 ? ms / ours_dec_1 : NAN;
+    std::printf("%-34s %10.1f %10zu %12.4f %12.4f %7.1fx %7.1fx\n", name, ms, m.triangles.size(), b.forward_max_m, b.reverse_max_m,
+                ms / ours_dec_ms, vs_one);
+    dec[name] = {{"ms", ms}, {"triangles", m.triangles.size()}, {"max_error_m", b.forward_max_m}, {"max_error_reverse_m", b.reverse_max_m},
+                 {"over_ours", ms / ours_dec_ms}, {"over_ours_1_thread", vs_one}};
   };
   terrain::PolarMesh ours;
   terrain::DecimationOptions o;
   o.target_ratio = target;
   report("ours (bound both ways)", medianMs(runs, [&] { ours = terrain::decimate(filtered, o); }), ours.mesh);
+  double ours_1 = 0;
+  onOneThread([&] { ours_1 = medianMs(runs, [&] { ours = terrain::decimate(filtered, o); }); });
+  ours_dec_1 = ours_1;
+  report("ours (bound both ways), 1 thread", ours_1, ours.mesh);
   terrain::PolarMesh ours_points;
   terrain::DecimationOptions op = o;
   op.along_line_of_sight = false;
