@@ -38,7 +38,8 @@ itmnav_module(spatial
 
 itmnav_module(terrain
   SOURCES terrain/delaunay_2d.cpp terrain/polar_mesh.cpp terrain/polar_triangulation.cpp
-          terrain/artifact_filters.cpp terrain/decimation.cpp terrain/azimuth_order.cpp
+          terrain/artifact_filters.cpp terrain/decimation.cpp terrain/collapse_topology.cpp terrain/collapse_error.cpp
+          terrain/azimuth_order.cpp
           terrain/itm.cpp terrain/dem_mesh.cpp terrain/scan_to_itm.cpp
   PUBLIC itmnav::core
   PRIVATE TBB::tbb)

@@ -15,7 +15,6 @@ namespace itmnav::io {
 namespace detail {
 namespace {
 
-constexpr double kDeg = M_PI / 180.0;
 const char* const kItmnavHeader = "azimuth_rad,elevation_rad,range_m,intensity,row,col";
 
 enum class Layout { Itmnav, Ouster, Velodyne };
@@ -49,7 +48,7 @@ bool identify(const std::vector<std::string_view>& names, Columns& c) {
     c.col = find(names, {"col"});
   } else if (c.laser >= 0) {
     c.layout = Layout::Velodyne;
-    c.angle_scale = kDeg;
+    c.angle_scale = kDegree;
     c.azimuth = find(names, {"azimuth_deg"});
     c.elevation = find(names, {"elevation_deg"});
     c.packet = find(names, {"packet"});
@@ -57,7 +56,7 @@ bool identify(const std::vector<std::string_view>& names, Columns& c) {
     c.firing = find(names, {"firing_seq"});
   } else if (find(names, {"azimuth_deg"}) >= 0) {
     c.layout = Layout::Ouster;
-    c.angle_scale = kDeg;
+    c.angle_scale = kDegree;
     c.azimuth = find(names, {"azimuth_deg"});
     c.elevation = find(names, {"elevation_deg"});
     c.row = find(names, {"row"});

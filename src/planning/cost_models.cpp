@@ -1,4 +1,5 @@
 #include "itmnav/planning/cost_models.h"
+#include "itmnav/core/geometry.h"
 
 #include <algorithm>
 #include <cmath>
@@ -11,7 +12,6 @@ namespace itmnav::planning {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
-constexpr double kDeg = M_PI / 180;
 
 class DistanceCost : public CostModel {
  public:
@@ -31,7 +31,7 @@ class DistanceCost : public CostModel {
 class SlopeCost : public DistanceCost {
  public:
   SlopeCost(const terrain::Itm& itm, const RoverModel& rover, AreaTerm form)
-      : DistanceCost(itm, form), max_(rover.slope_max_deg * kDeg), weight_(rover.slope_weight) {}
+      : DistanceCost(itm, form), max_(rover.slope_max_deg * kDegree), weight_(rover.slope_weight) {}
   double edgeCost(int i, int j) override {
     if (!cellTraversable(j)) return kInf;
     return DistanceCost::edgeCost(i, j) * (1 + weight_ * itm_.slope[j] / max_);
@@ -70,7 +70,7 @@ class FootprintCost : public CostModel {
     if (!std::isfinite(gammaPenalty(f.roughness_m, rover_))) return false;
     // Climbing or descending straight along the gradient is the gentlest heading.
     const double tilt = std::acos(std::clamp(f.mean_normal.dot(itm_.up), -1.0, 1.0));
-    return tilt <= std::max(rover_.theta_max_deg, -rover_.theta_min_deg) * kDeg;
+    return tilt <= std::max(rover_.theta_max_deg, -rover_.theta_min_deg) * kDegree;
   }
   std::size_t footprintsComputed() const override { return computed_; }
 
@@ -184,13 +184,13 @@ TrackAngles trackAngles(const Vector& n, const Vector& travel, const Vector& up)
 }
 
 double alphaPenalty(double theta, const RoverModel& rover) {
-  const double tmax = rover.theta_max_deg * kDeg, tmin = rover.theta_min_deg * kDeg;
+  const double tmax = rover.theta_max_deg * kDegree, tmin = rover.theta_min_deg * kDegree;
   if (theta > tmax || theta < tmin) return kInf;  // Eq. 7
   if (theta >= 0) return tmax > 0 ? 1 + rover.ka * theta / tmax : 1;
   return tmin < 0 ? 1 + rover.ka * theta / tmin : 1;
 }
 
-double betaPenalty(double phi, const RoverModel& rover) { return phi <= rover.phi_max_deg * kDeg ? 1 : kInf; }
+double betaPenalty(double phi, const RoverModel& rover) { return phi <= rover.phi_max_deg * kDegree ? 1 : kInf; }
 
 double gammaPenalty(double roughness_m, const RoverModel& rover) { return roughness_m <= rover.delta_max_m ? 1 : kInf; }
 

@@ -10,7 +10,6 @@
 
 namespace itmnav::sim {
 namespace {
-constexpr double kDeg = M_PI / 180.0;
 
 int steps(double span, double step) { return static_cast<int>(std::floor(span / step + 1e-9)); }
 
@@ -63,9 +62,9 @@ PolarScan simulateScan(const spatial::RayCaster& world, const Pose& sensor_pose,
   const Point origin = sensor_pose.translation();
   const Eigen::Matrix3d rot = sensor_pose.rotation();
   tbb::parallel_for(0, rows, [&](int r) {
-    const double el = (o.elevation_max_deg - r * o.elevation_step_deg) * kDeg;
+    const double el = (o.elevation_max_deg - r * o.elevation_step_deg) * kDegree;
     for (int c = 0; c < cols; ++c) {
-      const double az = wrapTwoPi((o.azimuth_min_deg + c * o.azimuth_step_deg) * kDeg);
+      const double az = wrapTwoPi((o.azimuth_min_deg + c * o.azimuth_step_deg) * kDegree);
       const Vector dir = rot * polarDirection(az, el);
       const auto hit = world.cast(origin, dir, o.max_range_m);
       if (!hit) continue;

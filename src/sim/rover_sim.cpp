@@ -10,7 +10,6 @@ namespace itmnav::sim {
 namespace {
 
 constexpr double kGravity = 9.80665;
-constexpr double kDeg = M_PI / 180;
 
 /// Distance from point (px, py) to the axis-aligned rectangle [-hx, hx] x [-hy, hy].
 double rectDistance(double px, double py, double hx, double hy) {
@@ -88,7 +87,7 @@ void SimulatedRover::step(double v_cmd, double w_cmd, double dt) {
   const double climb = std::atan2(forward.z(), forward.head<2>().norm()) * (v >= 0 ? 1 : -1);
   double slip = options_.slip_straight + options_.slip_per_slope * std::max(0.0, climb) + noise * options_.slip_noise * rng_.normal();
   if (options_.noise_free) slip = 0;
-  if (climb > options_.max_climb_deg * kDeg) slip = 1;
+  if (climb > options_.max_climb_deg * kDegree) slip = 1;
   slip = std::clamp(slip, 0.0, 1.0);
   const double turn_loss = options_.noise_free ? 0.0 : std::clamp(options_.slip_turn + options_.slip_noise * rng_.normal(), 0.0, 0.9);
   const double v_true = v * (1 - slip), w_true = w * (1 - turn_loss);
@@ -143,9 +142,9 @@ void SimulatedRover::rest(double dt_s) {
 void SimulatedRover::checkSafety() {
   const Vector rpy = rollPitchYaw(pose_.linear());
   const double roll = rpy.x(), pitch = rpy.y();
-  if (std::abs(roll) > options_.tip_roll_deg * kDeg || std::abs(pitch) > options_.tip_pitch_deg * kDeg) {
+  if (std::abs(roll) > options_.tip_roll_deg * kDegree || std::abs(pitch) > options_.tip_pitch_deg * kDegree) {
     ++tipovers_;
-    halted_ = "tip-over (roll " + std::to_string(roll / kDeg) + " deg, pitch " + std::to_string(pitch / kDeg) + " deg)";
+    halted_ = "tip-over (roll " + std::to_string(roll / kDegree) + " deg, pitch " + std::to_string(pitch / kDegree) + " deg)";
     return;
   }
   const Point p = pose_.translation();

@@ -7,6 +7,7 @@
 #include <numeric>
 #include <unordered_map>
 
+#include "half_edge.h"
 #include "itmnav/core/errors.h"
 
 namespace itmnav::terrain {
@@ -46,9 +47,9 @@ bool inCircle(const P& a, const P& b, const P& c, const P& d, int ra, int rb, in
   return false;
 }
 
-constexpr int kNone = -1;
-int nextHalf(int h) { return h % 3 == 2 ? h - 2 : h + 1; }
-int prevHalf(int h) { return h % 3 == 0 ? h + 2 : h - 1; }
+using detail::kNone;
+using detail::nextHalf;
+using detail::prevHalf;
 
 class Triangulator {
  public:

@@ -10,6 +10,7 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
+#include "half_edge.h"
 #include "itmnav/terrain/polar_mesh.h"
 
 namespace itmnav::terrain::detail {
@@ -135,9 +136,7 @@ class SegmentWalk {
   }
 
  private:
-  static double orient(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const Eigen::Vector2d& c) {
-    return (b - a).x() * (c - a).y() - (b - a).y() * (c - a).x();
-  }
+  static double orient(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const Eigen::Vector2d& c) { return orient2d(a, b, c); }
   const PolarMesh& m_;
   const std::vector<int>& first_;
   const std::vector<VertexCorners::Corner>& around_;

@@ -1,9 +1,14 @@
 // Small geometric helpers used across modules.
 #pragma once
 
+#include <cmath>
+
 #include "itmnav/core/types.h"
 
 namespace itmnav {
+
+/// Radians per degree.
+constexpr double kDegree = M_PI / 180;
 
 /// Unit direction of (azimuth, elevation) in the sensor frame.
 Vector polarDirection(double azimuth, double elevation);
