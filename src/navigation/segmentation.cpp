@@ -1,6 +1,7 @@
 #include "itmnav/navigation/segmentation.h"
 
 #include "itmnav/core/planar.h"
+#include "itmnav/core/xy_bins.h"
 
 #include <algorithm>
 #include <cmath>
@@ -165,7 +166,12 @@ bool detourByGlobalCost(planning::PlanningContext& ctx, const Point& from, const
   std::vector<double> from_rover;
   if (start.first >= 0) from_rover = planning::costFromStart(ctx.itm, *ctx.cost, start.first);
   std::vector<std::pair<double, int>> ranked;
-  BinSet bins(o.detour_spacing_m);
+  // One candidate per bin of detour_spacing_m, bins aligned to multiples of it.
+  const double spacing = o.detour_spacing_m, reach = w.range_m + spacing;
+  Bounds area;
+  area.add(Point(std::floor((from.x() - reach) / spacing) * spacing, std::floor((from.y() - reach) / spacing) * spacing, 0));
+  area.add(Point(from.x() + reach, from.y() + reach, 0));
+  XyBinSet bins(XyGrid::covering(area, spacing));
   for (int c : ctx.locator.cellsNear(from.x(), from.y(), w.range_m)) {
     const Point& q = ctx.itm.centroid[c];
     if (xyDistance(q, from) < o.detour_min_distance_m || bins.contains(q)) continue;

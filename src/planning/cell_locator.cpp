@@ -45,45 +45,24 @@ CellLocator::CellLocator(const terrain::Itm& itm) : itm_(itm) {
   if (n == 0) return;
   // Bins about twice the mean triangle size, but never more than ~4 bins per triangle overall.
   const double area = std::max(1e-6, (box.max.x() - box.min.x()) * (box.max.y() - box.min.y()));
-  bin_ = std::max({2 * extent / double(n), std::sqrt(area / (4.0 * double(n))), 1e-3});
-  x0_ = box.min.x();
-  y0_ = box.min.y();
-  nx_ = std::max(1, static_cast<int>(std::ceil((box.max.x() - x0_) / bin_)) + 1);
-  ny_ = std::max(1, static_cast<int>(std::ceil((box.max.y() - y0_) / bin_)) + 1);
-  std::vector<int> count(std::size_t(nx_) * ny_ + 1, 0);
-  auto each = [&](auto&& f) {
-    for (std::size_t t = 0; t < n; ++t) {
-      Bounds tb;
-      for (int k = 0; k < 3; ++k) tb.add(itm.mesh.vertices[itm.mesh.triangles[t][k]]);
-      forBins(tb.min.x(), tb.min.y(), tb.max.x(), tb.max.y(), [&](int b) { f(b, static_cast<int>(t)); });
-    }
-  };
-  each([&](int b, int) { ++count[b + 1]; });
-  for (std::size_t i = 1; i < count.size(); ++i) count[i] += count[i - 1];
-  start_ = count;
-  items_.resize(count.back());
-  each([&](int b, int t) { items_[count[b]++] = t; });
-}
-
-template <class F>
-void CellLocator::forBins(double xa, double ya, double xb, double yb, F&& f) const {
-  const int i0 = std::clamp(static_cast<int>(std::floor((xa - x0_) / bin_)), 0, nx_ - 1);
-  const int i1 = std::clamp(static_cast<int>(std::floor((xb - x0_) / bin_)), 0, nx_ - 1);
-  const int j0 = std::clamp(static_cast<int>(std::floor((ya - y0_) / bin_)), 0, ny_ - 1);
-  const int j1 = std::clamp(static_cast<int>(std::floor((yb - y0_) / bin_)), 0, ny_ - 1);
-  for (int j = j0; j <= j1; ++j)
-    for (int i = i0; i <= i1; ++i) f(j * nx_ + i);
+  const XyGrid grid = XyGrid::covering(box, std::max({2 * extent / double(n), std::sqrt(area / (4.0 * double(n))), 1e-3}));
+  index_ = XyBinIndex(grid, n, [&](std::size_t t) {
+    Bounds tb;
+    for (int k = 0; k < 3; ++k) tb.add(itm.mesh.vertices[itm.mesh.triangles[t][k]]);
+    return tb;
+  });
 }
 
 int CellLocator::locate(double x, double y, std::optional<double> z) const {
-  if (items_.empty() || !std::isfinite(x) || !std::isfinite(y)) return -1;
-  const double fx = (x - x0_) / bin_, fy = (y - y0_) / bin_;
-  if (fx < 0 || fy < 0 || fx >= nx_ || fy >= ny_) return -1;
-  const int b = static_cast<int>(fy) * nx_ + static_cast<int>(fx);
+  if (index_.empty() || !std::isfinite(x) || !std::isfinite(y)) return -1;
+  const XyGrid& g = index_.grid();
+  const double fx = (x - g.x0) / g.bin, fy = (y - g.y0) / g.bin;
+  if (fx < 0 || fy < 0 || fx >= g.nx || fy >= g.ny) return -1;
+  const int b = g.index(static_cast<int>(fx), static_cast<int>(fy));
   int best = -1;
   double best_score = std::numeric_limits<double>::infinity();
-  for (int k = start_[b]; k < start_[b + 1]; ++k) {
-    const int t = items_[k];
+  for (const int* it = index_.begin(b); it != index_.end(b); ++it) {
+    const int t = *it;
     const auto& tri = itm_.mesh.triangles[t];
     const Point &p = itm_.mesh.vertices[tri[0]], &q = itm_.mesh.vertices[tri[1]], &r = itm_.mesh.vertices[tri[2]];
     if (!containsXy(p, q, r, x, y)) continue;
@@ -99,12 +78,13 @@ int CellLocator::locate(double x, double y, std::optional<double> z) const {
 
 std::vector<int> CellLocator::cellsNear(double x, double y, double radius) const {
   std::vector<std::pair<double, int>> found;
-  if (!items_.empty()) {
-    forBins(x - radius, y - radius, x + radius, y + radius, [&](int b) {
-      for (int k = start_[b]; k < start_[b + 1]; ++k) {
-        const int t = items_[k];
-        const double d = xyDistance(itm_.centroid[t], Point(x, y, 0));
-        if (d <= radius) found.emplace_back(d, t);
+  if (!index_.empty()) {
+    const XyGrid& g = index_.grid();
+    g.forRange(x - radius, y - radius, x + radius, y + radius, [&](int i, int j) {
+      const int b = g.index(i, j);
+      for (const int* it = index_.begin(b); it != index_.end(b); ++it) {
+        const double d = xyDistance(itm_.centroid[*it], Point(x, y, 0));
+        if (d <= radius) found.emplace_back(d, *it);
       }
     });
   }
@@ -118,9 +98,10 @@ std::vector<int> CellLocator::cellsNear(double x, double y, double radius) const
 
 std::pair<int, double> CellLocator::nearestCell(double x, double y, double radius, const std::function<bool(int)>& accept) const {
   std::pair<int, double> best(-1, std::numeric_limits<double>::infinity());
-  if (items_.empty()) return best;
-  const int ci = static_cast<int>(std::floor((x - x0_) / bin_)), cj = static_cast<int>(std::floor((y - y0_) / bin_));
-  const int rings = static_cast<int>(std::ceil(radius / bin_)) + 1;
+  if (index_.empty()) return best;
+  const XyGrid& g = index_.grid();
+  const int ci = g.column(x), cj = g.row(y);
+  const int rings = static_cast<int>(std::ceil(radius / g.bin)) + 1;
   // A ring's candidates as 64-bit keys, the float distance's bits above the cell, put into
   // shells of distance by a counting pass, and each shell sorted only when the walk outwards
   // reaches it: on a coarse ITM thousands of blind-spot rim cells lie nearer than the first
@@ -144,25 +125,21 @@ std::pair<int, double> CellLocator::nearestCell(double x, double y, double radiu
   const Point at(x, y, 0);
   for (int k = 0; k <= rings; ++k) {
     // Bins of ring k are at least (k - 1) bins away from (x, y).
-    if (best.first >= 0 && best.second <= (k - 1) * bin_) break;
+    if (best.first >= 0 && best.second <= (k - 1) * g.bin) break;
     ring.clear();
     float nearest = std::numeric_limits<float>::infinity(), farthest = 0;
-    for (int j = cj - k; j <= cj + k; ++j) {
-      if (j < 0 || j >= ny_) continue;
-      const bool edge_row = j == cj - k || j == cj + k;
-      for (int i = ci - k; i <= ci + k; i += (edge_row || k == 0) ? 1 : 2 * k) {
-        if (i < 0 || i >= nx_) continue;
-        const int b = j * nx_ + i;
-        for (int q = start_[b]; q < start_[b + 1]; ++q) {
-          const int t = items_[q];
-          const double d = xyDistance(itm_.centroid[t], at);
-          if (d > radius || d >= best.second) continue;
-          ring.push_back(keyOf(d, t));
-          nearest = std::min(nearest, static_cast<float>(d));
-          farthest = std::max(farthest, static_cast<float>(d));
-        }
+    g.forRing(ci, cj, k, [&](int i, int j) {
+      const int b = g.index(i, j);
+      for (const int* it = index_.begin(b); it != index_.end(b); ++it) {
+        const int t = *it;
+        const double d = xyDistance(itm_.centroid[t], at);
+        if (d > radius || d >= best.second) continue;
+        ring.push_back(keyOf(d, t));
+        nearest = std::min(nearest, static_cast<float>(d));
+        farthest = std::max(farthest, static_cast<float>(d));
       }
-    }
+      return true;
+    });
     if (ring.empty()) continue;
     const int shells = static_cast<int>(std::clamp<std::size_t>(ring.size() / 32, 1, 1024));
     const float scale = farthest > nearest ? float(shells) / (farthest - nearest) : 0.0f;

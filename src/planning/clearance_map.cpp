@@ -64,26 +64,13 @@ ClearanceMap::ClearanceMap(const terrain::Itm& itm, const RoverModel& rover)
   // blind-spot rim alone is ~700 edges within 0.6 m of the mast) and few empty bins (half as
   // large cost 10 % more per plan, measured with bench_planning); at most ~1M bins over the map.
   const double area = std::max(1e-6, (box.max.x() - box.min.x()) * (box.max.y() - box.min.y()));
-  bin_ = std::max({rover.halfWidth(), std::sqrt(area / 1e6), 1e-3});
-  x0_ = box.min.x();
-  y0_ = box.min.y();
-  nx_ = static_cast<int>(std::ceil((box.max.x() - x0_) / bin_)) + 1;
-  ny_ = static_cast<int>(std::ceil((box.max.y() - y0_) / bin_)) + 1;
-  std::vector<int> count(std::size_t(nx_) * ny_ + 1, 0);
-  auto each = [&](auto&& f) {
-    for (std::size_t e = 0; e < edges_.size(); ++e) {
-      const Point &a = edges_[e][0], &b = edges_[e][1];
-      const int i0 = static_cast<int>((std::min(a.x(), b.x()) - x0_) / bin_), i1 = static_cast<int>((std::max(a.x(), b.x()) - x0_) / bin_);
-      const int j0 = static_cast<int>((std::min(a.y(), b.y()) - y0_) / bin_), j1 = static_cast<int>((std::max(a.y(), b.y()) - y0_) / bin_);
-      for (int j = j0; j <= j1; ++j)
-        for (int i = i0; i <= i1; ++i) f(j * nx_ + i, static_cast<int>(e));
-    }
-  };
-  each([&](int b, int) { ++count[b + 1]; });
-  for (std::size_t i = 1; i < count.size(); ++i) count[i] += count[i - 1];
-  start_ = count;
-  items_.resize(count.back());
-  each([&](int b, int e) { items_[count[b]++] = e; });
+  const XyGrid grid = XyGrid::covering(box, std::max({rover.halfWidth(), std::sqrt(area / 1e6), 1e-3}));
+  index_ = XyBinIndex(grid, edges_.size(), [&](std::size_t e) {
+    Bounds b;
+    b.add(edges_[e][0]);
+    b.add(edges_[e][1]);
+    return b;
+  });
 }
 
 int ClearanceMap::loopNear(const Point& p, double limit) const {
@@ -100,11 +87,12 @@ double ClearanceMap::clearance(const Point& a, const Point& b, double limit, dou
   const bool point = qx0 == qx1 && qy0 == qy1;
   double best = limit;
   // One bin's edges; false once the answer is known.
+  const XyGrid& g = index_.grid();
   auto scan = [&](int i, int j) {
-    const int bin = j * nx_ + i;
-    for (int k = start_[bin]; k < start_[bin + 1]; ++k) {
-      if (ignored_loop != kNoLoop && edge_loop_[items_[k]] == ignored_loop) continue;
-      const auto& e = edges_[items_[k]];
+    const int bin = g.index(i, j);
+    for (const int* item = index_.begin(bin); item != index_.end(bin); ++item) {
+      if (ignored_loop != kNoLoop && edge_loop_[*item] == ignored_loop) continue;
+      const auto& e = edges_[*item];
       // The gap between the two boxes bounds the distance from below.
       const double dx = std::max({0.0, std::min(e[0].x(), e[1].x()) - qx1, qx0 - std::max(e[0].x(), e[1].x())});
       const double dy = std::max({0.0, std::min(e[0].y(), e[1].y()) - qy1, qy0 - std::max(e[0].y(), e[1].y())});
@@ -112,7 +100,7 @@ double ClearanceMap::clearance(const Point& a, const Point& b, double limit, dou
       const double d = point ? pointSegmentXy(a, e[0], e[1]) : segmentSegmentXy(a, b, e[0], e[1]);
       if (d < best) {
         best = d;
-        if (nearest_edge) *nearest_edge = items_[k];
+        if (nearest_edge) *nearest_edge = *item;
       }
       if (best == 0 || best < stop_below) return false;
     }
@@ -121,23 +109,16 @@ double ClearanceMap::clearance(const Point& a, const Point& b, double limit, dou
   if (point) {
     // Nearest bins first, ring by ring: a blocked point usually stops in its own bin, and the
     // search ends once the next ring lies farther than the nearest edge found.
-    const int ci = static_cast<int>(std::floor((a.x() - x0_) / bin_)), cj = static_cast<int>(std::floor((a.y() - y0_) / bin_));
-    const int rings = static_cast<int>(std::ceil(limit / bin_)) + 1;
+    const int ci = g.column(a.x()), cj = g.row(a.y());
+    const int rings = static_cast<int>(std::ceil(limit / g.bin)) + 1;
     for (int k = 0; k <= rings; ++k) {
-      if (best <= (k - 1) * bin_) break;
-      for (int j = cj - k; j <= cj + k; ++j) {
-        if (j < 0 || j >= ny_) continue;
-        const int step = (j == cj - k || j == cj + k) ? 1 : 2 * k;
-        for (int i = ci - k; i <= ci + k; i += step)
-          if (i >= 0 && i < nx_ && !scan(i, j)) return best;
-      }
+      if (best <= (k - 1) * g.bin) break;
+      if (!g.forRing(ci, cj, k, scan)) return best;
     }
     return best;
   }
-  const int i0 = std::max(0, static_cast<int>(std::floor((qx0 - limit - x0_) / bin_)));
-  const int i1 = std::min(nx_ - 1, static_cast<int>(std::floor((qx1 + limit - x0_) / bin_)));
-  const int j0 = std::max(0, static_cast<int>(std::floor((qy0 - limit - y0_) / bin_)));
-  const int j1 = std::min(ny_ - 1, static_cast<int>(std::floor((qy1 + limit - y0_) / bin_)));
+  const int i0 = std::max(0, g.column(qx0 - limit)), i1 = std::min(g.nx - 1, g.column(qx1 + limit));
+  const int j0 = std::max(0, g.row(qy0 - limit)), j1 = std::min(g.ny - 1, g.row(qy1 + limit));
   for (int j = j0; j <= j1; ++j)
     for (int i = i0; i <= i1; ++i)
       if (!scan(i, j)) return best;
@@ -146,16 +127,17 @@ double ClearanceMap::clearance(const Point& a, const Point& b, double limit, dou
 
 double ClearanceMap::binClearance(double x, double y, double limit) const {
   if (edges_.empty()) return limit;
-  const int i = static_cast<int>(std::floor((x - x0_) / bin_)), j = static_cast<int>(std::floor((y - y0_) / bin_));
-  if (i < 0 || j < 0 || i >= nx_ || j >= ny_) return clearance(Point(x, y, 0), Point(x, y, 0), limit);
-  if (bin_clearance_.empty()) bin_clearance_.assign(std::size_t(nx_) * ny_, std::nan(""));
-  double& cached = bin_clearance_[std::size_t(j) * nx_ + i];
+  const XyGrid& g = index_.grid();
+  const int i = g.column(x), j = g.row(y);
+  if (!g.contains(i, j)) return clearance(Point(x, y, 0), Point(x, y, 0), limit);
+  if (bin_clearance_.empty()) bin_clearance_.assign(g.size(), std::nan(""));
+  double& cached = bin_clearance_[static_cast<std::size_t>(g.index(i, j))];
   if (std::isnan(cached)) {
     // Distance from the bin's centre, less its half diagonal: a bound for every point inside.
     // No edge within reach gives the limit itself (subtracting the half diagonal back could
     // round below it, and a caller asking for `limit` would then never be answered here).
-    const Point c(x0_ + (i + 0.5) * bin_, y0_ + (j + 0.5) * bin_, 0);
-    const double half_diagonal = bin_ * M_SQRT1_2;
+    const Point c(g.x0 + (i + 0.5) * g.bin, g.y0 + (j + 0.5) * g.bin, 0);
+    const double half_diagonal = g.bin * M_SQRT1_2;
     const double reach = limit + half_diagonal, d = clearance(c, c, reach);
     cached = d >= reach ? limit : std::max(0.0, d - half_diagonal);
   }

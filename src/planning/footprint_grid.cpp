@@ -13,12 +13,9 @@ FootprintGrid::FootprintGrid(const terrain::Itm& itm, double radius, std::size_t
   for (const Point& p : itm.mesh.vertices) box.add(p);
   if (box.empty()) return;
   const double w = box.max.x() - box.min.x(), h = box.max.y() - box.min.y();
-  bin_ = std::max(radius / 8, std::sqrt(std::max(w * h, 1e-12) / double(max_bins)));
-  x0_ = box.min.x();
-  y0_ = box.min.y();
-  nx_ = static_cast<int>(w / bin_) + 1;
-  ny_ = static_cast<int>(h / bin_) + 1;
-  const std::size_t n = std::size_t(nx_) * ny_;
+  grid_ = XyGrid::covering(box, std::max(radius / 8, std::sqrt(std::max(w * h, 1e-12) / double(max_bins))));
+  const double bin = grid_.bin;
+  const std::size_t n = grid_.size();
   area_x_.assign(n, 0);
   area_y_.assign(n, 0);
   area_z_.assign(n, 0);
@@ -32,29 +29,29 @@ FootprintGrid::FootprintGrid(const terrain::Itm& itm, double radius, std::size_t
     const Point &a = itm.mesh.vertices[t[0]], &b = itm.mesh.vertices[t[1]], &c = itm.mesh.vertices[t[2]];
     const Point centroid = (a + b + c) / 3;
     const Vector av = 0.5 * (b - a).cross(c - a);
-    const int k = binOf(centroid.x(), centroid.y());
+    const int k = grid_.clampedIndex(centroid.x(), centroid.y());
     area_x_[k] += static_cast<float>(av.x());
     area_y_[k] += static_cast<float>(av.y());
     area_z_[k] += static_cast<float>(av.z());
   }
   for (const Point& p : itm.mesh.vertices) {  // the sentinels give way to the first vertex
-    const int k = binOf(p.x(), p.y());
+    const int k = grid_.clampedIndex(p.x(), p.y());
     const auto z = static_cast<float>(p.z() - z0_);
     zmin_[k] = std::min(zmin_[k], z);
     zmax_[k] = std::max(zmax_[k], z);
   }
   // The digital disk as one span of columns per row.
-  const int reach = static_cast<int>(std::ceil(radius / bin_));
+  const int reach = static_cast<int>(std::ceil(radius / bin));
   for (int dj = -reach; dj <= reach; ++dj) {
     int w = -1;
     for (int di = 0; di <= reach; ++di)
-      if (std::hypot(di, dj) * bin_ <= radius) w = di;
+      if (std::hypot(di, dj) * bin <= radius) w = di;
     if (w >= 0) rows_.push_back({dj, w});
   }
   // The planar offset of column di from the disk's centre column, as the row kernel reads it.
-  for (int di = -reach; di <= reach; ++di) column_offset_.push_back(static_cast<float>(di * bin_));
+  for (int di = -reach; di <= reach; ++di) column_offset_.push_back(static_cast<float>(di * bin));
   // Float rounding in the kernel, bounded from above and added so delta stays an upper bound.
-  rounding_ = 8 * std::numeric_limits<float>::epsilon() * ((box.max.z() - box.min.z()) + 2 * (reach + 1) * bin_);
+  rounding_ = 8 * std::numeric_limits<float>::epsilon() * ((box.max.z() - box.min.z()) + 2 * (reach + 1) * bin);
 }
 
 namespace {
@@ -91,27 +88,23 @@ void FootprintGrid::addSlot(int bin, int disk) {
   slot_disk_[s] = disk;
 }
 
-int FootprintGrid::binOf(double x, double y) const {
-  const int i = std::clamp(static_cast<int>((x - x0_) / bin_), 0, nx_ - 1);
-  const int j = std::clamp(static_cast<int>((y - y0_) / bin_), 0, ny_ - 1);
-  return j * nx_ + i;
-}
-
 FootprintTerms FootprintGrid::terms(int cell) {
   const Point& xj = itm_.centroid[cell];
-  const int k0 = binOf(xj.x(), xj.y());
-  const int i0 = k0 % nx_, j0 = k0 / nx_;
-  const Point ref(x0_ + i0 * bin_, y0_ + j0 * bin_, z0_);
+  const int k0 = grid_.clampedIndex(xj.x(), xj.y());
+  const int nx = grid_.nx, ny = grid_.ny;
+  const double bin = grid_.bin;
+  const int i0 = k0 % nx, j0 = k0 / nx;
+  const Point ref(grid_.x0 + i0 * bin, grid_.y0 + j0 * bin, z0_);
   const DiskSums* found = findDisk(k0);
   if (!found) {
     // Pass 1, Eq. 2: the summed area vectors, and the count of bins holding a vertex.
     double sx = 0, sy = 0, sz = 0, bins = 0;
     for (const Row& row : rows_) {
       const int j = j0 + row.dj;
-      if (j < 0 || j >= ny_) continue;
-      const int ia = std::max(0, i0 - row.half), ib = std::min(nx_ - 1, i0 + row.half);
+      if (j < 0 || j >= ny) continue;
+      const int ia = std::max(0, i0 - row.half), ib = std::min(nx - 1, i0 + row.half);
       if (ia > ib) continue;
-      const std::size_t k = std::size_t(j) * nx_ + ia;
+      const std::size_t k = std::size_t(j) * nx + ia;
       float sums[4];
       rowSums(&area_x_[k], &area_y_[k], &area_z_[k], &zmax_[k], &zmin_[k], ib - ia + 1, sums);
       sx += sums[0];
@@ -126,16 +119,16 @@ FootprintTerms FootprintGrid::terms(int cell) {
     // Pass 2, Eq. 9 bounded per bin: n.(p - ref) over a bin's vertices lies between the values
     // at its lowest/highest vertex height combined with its nearest/farthest corner.
     const Vector& u = d.normal;
-    const double span = (std::abs(u.x()) + std::abs(u.y())) * bin_;
-    const double corner = std::min(0.0, u.x() * bin_) + std::min(0.0, u.y() * bin_);
+    const double span = (std::abs(u.x()) + std::abs(u.y())) * bin;
+    const double corner = std::min(0.0, u.x() * bin) + std::min(0.0, u.y() * bin);
     const int reach = static_cast<int>(column_offset_.size() / 2);
     for (const Row& row : rows_) {
       const int j = j0 + row.dj;
-      if (j < 0 || j >= ny_) continue;
-      const int ia = std::max(0, i0 - row.half), ib = std::min(nx_ - 1, i0 + row.half);
+      if (j < 0 || j >= ny) continue;
+      const int ia = std::max(0, i0 - row.half), ib = std::min(nx - 1, i0 + row.half);
       if (ia > ib) continue;
-      const std::size_t base = std::size_t(j) * nx_;
-      const double row_term = u.y() * row.dj * bin_ + corner;
+      const std::size_t base = std::size_t(j) * nx;
+      const double row_term = u.y() * row.dj * bin + corner;
       float hi = kNoMax, lo = kNoMin;
       if (u.z() > kMinUp) {
         rowHeightBounds(&zmax_[base + ia], &zmin_[base + ia], &column_offset_[ia - i0 + reach], ib - ia + 1,

@@ -3,7 +3,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <unordered_set>
 
 #include "itmnav/core/types.h"
 
@@ -29,22 +28,5 @@ inline double pointSegmentXy(const Point& p, const Point& a, const Point& b) {
   const double ex = p.x() - a.x() - t * dx, ey = p.y() - a.y() - t * dy;
   return std::sqrt(ex * ex + ey * ey);
 }
-
-/// One representative per square bin of the xy-plane: insert() is true the first time a bin is seen.
-class BinSet {
- public:
-  explicit BinSet(double bin) : bin_(bin) {}
-  bool insert(const Point& p) { return seen_.insert(key(p)).second; }
-  bool contains(const Point& p) const { return seen_.count(key(p)) > 0; }
-
- private:
-  unsigned long long key(const Point& p) const {
-    const auto i = static_cast<unsigned long long>(static_cast<long long>(std::floor(p.x() / bin_)));
-    const auto j = static_cast<unsigned long long>(static_cast<long long>(std::floor(p.y() / bin_)));
-    return (i << 32) ^ (j & 0xffffffffULL);
-  }
-  double bin_;
-  std::unordered_set<unsigned long long> seen_;
-};
 
 }  // namespace itmnav

@@ -1,11 +1,12 @@
 // Point location on an ITM seen from above: which cell lies under (x, y), and the cells whose
-// centroid lies near a point. A uniform grid of triangle bounding boxes in the xy-plane.
+// centroid lies near a point. Triangle bounding boxes in uniform xy bins (core/xy_bins.h).
 #pragma once
 
 #include <functional>
 #include <optional>
 #include <vector>
 
+#include "itmnav/core/xy_bins.h"
 #include "itmnav/terrain/itm.h"
 
 namespace itmnav::planning {
@@ -29,12 +30,8 @@ class CellLocator {
   std::pair<int, double> nearestCell(double x, double y, double radius, const std::function<bool(int)>& accept) const;
 
  private:
-  template <class F>
-  void forBins(double x0, double y0, double x1, double y1, F&& f) const;
   const terrain::Itm& itm_;
-  double x0_ = 0, y0_ = 0, bin_ = 1;
-  int nx_ = 0, ny_ = 0;
-  std::vector<int> start_, items_;  // CSR: bin -> triangles overlapping it
+  XyBinIndex index_;  ///< bin -> triangles whose xy box overlaps it
 };
 
 }  // namespace itmnav::planning

@@ -6,6 +6,7 @@
 
 #include <vector>
 
+#include "itmnav/core/xy_bins.h"
 #include "itmnav/planning/rover.h"
 #include "itmnav/terrain/itm.h"
 
@@ -38,9 +39,7 @@ class ClearanceMap {
   std::vector<std::array<Point, 2>> edges_;
   std::vector<int> edge_loop_;  ///< per edge, its boundary loop's id (a vertex index), or kNoLoop for wall edges
   std::vector<char> hard_vertex_;
-  double x0_ = 0, y0_ = 0, bin_ = 1;
-  int nx_ = 0, ny_ = 0;
-  std::vector<int> start_, items_;
+  XyBinIndex index_;  ///< bin -> hard edges whose xy box overlaps it
   mutable std::vector<double> bin_clearance_;  // NaN until asked
 };
 

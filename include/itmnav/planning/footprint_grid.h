@@ -13,6 +13,7 @@
 
 #include <vector>
 
+#include "itmnav/core/xy_bins.h"
 #include "itmnav/planning/cost_models.h"
 
 namespace itmnav::planning {
@@ -24,13 +25,12 @@ class FootprintGrid {
   /// Footprint terms for the footprint centred on cell j. Cells whose centroids share a bin
   /// share the disk, so its sums are kept per bin and only the offset of x_j is per cell.
   FootprintTerms terms(int cell);
-  double binSize() const { return bin_; }
+  double binSize() const { return grid_.bin; }
 
  private:
-  int binOf(double x, double y) const;
   const terrain::Itm& itm_;
-  double radius_, bin_ = 1, x0_ = 0, y0_ = 0;
-  int nx_ = 0, ny_ = 0;
+  double radius_;
+  XyGrid grid_;
   std::vector<float> area_x_, area_y_, area_z_;
   std::vector<float> zmin_, zmax_;     ///< per bin, relative to z0_; kNoMin / kNoMax when empty (zmax < zmin)
   double z0_ = 0;                      ///< the lowest vertex height
