@@ -60,9 +60,8 @@ ClearanceMap::ClearanceMap(const terrain::Itm& itm, const RoverModel& rover)
   }
   for (const auto& e : walls) keep(e, kNoLoop);
   if (edges_.empty()) return;
-  // Bins of half the rover's width: a query meets only the edges near it (a sick360's
-  // blind-spot rim alone is ~700 edges within 0.6 m of the mast) and few empty bins (half as
-  // large cost 10 % more per plan, measured with bench_planning); at most ~1M bins over the map.
+  // Bins of half the rover's width: a query meets only the edges near it and few empty bins
+  // (DESIGN.md, "Clearance bins"); at most ~1M bins over the map.
   const double area = std::max(1e-6, (box.max.x() - box.min.x()) * (box.max.y() - box.min.y()));
   const XyGrid grid = XyGrid::covering(box, std::max({rover.halfWidth(), std::sqrt(area / 1e6), 1e-3}));
   index_ = XyBinIndex(grid, edges_.size(), [&](std::size_t e) {

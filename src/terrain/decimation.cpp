@@ -1,7 +1,7 @@
 // Decimation: which vertex to try next, in which sector and thread, and when to stop. The
 // greedy removal of vertices by half-edge collapses follows Hoppe ("Progressive meshes",
 // SIGGRAPH 1996); the order, the retries and the sectors are this project's (DESIGN.md,
-// "Decimation"). The topology of a collapse is in collapse_topology.h, its error in
+// "Decimation order", "Decimation in parallel"). The topology of a collapse is in collapse_topology.h, its error in
 // collapse_error.h; a CollapsePlan carries one from the evaluation to the collapse.
 #include "itmnav/terrain/decimation.h"
 
@@ -121,7 +121,7 @@ class Decimator {
  private:
   /// Sectors of a large scan: more of them share the work between the threads more evenly,
   /// fewer leave fewer vertices on their edges for the second round (measurements: DESIGN.md,
-  /// "Decimation"). A smaller scan gets one sector per kMinTrianglesPerSector triangles (one:
+  /// "Decimation in parallel"). A smaller scan gets one sector per kMinTrianglesPerSector triangles (one:
   /// the greedy runs alone).
   static constexpr std::size_t kSectors = 32;
   static constexpr std::size_t kMinTrianglesPerSector = 2500;
@@ -328,10 +328,9 @@ class Decimator {
   std::vector<unsigned char> failures_;
   std::vector<float> refused_by_;  ///< after a refusal: the least error a candidate was refused by (a lower bound of the best one's)
   /// A refused vertex is tried again only if its refusal was within this many bounds
-  /// (measurements: DESIGN.md, "Decimation").
+  /// (measurements: DESIGN.md, "Decimation order").
   static constexpr double kRetryWithin = 1.6;
-  /// Only the nearest neighbours are candidates: with the farther ones dropped a decimation
-  /// took about 9 % less time and, given the late retries, removed as much.
+  /// Only the nearest neighbours are candidates (DESIGN.md, "Decimation order").
   static constexpr std::size_t kCandidates = 4;
   std::vector<char> queued_;    ///< the vertex has an entry in its greedy run's queue
   std::vector<int> sector_of_;  ///< the azimuth sector of each vertex (phase 1)
