@@ -8,8 +8,6 @@
 #include <random>
 
 #include "itmnav/core/distance.h"
-#include "itmnav/sim/lidar.h"
-#include "itmnav/spatial/ray_caster.h"
 #include "itmnav/terrain/artifact_filters.h"
 #include "itmnav/terrain/decimation.h"
 #include "itmnav/terrain/polar_triangulation.h"
@@ -59,16 +57,7 @@ TEST(OracleCgal, DecimationBoundHoldsByCgalsAabbTree) {
 #ifndef ITMNAV_HAVE_CGAL
   GTEST_SKIP() << "CGAL not found at configure time (scripts/install-deps.sh installs it)";
 #else
-  // A sick360-like scan of a plane with a box and a ramp: shadows, edges, grazing returns.
-  TriangleMesh world = test::makePlane(30, 6, 0.0);
-  test::appendBox(world, Point(4.0, -0.6, -0.1), Point(4.5, 0.6, 0.4));
-  const spatial::RayCaster caster(world);
-  sim::LidarOptions lo = sim::sensorPreset("sick360");
-  lo.range_noise_m = 0.005;
-  lo.azimuth_step_deg = 1.0;
-  lo.elevation_step_deg = 0.5;
-  lo.max_range_m = 12;
-  const PolarScan scan = sim::simulateScan(caster, sim::sensorPoseAt(caster, 0, 0, 0, 0.8), lo);
+  const PolarScan scan = test::boxScan(0.005, 1.0);
   const auto filtered = terrain::filterArtifacts(terrain::triangulatePolar(scan));
   terrain::DecimationOptions o;
   terrain::DecimationStats st;

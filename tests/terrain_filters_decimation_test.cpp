@@ -64,18 +64,7 @@ TEST(ArtifactFilters, EachFilterRemovesItsArtifactAndKeepsGoodGround) {
   EXPECT_NEAR(kept.mesh.vertices[0].x(), 4.0, 1e-12);
 }
 
-/// A sick360-like scan of a plane with a box on it, seen from 0.8 m (the box leaves a shadow).
-PolarScan boxScan(double noise) {
-  TriangleMesh world = test::makePlane(30, 6, 0.0);
-  test::appendBox(world, Point(4.0, -0.6, -0.1), Point(4.5, 0.6, 0.4));
-  const spatial::RayCaster caster(world);
-  sim::LidarOptions o = sim::sensorPreset("sick360");
-  o.range_noise_m = noise;
-  o.azimuth_step_deg = 2.0;
-  o.elevation_step_deg = 0.5;
-  o.max_range_m = 12;
-  return sim::simulateScan(caster, sim::sensorPoseAt(caster, 0, 0, 0, 0.8), o);
-}
+using test::boxScan;
 
 /// Brute force: distance from p to the nearest triangle of m.
 double bruteDistance(const Point& p, const TriangleMesh& m) {

@@ -7,6 +7,9 @@
 #include <sstream>
 #include <sys/wait.h>
 
+#include "itmnav/sim/lidar.h"
+#include "itmnav/spatial/ray_caster.h"
+
 namespace itmnav::test {
 
 namespace fs = std::filesystem;
@@ -78,6 +81,18 @@ int runCli(const std::string& args, std::string* output) {
   const int status = pclose(pipe);
   if (output) *output = out;
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+PolarScan boxScan(double range_noise_m, double azimuth_step_deg) {
+  TriangleMesh world = makePlane(30, 6, 0.0);
+  appendBox(world, Point(4.0, -0.6, -0.1), Point(4.5, 0.6, 0.4));
+  const spatial::RayCaster caster(world);
+  sim::LidarOptions o = sim::sensorPreset("sick360");
+  o.range_noise_m = range_noise_m;
+  o.azimuth_step_deg = azimuth_step_deg;
+  o.elevation_step_deg = 0.5;
+  o.max_range_m = 12;
+  return sim::simulateScan(caster, sim::sensorPoseAt(caster, 0, 0, 0, 0.8), o);
 }
 
 }  // namespace itmnav::test

@@ -31,6 +31,10 @@ TriangleMesh makePlane(double half, int n, double z);
 /// Appends an axis-aligned closed box.
 void appendBox(TriangleMesh& mesh, const Point& lo, const Point& hi);
 
+/// A sick360-like scan (elevation step 0.5 degrees, 12 m range) of a plane with a box on it,
+/// seen from 0.8 m: shadows, edges, grazing returns.
+PolarScan boxScan(double range_noise_m, double azimuth_step_deg = 2.0);
+
 /// Runs the CLI with `args`, returns its exit code; stdout+stderr go to `output`.
 int runCli(const std::string& args, std::string* output = nullptr);
 
