@@ -17,6 +17,7 @@ add_executable(itmnav_tests
   mesh_checks.cpp
   terrain_triangulation_test.cpp
   terrain_filters_decimation_test.cpp
+  terrain_decimation_refusals_test.cpp
   experiments_test.cpp
   planning_mesh.cpp
   planning_test.cpp

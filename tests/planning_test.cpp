@@ -244,7 +244,7 @@ TEST(PlanningClearance, QueriesMatchTheBruteForceDistanceToHardEdges) {
 TEST(PlanningPlan, CorridorSegmentsAreInsideWithClearance) {
   const std::uint64_t seed = 77;
   std::printf("seed %llu\n", static_cast<unsigned long long>(seed));
-  int checked = 0;
+  int checked = 0, spline_checked = 0;
   for (int m = 0; m < 5; ++m) {
     const terrain::Itm itm = randomTerrain(sim::hashCombine(seed, m));
     sim::Rng rng(sim::hashCombine(seed, 50 + m));
@@ -266,10 +266,20 @@ TEST(PlanningPlan, CorridorSegmentsAreInsideWithClearance) {
           ++checked;
         }
         EXPECT_NEAR((r.waypoints.back() - r.goal).norm(), 0, 1e-9);
+        // The spline the rover drives, not only the polyline, keeps the clearance.
+        ASSERT_GE(r.spline.size(), 2u);
+        EXPECT_NEAR((r.spline.front() - r.waypoints.front()).norm(), 0, 1e-9);
+        EXPECT_NEAR((r.spline.back() - r.waypoints.back()).norm(), 0, 1e-6);
+        for (std::size_t k = 1; k < r.spline.size(); ++k) {
+          EXPECT_GE(test::boundaryClearanceBruteForce(itm, r.spline[k - 1], r.spline[k]), o.rover.halfWidth() - 1e-9)
+              << "mesh " << m << " query " << q << " spline piece " << k;
+          ++spline_checked;
+        }
       }
     }
   }
   EXPECT_GT(checked, 40);
+  EXPECT_GT(spline_checked, 200);
 }
 
 TEST(PlanningPlan, FunnelIsNoLongerThanGreedyNorGreedyThanRaw) {

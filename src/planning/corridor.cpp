@@ -247,4 +247,25 @@ std::vector<Point> catmullRom(const std::vector<Point>& input, double spacing) {
   return out;
 }
 
+std::vector<Point> clearSpline(const ClearanceMap& map, const std::vector<Point>& waypoints, double spacing, double clearance) {
+  auto keeps = [&](const std::vector<Point>& path) {
+    for (std::size_t k = 1; k < path.size(); ++k)
+      if (map.clearance(path[k - 1], path[k], clearance, clearance) < clearance - 1e-9) return false;
+    return true;
+  };
+  for (double s = spacing, tries = 0; tries < 3; s /= 2, ++tries) {
+    std::vector<Point> spline = catmullRom(waypoints, s);
+    if (keeps(spline)) return spline;  // sampled every s: denser where a corner needed it
+  }
+  // The polyline, sampled every `spacing` along its straight pieces (corners kept).
+  std::vector<Point> out;
+  for (std::size_t i = 0; i + 1 < waypoints.size(); ++i) {
+    const double len = (waypoints[i + 1] - waypoints[i]).norm();
+    const int parts = std::max(1, static_cast<int>(std::ceil(len / spacing - 1e-9)));
+    for (int k = 0; k < parts; ++k) out.push_back(waypoints[i] + (waypoints[i + 1] - waypoints[i]) * (double(k) / parts));
+  }
+  if (!waypoints.empty()) out.push_back(waypoints.back());
+  return out;
+}
+
 }  // namespace itmnav::planning

@@ -217,7 +217,7 @@ PlanResult plan(PlanningContext& ctx, const Point& from, const Point& to, const 
   const CorridorPath path = corridorPath(itm, ctx.clearance, r.cells, start_point, goal_point, hw, o.smoothing);
   r.waypoints = path.points;
   r.smoothing = path.used;
-  r.spline = catmullRom(r.waypoints, o.spline_spacing_m);
+  r.spline = clearSpline(ctx.clearance, r.waypoints, o.spline_spacing_m, hw);
   fillStats(r, itm);
   return finish(PlanStatus::ok, "");
 }

@@ -71,4 +71,11 @@ CorridorPath corridorPath(const terrain::Itm& itm, const ClearanceMap& clearance
 /// (first and last points kept).
 std::vector<Point> catmullRom(const std::vector<Point>& points, double spacing = 0.5);
 
+/// The spline the rover drives: catmullRom through `waypoints`, its control spacing halved (at
+/// most twice; the samples then come as often) until every piece keeps `clearance` from the
+/// hard edges; else the polyline itself, sampled every `spacing`. The polyline keeps the clearance (corridorPath), but a
+/// spline rounding a corner that hugs an obstacle at exactly the clearance dips inside it
+/// (by up to 4.4 cm on random terrains, measured).
+std::vector<Point> clearSpline(const ClearanceMap& map, const std::vector<Point>& waypoints, double spacing, double clearance);
+
 }  // namespace itmnav::planning
