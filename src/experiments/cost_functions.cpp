@@ -3,6 +3,7 @@
 #include <cmath>
 #include <sstream>
 
+#include "itmnav/report/json.h"
 #include "itmnav/terrain/dem_mesh.h"
 #include "itmnav/terrain/itm.h"
 
@@ -72,9 +73,7 @@ nlohmann::json runCostFunctions(const Dem& dem, const CostFunctionsOptions& o) {
     row["time_ms"] = p.stats.time_ms;
     row["weighted_slope_deg"] = p.stats.weighted_slope_deg;
     row["waypoints"] = p.waypoints.size();
-    nlohmann::json pts = nlohmann::json::array();
-    for (const Point& q : p.waypoints) pts.push_back({q.x(), q.y(), q.z()});
-    row["path"] = pts;
+    row["path"] = report::pointsToJson(p.waypoints);
     out["paths"].push_back(row);
   }
   return out;
