@@ -17,7 +17,8 @@ namespace itmnav::experiments {
 namespace {
 
 struct ScanResult {
-  double points_in = 0, triangles_in = 0;
+  double points_in = 0, triangles_in = 0;  ///< the scan's returns; the filtered mesh's triangles
+  double vertices_filtered = 0;            ///< the filtered mesh's vertices: the removed shares' denominator, as in itmnav mesh's report
   std::vector<double> points_out, triangles_out;
 };
 
@@ -73,6 +74,7 @@ nlohmann::json runDecimationExperiment(const DecimationExperimentOptions& o,
     ScanResult& r = results[i];
     r.points_in = double(scan.samples.size());
     r.triangles_in = double(filtered.triangleCount());
+    r.vertices_filtered = double(filtered.vertexCount());
     for (double target : o.targets) {
       terrain::DecimationOptions d = o.pipeline.decimation;
       d.target_ratio = target;
@@ -90,22 +92,24 @@ nlohmann::json runDecimationExperiment(const DecimationExperimentOptions& o,
                         {"bound", o.pipeline.decimation.along_line_of_sight ? "both" : "points"},
                         {"targets", o.targets}, {"paper", kPaper}};
   for (const std::string sensor : {"sick360", "ilris3d"}) {
-    std::vector<double> pin, tin;
+    std::vector<double> pin, tin, vin;
     std::vector<ScanResult> mine;
     for (std::size_t i = 0; i < jobs.size(); ++i) {
       if (jobs[i].sensor != sensor || results[i].points_in == 0) continue;
       mine.push_back(results[i]);
       pin.push_back(results[i].points_in);
       tin.push_back(results[i].triangles_in);
+      vin.push_back(results[i].vertices_filtered);
     }
     if (mine.empty()) continue;
     nlohmann::json s = {{"scans", mine.size()}, {"points_mean", stats(pin).mean}, {"points_std", stats(pin).std},
+                        {"vertices_filtered_mean", stats(vin).mean}, {"pct_denominators", "the filtered mesh's vertices and triangles"},
                         {"triangles_mean", stats(tin).mean}, {"triangles_std", stats(tin).std}, {"targets", nlohmann::json::array()}};
     for (std::size_t k = 0; k < o.targets.size(); ++k) {
       std::vector<double> pk, ppct, tk, tpct;
       for (const auto& r : mine) {
         pk.push_back(r.points_out[k]);
-        ppct.push_back(100.0 * (1 - r.points_out[k] / r.points_in));
+        ppct.push_back(100.0 * (1 - r.points_out[k] / std::max(1.0, r.vertices_filtered)));
         tk.push_back(r.triangles_out[k]);
         tpct.push_back(100.0 * (1 - r.triangles_out[k] / std::max(1.0, r.triangles_in)));
       }
@@ -158,7 +162,8 @@ std::string formatDecimationTable(const nlohmann::json& r) {
       }
       s << "\n";
     }
-    s << "  (" << m["scans"] << " " << sensor << " scans)\n";
+    s << "  (" << m["scans"] << " " << sensor << " scans; original points are the returns, real % is removed from the filtered mesh, "
+      << static_cast<long>(m["vertices_filtered_mean"].get<double>()) << " vertices on average, as in itmnav mesh's report)\n";
   }
   return s.str();
 }
