@@ -30,6 +30,25 @@ std::vector<double> parseNumberList(const std::string& text, const std::string& 
   return values;
 }
 
+CLI::Validator finiteIn(double lo, double hi, bool open_lo, bool open_hi) {
+  std::ostringstream range;
+  range << (open_lo ? "(" : "[") << lo << ", " << hi << (open_hi ? ")" : "]");
+  const std::string text = range.str();
+  return CLI::Validator(
+      [=](std::string& value) -> std::string {
+        double v = 0;
+        std::size_t used = 0;
+        try {
+          v = std::stod(value, &used);
+        } catch (const std::exception&) {
+          used = 0;
+        }
+        const bool ok = used == value.size() && std::isfinite(v) && (open_lo ? v > lo : v >= lo) && (open_hi ? v < hi : v <= hi);
+        return ok ? std::string() : "expected a finite number in " + text + ", got '" + value + "'";
+      },
+      "NUMBER in " + text);
+}
+
 double elapsedMs(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
 }

@@ -23,6 +23,9 @@ std::vector<double> parseNumberList(const std::string& text, const std::string& 
 /// "X,Y[,Z]" as a point; a missing Z is NaN (the surface under X, Y).
 Eigen::Vector3d parsePoint(const std::string& text, const std::string& flag);
 
+/// A CLI11 check: a finite number in [lo, hi] (an open end when `open_lo` / `open_hi`).
+CLI::Validator finiteIn(double lo, double hi, bool open_lo = false, bool open_hi = false);
+
 /// Milliseconds since `start`.
 double elapsedMs(std::chrono::steady_clock::time_point start);
 

@@ -44,8 +44,8 @@ void addMeshCommand(CLI::App& app, const GlobalOptions& global) {
   cmd->add_option("SCAN", args->scan, "Polar scan (any format itmnav reads)")->required();
   cmd->add_option("--out", args->out, "Output ITM (PLY, with slope_deg/area/normal per face)")->required();
   cmd->add_option("--report", args->report, "JSON report: counts per stage, measured errors, timings");
-  cmd->add_option("--max-error", args->max_error, "Decimation bound in metres (default 0.015)");
-  cmd->add_option("--target-ratio", args->target_ratio, "Fraction of triangles to remove (default 0.95)");
+  cmd->add_option("--max-error", args->max_error, "Decimation bound in metres (default 0.015)")->check(finiteIn(0, 10, true));
+  cmd->add_option("--target-ratio", args->target_ratio, "Fraction of triangles to remove (default 0.95)")->check(finiteIn(0, 1, false, true));
   cmd->add_option("--filtered-out", args->filtered_out, "Also write the mesh after the filters, before decimation");
   cmd->add_option("--frame", args->frame, "Frame of the written meshes")->check(CLI::IsMember({"sensor", "world"}));
   cmd->add_option("--bound", args->bound,

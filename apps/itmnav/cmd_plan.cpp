@@ -31,8 +31,9 @@ void addPlanCommand(CLI::App& app, const GlobalOptions& global) {
       ->check(CLI::IsMember({"funnel", "greedy", "none"}));
   cmd->add_option("--rover", args->rover, "Rover YAML (footprint_radius_m, width_m, theta_min_deg, theta_max_deg, phi_max_deg, delta_max_m, ka, ...)")
       ->check(CLI::ExistingFile);
-  cmd->add_option("--snap-radius", args->snap, "A start on no good cell moves to the nearest one this close (default 2 m)");
-  cmd->add_option("--time-limit-ms", args->time_limit_ms, "Stop the search after this long (default: none)");
+  cmd->add_option("--snap-radius", args->snap, "A start on no good cell moves to the nearest one this close (default 2 m)")
+      ->check(finiteIn(0, 100));
+  cmd->add_option("--time-limit-ms", args->time_limit_ms, "Stop the search after this long (default: none)")->check(finiteIn(0, 1e9));
   cmd->callback([args, cmd, &global] {
     const PipelineConfig config = loadConfig(global.config_file);
     // The config's planner section, then the flags given on the command line over it.

@@ -1,6 +1,7 @@
 #include "config.h"
 
 #include <algorithm>
+#include <cmath>
 #include <set>
 #include <vector>
 
@@ -24,6 +25,9 @@ class SectionBinder {
       value = node_[key].as<T>();
     } catch (const YAML::Exception&) {
       fail(section_ + "." + key, std::is_same_v<T, std::string> ? "a string" : std::is_same_v<T, bool> ? "true or false" : "a number");
+    }
+    if constexpr (std::is_floating_point_v<T>) {
+      if (!std::isfinite(value)) fail(section_ + "." + key, "a finite number");
     }
   }
   /// A named choice (an enum) read as a string and parsed by `parse`, which throws

@@ -14,6 +14,12 @@
 
 namespace itmnav::io {
 namespace {
+/// No planet's surface lies farther than this from its datum (Olympus Mons: +21.9 km; the
+/// Mariana trench: -11 km): a larger value is not an elevation, and would overflow the
+/// single-precision ray casting the worlds are built on.
+constexpr double kMaxElevation = 100000;
+}  // namespace
+namespace {
 
 constexpr double kNoData = -3.4028234663852886e+38;  // lowest float, as HiRISE products use
 
@@ -83,9 +89,14 @@ Dem readDem(const std::string& path) {
   }
   int has_nodata = 0;
   const double nodata = band->GetNoDataValue(&has_nodata);
-  for (double& v : dem.z) {
+  for (std::size_t i = 0; i < dem.z.size(); ++i) {
+    double& v = dem.z[i];
     if ((has_nodata && (v == nodata || (std::isnan(nodata) && std::isnan(v)))) || !std::isfinite(v)) {
       v = std::numeric_limits<double>::quiet_NaN();
+    } else if (std::abs(v) > kMaxElevation) {
+      throw ParseError({path, std::nullopt, std::nullopt}, "elevation",
+                       "heights within +-" + std::to_string(static_cast<int>(kMaxElevation)) + " m (or the nodata value)",
+                       std::to_string(v) + " at row " + std::to_string(i / dem.cols) + ", column " + std::to_string(i % dem.cols));
     }
   }
   if (gt[5] > 0) {  // south-up: flip so that row 0 is the top row

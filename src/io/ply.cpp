@@ -170,9 +170,13 @@ class BodyReader {
     }
     unsigned char b[8];
     std::memcpy(b, data_.data() + pos_, t.size);
+    const auto at = static_cast<std::int64_t>(pos_);
     pos_ += t.size;
     if (format_ == Format::BinaryBig) std::reverse(b, b + t.size);
-    return decode(b, t);
+    const double v = decode(b, t);
+    // The same rule as the ascii body's: every value a finite number.
+    if (!std::isfinite(v)) throw ParseError({path_, std::nullopt, at}, field, "a finite number", std::isnan(v) ? "nan" : "inf");
+    return v;
   }
 
   FileLocation location() const {

@@ -14,6 +14,16 @@ namespace {
 int steps(double span, double step) { return static_cast<int>(std::floor(span / step + 1e-9)); }
 
 void validate(const LidarOptions& o) {
+  for (const auto& [name, v] : {std::pair<const char*, double>{"azimuth_min_deg", o.azimuth_min_deg}, {"azimuth_fov_deg", o.azimuth_fov_deg},
+                                {"azimuth_step_deg", o.azimuth_step_deg}, {"elevation_min_deg", o.elevation_min_deg},
+                                {"elevation_max_deg", o.elevation_max_deg}, {"elevation_step_deg", o.elevation_step_deg},
+                                {"min_range_m", o.min_range_m}, {"max_range_m", o.max_range_m}, {"range_noise_m", o.range_noise_m},
+                                {"mast_height_m", o.mast_height_m}}) {
+    if (!std::isfinite(v)) throw InvalidArgument(std::string("lidar.") + name + " must be a finite number");
+  }
+  if (!(o.mast_height_m >= 0 && o.mast_height_m <= 100)) {
+    throw InvalidArgument("lidar.mast_height_m must be in [0, 100] m, got " + std::to_string(o.mast_height_m));
+  }
   if (!(o.azimuth_step_deg > 0 && o.elevation_step_deg > 0)) throw InvalidArgument("lidar: angular steps must be > 0");
   if (!(o.azimuth_fov_deg > 0 && o.azimuth_fov_deg <= 360)) throw InvalidArgument("lidar.azimuth_fov_deg must be in (0, 360]");
   if (!(o.elevation_min_deg >= -90 && o.elevation_max_deg <= 90 && o.elevation_min_deg < o.elevation_max_deg))
@@ -45,6 +55,12 @@ LidarOptions sensorPreset(const std::string& name) {
 }
 
 Pose sensorPoseAt(const spatial::RayCaster& world, double x, double y, double yaw, double mast_height_m) {
+  if (!std::isfinite(x) || !std::isfinite(y) || !std::isfinite(yaw)) {
+    throw InvalidArgument("sensor pose: the position and heading must be finite numbers");
+  }
+  if (!(mast_height_m >= 0 && mast_height_m <= 100)) {
+    throw InvalidArgument("lidar.mast_height_m must be in [0, 100] m, got " + std::to_string(mast_height_m));
+  }
   const auto ground = world.heightAt(x, y);
   if (!ground) {
     throw InvalidArgument("no terrain under (" + std::to_string(x) + ", " + std::to_string(y) + "): the position is outside the world");

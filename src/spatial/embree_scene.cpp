@@ -1,5 +1,6 @@
 #include "embree_scene.h"
 
+#include <cmath>
 #include <string>
 
 #include "itmnav/core/errors.h"
@@ -14,6 +15,14 @@ EmbreeScene::EmbreeScene(const TriangleMesh& mesh) {
       if (idx < 0 || static_cast<std::size_t>(idx) >= mesh.vertices.size()) {
         throw InvalidArgument("Embree scene: triangle " + std::to_string(i) + " has vertex index " + std::to_string(idx) + " out of range");
       }
+    }
+  }
+  // Embree works in single precision and asserts on non-finite geometry: refuse it here.
+  constexpr double kFloatLimit = 1e30;
+  for (std::size_t i = 0; i < mesh.vertices.size(); ++i) {
+    const Point& p = mesh.vertices[i];
+    if (!(std::abs(p.x()) < kFloatLimit && std::abs(p.y()) < kFloatLimit && std::abs(p.z()) < kFloatLimit)) {
+      throw InvalidArgument("Embree scene: vertex " + std::to_string(i) + " is not a finite point within 1e30 m");
     }
   }
   device_ = rtcNewDevice(nullptr);

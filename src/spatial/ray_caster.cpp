@@ -22,6 +22,13 @@ RayCaster::~RayCaster() = default;
 
 std::optional<RayHit> RayCaster::cast(const Point& origin, const Vector& direction, double t_max,
                                       double t_min) const {
+  // Embree asserts on an invalid ray (a NaN mast height once aborted `itmnav scan`): refuse it.
+  constexpr double kFloatLimit = 1e30;
+  auto finite = [](const Eigen::Vector3d& v) { return v.allFinite() && v.cwiseAbs().maxCoeff() < kFloatLimit; };
+  if (!finite(origin) || !finite(direction) || !(direction.squaredNorm() > 0) || !(t_min >= 0) || !(t_max >= t_min)) {
+    throw InvalidArgument("ray cast: the ray (origin " + std::to_string(origin.x()) + ", " + std::to_string(origin.y()) + ", " +
+                          std::to_string(origin.z()) + ") is not finite or its range is empty");
+  }
   RTCIntersectContext context;
   rtcInitIntersectContext(&context);
   RTCRayHit rh{};

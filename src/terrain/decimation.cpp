@@ -343,7 +343,9 @@ class Decimator {
 }  // namespace
 
 PolarMesh decimate(const PolarMesh& in, const DecimationOptions& o, DecimationStats* stats) {
-  if (!(o.max_error_m > 0)) throw InvalidArgument("decimation.max_error_m must be > 0");
+  if (!(o.max_error_m > 0 && std::isfinite(o.max_error_m))) {
+    throw InvalidArgument("decimation.max_error_m must be a finite number > 0, got " + std::to_string(o.max_error_m));
+  }
   if (!(o.target_ratio >= 0 && o.target_ratio < 1)) throw InvalidArgument("decimation.target_ratio must be in [0, 1)");
   DecimationStats local;
   DecimationStats& st = stats ? *stats : local;
