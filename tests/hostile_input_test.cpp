@@ -86,5 +86,23 @@ TEST(HostileInput, ADemValueThatIsNoElevationIsRefusedWithItsCell) {
   EXPECT_FALSE(std::filesystem::exists(dir.file("w/world.json")));
 }
 
+TEST(HostileInput, AnOutputThatIsAnInputIsRefusedBeforeAnyWork) {
+  test::TempDir dir;
+  test::writeText(dir.file("s.csv"), "azimuth_rad,elevation_rad,range_m,intensity,row,col\n0,-0.5,2,0,-1,-1\n0.1,-0.5,2,0,-1,-1\n0,-0.6,2,0,-1,-1\n");
+  const std::string scan = test::readText(dir.file("s.csv"));
+  std::string out;
+  for (const std::string& args : {"mesh " + dir.file("s.csv") + " --out " + dir.file("s.csv"),
+                                  "mesh " + dir.file("s.csv") + " --out " + dir.file("m.ply") + " --report " + dir.file("s.csv"),
+                                  "mesh " + dir.file("s.csv") + " --out " + dir.file("m.ply") + " --filtered-out " + dir.file("m.ply"),
+                                  "mesh " + dir.file("s.csv") + " --out " + dir.file(".") + "/./s.csv"}) {
+    const int rc = runCli(args, &out);
+    EXPECT_GE(rc, 105) << args << ": " << out;
+    EXPECT_LE(rc, 109) << args << ": " << out;
+    EXPECT_NE(out.find("refusing to overwrite"), std::string::npos) << out;
+  }
+  EXPECT_EQ(test::readText(dir.file("s.csv")), scan);  // untouched
+  EXPECT_FALSE(std::filesystem::exists(dir.file("m.ply")));
+}
+
 }  // namespace
 }  // namespace itmnav

@@ -52,7 +52,7 @@ TEST(PlanCli, OffMapAndBadRoverAreClear) {
   const std::string itm = smallItm(dir);
   std::string out;
   // A goal off the mesh is a status, not a crash, and still a JSON file.
-  ASSERT_EQ(runCli("plan " + itm + " --from 1,4 --to 20,4 --out " + dir.file("p.json"), &out), 0) << out;
+  ASSERT_EQ(runCli("plan " + itm + " --from 1,4 --to 20,4 --out " + dir.file("p.json"), &out), 4) << out;  // not a success
   EXPECT_EQ(nlohmann::json::parse(test::readText(dir.file("p.json")))["status"], "goal_outside_map");
   // A start in the hole moves to the nearest good cell and says so.
   ASSERT_EQ(runCli("plan " + itm + " --from 4,4 --to 7,4 --out " + dir.file("s.json"), &out), 0) << out;

@@ -3,6 +3,7 @@
 #include "itmnav/io/atomic_file.h"
 
 #include <cmath>
+#include <filesystem>
 #include <cstdio>
 #include <sstream>
 
@@ -47,6 +48,28 @@ CLI::Validator finiteIn(double lo, double hi, bool open_lo, bool open_hi) {
         return ok ? std::string() : "expected a finite number in " + text + ", got '" + value + "'";
       },
       "NUMBER in " + text);
+}
+
+namespace {
+bool sameFile(const std::string& a, const std::string& b) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  if (fs::exists(a, ec) && fs::exists(b, ec)) return fs::equivalent(a, b, ec);
+  return fs::weakly_canonical(a, ec) == fs::weakly_canonical(b, ec);
+}
+}  // namespace
+
+void refuseOverwritingInputs(const std::vector<std::pair<std::string, std::string>>& outputs, const std::vector<std::string>& inputs) {
+  for (std::size_t i = 0; i < outputs.size(); ++i) {
+    const auto& [flag, path] = outputs[i];
+    if (path.empty()) continue;
+    for (const std::string& in : inputs)
+      if (!in.empty() && sameFile(path, in))
+        throw CLI::ValidationError(flag, "'" + path + "' is the input '" + in + "': refusing to overwrite it");
+    for (std::size_t j = 0; j < i; ++j)
+      if (!outputs[j].second.empty() && sameFile(path, outputs[j].second))
+        throw CLI::ValidationError(flag, "'" + path + "' is also " + outputs[j].first + "'s output: refusing to overwrite it");
+  }
 }
 
 double elapsedMs(std::chrono::steady_clock::time_point start) {

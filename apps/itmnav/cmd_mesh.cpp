@@ -58,6 +58,8 @@ void addMeshCommand(CLI::App& app, const GlobalOptions& global) {
   cmd->add_option("--verify-spacing", args->verify_spacing, "Sample spacing on the ITM for --verify's reverse check, metres")
       ->check(CLI::Range(0.001, 10.0));
   cmd->callback([args, &global] {
+    refuseOverwritingInputs({{"--out", args->out}, {"--report", args->report}, {"--filtered-out", args->filtered_out}},
+                            {args->scan, global.config_file});
     PipelineConfig config = loadConfig(global.config_file);
     terrain::ItmPipelineOptions options = config.itm;
     if (args->max_error) options.decimation.max_error_m = *args->max_error;

@@ -35,6 +35,7 @@ void addPlanCommand(CLI::App& app, const GlobalOptions& global) {
       ->check(finiteIn(0, 100));
   cmd->add_option("--time-limit-ms", args->time_limit_ms, "Stop the search after this long (default: none)")->check(finiteIn(0, 1e9));
   cmd->callback([args, cmd, &global] {
+    refuseOverwritingInputs({{"--out", args->out}}, {args->itm, args->rover, global.config_file});
     const PipelineConfig config = loadConfig(global.config_file);
     // The config's planner section, then the flags given on the command line over it.
     planning::PlannerOptions o = config.mission.local;
@@ -60,6 +61,7 @@ void addPlanCommand(CLI::App& app, const GlobalOptions& global) {
                                   j["status"].get<std::string>(), r.waypoints.size(), r.stats.length_m, r.stats.euclidean_m,
                                   r.stats.nodes_expanded, r.stats.time_ms,
                                   r.message.empty() ? "" : " - " + r.message).c_str());
+    if (r.status != planning::PlanStatus::ok) throw CLI::RuntimeError(4);  // PATH.json says why
   });
 }
 

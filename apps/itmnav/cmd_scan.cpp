@@ -30,6 +30,9 @@ void addScanCommand(CLI::App& app, const GlobalOptions& global) {
   cmd->add_option("--seed", args->seed, "Range-noise seed");
   cmd->callback([args, &global] {
     const auto at = parseNumberList(args->at, "--at", 2, 3);
+    const std::filesystem::path world(args->world);
+    refuseOverwritingInputs({{"--out", args->out}}, {(world / sim::WorldFiles::kMesh).string(), (world / sim::WorldFiles::kDescription).string(),
+                                                     (world / sim::WorldFiles::kGlobalDem).string(), global.config_file});
     const PipelineConfig config = loadConfig(global.config_file);
     sim::LidarOptions lidar = lidarOptions(config, args->sensor);
     if (args->mast_height) lidar.mast_height_m = *args->mast_height;
