@@ -104,5 +104,25 @@ TEST(HostileInput, AnOutputThatIsAnInputIsRefusedBeforeAnyWork) {
   EXPECT_FALSE(std::filesystem::exists(dir.file("m.ply")));
 }
 
+TEST(HostileInput, APlyHeaderDeclaringMoreThanItsBodyHoldsIsRefusedAtOnce) {
+  test::TempDir dir;
+  std::string out;
+  // 10^12 vertices in a 6-byte body, and 10^15 records of an element with no properties (it
+  // once spun forever): refused from the header, before any allocation.
+  test::writeText(dir.file("big.ply"), "ply\nformat ascii 1.0\nelement vertex 1000000000000\nproperty float x\nproperty float y\n"
+                                       "property float z\nend_header\n0 0 0\n");
+  EXPECT_EQ(runCli("info " + dir.file("big.ply"), &out), 1) << out;
+  EXPECT_NE(out.find("big.ply:7"), std::string::npos) << out;
+  EXPECT_NE(out.find("at most 1 records"), std::string::npos) << out;
+  test::writeText(dir.file("spin.ply"), "ply\nformat binary_little_endian 1.0\nelement junk 1000000000000000\nelement vertex 0\n"
+                                        "property float x\nproperty float y\nproperty float z\nend_header\n");
+  EXPECT_EQ(runCli("info " + dir.file("spin.ply"), &out), 1) << out;
+  EXPECT_NE(out.find("element junk"), std::string::npos) << out;
+  // An ascii file whose last record lacks its newline still reads.
+  test::writeText(dir.file("ok.ply"), "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+                                      "element face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2");
+  EXPECT_EQ(runCli("info " + dir.file("ok.ply"), &out), 0) << out;
+}
+
 }  // namespace
 }  // namespace itmnav

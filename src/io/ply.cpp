@@ -62,8 +62,9 @@ struct Header {
   std::int64_t body_line = 0;   // line number of the last header line
 };
 
-Header parseHeader(const std::string& path, const std::string& data,
-                   std::vector<std::string>* comments = nullptr) {
+/// `file_size`: the whole file's size when `data` is only its beginning (0: data is the whole file).
+Header parseHeader(const std::string& path, const std::string& data, std::vector<std::string>* comments = nullptr,
+                   std::size_t file_size = 0) {
   LineReader lines(path, data);
   std::string_view line;
   if (!lines.next(line) || trim(line) != "ply") {
@@ -123,6 +124,29 @@ Header parseHeader(const std::string& path, const std::string& data,
   if (!have_format) throw ParseError(lines.location(), "format", "a 'format' line in the header", "");
   h.body_line = lines.lineNumber();
   h.body_offset = lines.offset();
+  // Declared counts against what the body can hold, before anything is allocated or looped
+  // over: a record takes at least its scalars' bytes (binary) or two characters per value
+  // (ascii: the value and a separator), and an element without properties holds no record.
+  // (+1 in ascii: the last record may lack its newline)
+  const std::size_t total = file_size ? file_size : data.size();
+  const std::size_t body = total - std::min(total, h.body_offset) + (h.format == Format::Ascii ? 1 : 0);
+  std::size_t needed = 0;
+  for (const Element& e : h.elements) {
+    std::size_t per_record = 0;
+    for (const Property& p : e.properties)
+      per_record += h.format == Format::Ascii ? 2 : static_cast<std::size_t>(p.is_list ? p.count_type.size : p.type.size);
+    if (e.count > 0 && per_record == 0) {
+      throw ParseError({path, h.body_line, std::nullopt}, "element " + e.name, "properties for its " + std::to_string(e.count) + " records",
+                       "none");
+    }
+    const std::size_t room = per_record ? (body - std::min(body, needed)) / per_record : 0;
+    if (e.count > room) {
+      throw ParseError({path, h.body_line, std::nullopt}, "element " + e.name,
+                       "at most " + std::to_string(room) + " records (what the " + std::to_string(body) + " body bytes can hold)",
+                       std::to_string(e.count) + " declared");
+    }
+    needed += e.count * per_record;
+  }
   return h;
 }
 
@@ -394,7 +418,9 @@ PlyHeaderInfo readPlyHeader(const std::string& path) {
   std::string head(64 * 1024, '\0');
   in.read(head.data(), static_cast<std::streamsize>(head.size()));
   head.resize(static_cast<std::size_t>(in.gcount()));
-  const Header h = parseHeader(path, head);
+  std::error_code ec;
+  const auto size = std::filesystem::file_size(path, ec);
+  const Header h = parseHeader(path, head, nullptr, ec ? head.size() : static_cast<std::size_t>(size));
   PlyHeaderInfo info;
   info.format = h.format_name;
   for (const auto& e : h.elements) {
