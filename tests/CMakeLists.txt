@@ -45,6 +45,16 @@ target_link_libraries(planning_only_probe PRIVATE itmnav::planning)
 itmnav_target_defaults(planning_only_probe)
 add_test(NAME ModuleLinkage COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/linkage/check_linkage.sh $<TARGET_FILE:planning_only_probe>)
 
+# Hostile input (issue 16): ~100 generated malformed files and option values against the CLI,
+# each with its exit code and message, under 1 GB and 5 s (scaled for sanitizer builds).
+set(ITMNAV_HOSTILE_FLAGS "")
+if(ITMNAV_SANITIZE)
+  set(ITMNAV_HOSTILE_FLAGS "--sanitized")
+endif()
+add_test(NAME HostileInputSuite COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/hostile/run_hostile.py
+         $<TARGET_FILE:itmnav> ${ITMNAV_HOSTILE_FLAGS})
+set_tests_properties(HostileInputSuite PROPERTIES TIMEOUT 900)
+
 # Oracles from CGAL (GPL): a test program of their own, so nothing GPL reaches the library,
 # the CLI or the main test program. Without CGAL the tests are built and skip, saying why.
 set(CGAL_DO_NOT_WARN_ABOUT_CMAKE_BUILD_TYPE TRUE)

@@ -1,6 +1,6 @@
 // Hostile input (issue 16, first cases): inputs that crashed or aborted the CLI now end in a
-// one-line error naming the file or flag, exit code 1 (bad input) or CLI11's 105-109 (bad
-// command line), and leave no output behind.
+// one-line error naming the file or flag, exit code 1 (bad input) or 2 (bad command
+// line), and leave no output behind.
 #include <gtest/gtest.h>
 
 #include <cstring>
@@ -45,8 +45,7 @@ TEST(HostileInput, NonFiniteOrOutOfRangeFlagsAreCommandLineErrors) {
   std::string out;
   for (const char* bad : {"--max-error inf", "--max-error nan", "--max-error -1", "--max-error 0", "--target-ratio 1", "--target-ratio nan"}) {
     const int rc = runCli("mesh " + dir.file("s.csv") + " --out " + dir.file("m.ply") + " " + bad, &out);
-    EXPECT_GE(rc, 105) << bad << ": " << out;
-    EXPECT_LE(rc, 109) << bad << ": " << out;
+    EXPECT_EQ(rc, 2) << bad << ": " << out;
     EXPECT_NE(out.find(std::string(bad).substr(0, std::string(bad).find(' '))), std::string::npos) << out;
     EXPECT_NE(out.find("expected a finite number in"), std::string::npos) << out;
   }
@@ -96,8 +95,7 @@ TEST(HostileInput, AnOutputThatIsAnInputIsRefusedBeforeAnyWork) {
                                   "mesh " + dir.file("s.csv") + " --out " + dir.file("m.ply") + " --filtered-out " + dir.file("m.ply"),
                                   "mesh " + dir.file("s.csv") + " --out " + dir.file(".") + "/./s.csv"}) {
     const int rc = runCli(args, &out);
-    EXPECT_GE(rc, 105) << args << ": " << out;
-    EXPECT_LE(rc, 109) << args << ": " << out;
+    EXPECT_EQ(rc, 2) << args << ": " << out;
     EXPECT_NE(out.find("refusing to overwrite"), std::string::npos) << out;
   }
   EXPECT_EQ(test::readText(dir.file("s.csv")), scan);  // untouched

@@ -1,5 +1,6 @@
 add_executable(itmnav
   main.cpp
+  interrupts.cpp
   config.cpp
   cli_util.cpp
   cmd_terrain.cpp

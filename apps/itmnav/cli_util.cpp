@@ -2,12 +2,19 @@
 
 #include "itmnav/io/atomic_file.h"
 
+#include <charconv>
 #include <cmath>
 #include <filesystem>
 #include <cstdio>
 #include <sstream>
 
 namespace itmnav::cli {
+
+namespace {
+/// No site a rover drives is 10,000 km across: a larger coordinate is a typo, and would
+/// overflow the single-precision geometry downstream.
+constexpr double kMaxCoordinate = 1e7;
+}  // namespace
 
 std::vector<double> parseNumberList(const std::string& text, const std::string& flag, std::size_t min_count,
                                     std::size_t max_count) {
@@ -19,7 +26,13 @@ std::vector<double> parseNumberList(const std::string& text, const std::string& 
       std::size_t used = 0;
       const double v = std::stod(item, &used);
       if (used != item.size() || !std::isfinite(v)) throw std::invalid_argument(item);
+      if (std::abs(v) > kMaxCoordinate) {
+        throw CLI::ValidationError(flag, "expected coordinates within +-" + std::to_string(static_cast<long>(kMaxCoordinate)) +
+                                             " m, got '" + item + "'");
+      }
       values.push_back(v);
+    } catch (const CLI::ValidationError&) {
+      throw;
     } catch (const std::exception&) {
       throw CLI::ValidationError(flag, "expected numbers separated by commas, got '" + text + "'");
     }
@@ -48,6 +61,35 @@ CLI::Validator finiteIn(double lo, double hi, bool open_lo, bool open_hi) {
         return ok ? std::string() : "expected a finite number in " + text + ", got '" + value + "'";
       },
       "NUMBER in " + text);
+}
+
+CLI::Validator seedValue() {
+  return CLI::Validator(
+      [](std::string& value) -> std::string {
+        std::uint64_t v = 0;
+        const char* end = value.data() + value.size();
+        const auto [ptr, ec] = std::from_chars(value.data(), end, v);
+        if (value.empty() || ec != std::errc() || ptr != end) {
+          return "expected a whole number in [0, 18446744073709551615], got '" + value + "'";
+        }
+        return {};
+      },
+      "SEED in [0, 2^64-1]");
+}
+
+CLI::Validator wholeIn(long long lo, long long hi) {
+  const std::string text = "[" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
+  return CLI::Validator(
+      [=](std::string& value) -> std::string {
+        long long v = 0;
+        const char* end = value.data() + value.size();
+        const auto [ptr, ec] = std::from_chars(value.data(), end, v);
+        if (value.empty() || ec != std::errc() || ptr != end || v < lo || v > hi) {
+          return "expected a whole number in " + text + ", got '" + value + "'";
+        }
+        return {};
+      },
+      "INT in " + text);
 }
 
 namespace {

@@ -26,6 +26,13 @@ Eigen::Vector3d parsePoint(const std::string& text, const std::string& flag);
 /// A CLI11 check: a finite number in [lo, hi] (an open end when `open_lo` / `open_hi`).
 CLI::Validator finiteIn(double lo, double hi, bool open_lo = false, bool open_hi = false);
 
+/// A CLI11 check for --seed: a whole number in [0, 2^64 - 1] (a negative or larger value once
+/// wrapped or saturated, so that different seeds gave the same world).
+CLI::Validator seedValue();
+
+/// A CLI11 check: a whole number in [lo, hi].
+CLI::Validator wholeIn(long long lo, long long hi);
+
 /// Refuses, before any work, an output (flag, path) that is one of the inputs or another output
 /// (the same file by any path): CLI::ValidationError naming the flag. Empty paths are skipped.
 void refuseOverwritingInputs(const std::vector<std::pair<std::string, std::string>>& outputs, const std::vector<std::string>& inputs);

@@ -19,7 +19,7 @@ void addDemoCommand(CLI::App& app, const GlobalOptions& global) {
   auto args = std::make_shared<Args>();
   auto* cmd = app.add_subcommand("demo", "Over-the-horizon mission across the emulated Mars terrain (builds it first); writes mission.json, ITMs, map.png");
   cmd->add_option("--out", args->out, "Output directory");
-  cmd->add_option("--seed", args->seed, "World and rover seed");
+  cmd->add_option("--seed", args->seed, "World and rover seed")->check(seedValue());
   cmd->add_option("--rover", args->rover, "Rover YAML (planning model)")->check(CLI::ExistingFile);
   cmd->callback([args, &global] {
     namespace fs = std::filesystem;

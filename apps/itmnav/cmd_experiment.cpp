@@ -22,9 +22,9 @@ struct CommonArgs {
 };
 
 void addCommon(CLI::App* cmd, CommonArgs& a) {
-  cmd->add_option("--scans", a.scans, "Number of sick360 scans (default 20)");
-  cmd->add_option("--seed", a.seed, "World seed");
-  cmd->add_option("--range", a.range, "Effective range in metres (default 15)");
+  cmd->add_option("--scans", a.scans, "Number of sick360 scans (default 20)")->check(wholeIn(1, 100000));
+  cmd->add_option("--seed", a.seed, "World seed")->check(seedValue());
+  cmd->add_option("--range", a.range, "Effective range in metres (default 15)")->check(finiteIn(0, 1000, true));
   cmd->add_option("--out", a.out, "Write the results as JSON");
 }
 
@@ -40,9 +40,9 @@ void addExperimentCommand(CLI::App& app, const GlobalOptions& global) {
   };
   auto args = std::make_shared<Args>();
   auto* dec = cmd->add_subcommand("decimation", "Table 1: sick360 and ilris3d scans decimated to 80/90/95 % at 1.5 cm");
-  dec->add_option("--sick", args->sick, "Number of sick360 scans (default 100)");
-  dec->add_option("--ilris", args->ilris, "Number of ilris3d scans (default 90)");
-  dec->add_option("--seed", args->seed, "World seed; positions, headings and noise derive from it");
+  dec->add_option("--sick", args->sick, "Number of sick360 scans (default 100)")->check(wholeIn(0, 100000));
+  dec->add_option("--ilris", args->ilris, "Number of ilris3d scans (default 90)")->check(wholeIn(0, 100000));
+  dec->add_option("--seed", args->seed, "World seed; positions, headings and noise derive from it")->check(seedValue());
   dec->add_option("--bound", args->bound, "both (default) or points (the paper's sense)")->check(CLI::IsMember({"both", "points"}));
   dec->add_option("--out", args->out, "Write the results as JSON");
   dec->callback([args, &global] {

@@ -17,8 +17,8 @@ void addNavigationExperiments(CLI::App* cmd, const GlobalOptions& global) {
   };
   auto a = std::make_shared<Args>();
   auto* od = cmd->add_subcommand("odometry", "Closed-loop trajectories driven on odometry: error as % of distance (paper 2.19 % +- 2.25 %)");
-  od->add_option("--runs", a->runs, "Closed loops (default 29)");
-  od->add_option("--seed", a->seed, "World seed; loop places, sizes and sensor noise derive from it");
+  od->add_option("--runs", a->runs, "Closed loops (default 29)")->check(wholeIn(1, 100000));
+  od->add_option("--seed", a->seed, "World seed; loop places, sizes and sensor noise derive from it")->check(seedValue());
   od->add_option("--out", a->out, "Write the results as JSON");
   od->callback([a, &global] {
     const PipelineConfig config = loadConfig(global.config_file);
@@ -35,11 +35,11 @@ void addNavigationExperiments(CLI::App* cmd, const GlobalOptions& global) {
   });
 
   auto* mi = cmd->add_subcommand("missions", "Random over-the-horizon missions: success rate, collisions, final error");
-  mi->add_option("--count", a->count, "Missions (default 20)");
-  mi->add_option("--seed", a->seed, "World and mission seed");
+  mi->add_option("--count", a->count, "Missions (default 20)")->check(wholeIn(1, 1000000));
+  mi->add_option("--seed", a->seed, "World and mission seed")->check(seedValue());
   mi->add_option("--dem", a->dem, "Build the world from this DEM (GeoTIFF, ESRI ASCII, PDS) instead of the MET preset")
       ->check(CLI::ExistingFile);
-  mi->add_option("--min-distance", a->min_distance, "Start and goal at least this far apart (default 40 m)");
+  mi->add_option("--min-distance", a->min_distance, "Start and goal at least this far apart (default 40 m)")->check(finiteIn(0, 1e6));
   mi->add_option("--rover", a->rover, "Rover YAML (planning model)")->check(CLI::ExistingFile);
   mi->add_option("--out", a->out, "Write the results as JSON");
   mi->callback([a, &global] {

@@ -19,8 +19,8 @@ void addPlanningExperiments(CLI::App* cmd, const GlobalOptions& global) {
   };
   auto a = std::make_shared<Args>();
   auto* pl = cmd->add_subcommand("planning", "Table 2: A* from each scan's origin to destinations at 5 m and 10 m; A* against Dijkstra");
-  pl->add_option("--scans", a->scans, "Simulated sick360 scans across the emulated terrain (default 94)");
-  pl->add_option("--seed", a->seed, "World seed; positions, noise and destinations derive from it");
+  pl->add_option("--scans", a->scans, "Simulated sick360 scans across the emulated terrain (default 94)")->check(wholeIn(0, 100000));
+  pl->add_option("--seed", a->seed, "World seed; positions, noise and destinations derive from it")->check(seedValue());
   pl->add_option("--real", a->real, "Real captures to add (any scan format itmnav reads), planned in their sensor frame")
       ->check(CLI::ExistingFile);
   pl->add_option("--cost", a->cost, "distance | slope | footprint (default)")->check(CLI::IsMember({"distance", "slope", "footprint"}));
@@ -46,7 +46,7 @@ void addPlanningExperiments(CLI::App* cmd, const GlobalOptions& global) {
   });
 
   auto* cf = cmd->add_subcommand("cost-functions", "Fig. 10: direct line and four cost functions on the global map");
-  cf->add_option("--seed", a->seed, "World seed");
+  cf->add_option("--seed", a->seed, "World seed")->check(seedValue());
   cf->add_option("--from", a->from, "Start X,Y (default 3,4)");
   cf->add_option("--to", a->to, "Goal X,Y (default 57,26)");
   cf->add_option("--dem", a->dem, "Use this DEM as the global map instead of the emulated terrain's")->check(CLI::ExistingFile);

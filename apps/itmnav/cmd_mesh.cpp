@@ -6,6 +6,7 @@
 
 #include "commands.h"
 #include "config.h"
+#include "itmnav/core/errors.h"
 #include "itmnav/io/atomic_file.h"
 #include "itmnav/io/ply.h"
 #include "itmnav/io/scan_io.h"
@@ -60,6 +61,8 @@ void addMeshCommand(CLI::App& app, const GlobalOptions& global) {
   cmd->callback([args, &global] {
     refuseOverwritingInputs({{"--out", args->out}, {"--report", args->report}, {"--filtered-out", args->filtered_out}},
                             {args->scan, global.config_file});
+    for (const auto& [flag, path] : {std::pair{"--out", args->out}, {"--report", args->report}, {"--filtered-out", args->filtered_out}})
+      if (!path.empty()) io::requireWritableFile(path, flag);
     PipelineConfig config = loadConfig(global.config_file);
     terrain::ItmPipelineOptions options = config.itm;
     if (args->max_error) options.decimation.max_error_m = *args->max_error;
@@ -71,6 +74,11 @@ void addMeshCommand(CLI::App& app, const GlobalOptions& global) {
     const PolarScan scan = io::readScan(args->scan);
     const double read_ms = msSince(t_read);
     const terrain::ItmPipelineResult result = terrain::buildItmFromScan(scan, options);
+    if (result.decimated.triangleCount() == 0) {
+      throw FileError(args->scan, fmt::format("no triangle survives meshing and the shadow/frontier filters ({} returns, {} "
+                                              "triangles before the filters): no ITM written",
+                                              result.report.input_points, result.report.triangles_delaunay));
+    }
     const auto t_write = Clock::now();
     const bool world = args->frame == "world";
     if (!args->filtered_out.empty()) io::writePly(args->filtered_out, meshForOutput(result.filtered, world));

@@ -3,6 +3,7 @@
 
 #include "commands.h"
 #include "config.h"
+#include "interrupts.h"
 #include "mission_output.h"
 #include "itmnav/sim/world_io.h"
 
@@ -20,20 +21,27 @@ experiments::SimMissionOptions simMissionOptions(const PipelineConfig& config, c
 }
 
 int runMissionCommand(const sim::World& world, const Point& from, const Point& to, const std::string& out,
-                      const experiments::SimMissionOptions& o) {
+                      experiments::SimMissionOptions o) {
+  MissionFolder folder(out);  // refuses a folder of someone else's files before any work
   const spatial::RayCaster caster(world.mesh);
   progress(fmt::format("mission from ({:.1f}, {:.1f}) to ({:.1f}, {:.1f}), {:.1f} m straight", from.x(), from.y(), to.x(), to.y(),
                        std::hypot(to.x() - from.x(), to.y() - from.y())));
+  acceptGracefulStop();  // SIGINT/SIGTERM: the current leg ends, what was done is written, exit 130
+  o.mission.stop_requested = interruptRequested;
   const experiments::SimMissionResult r = experiments::runSimulatedMission(
-      world, caster, from, to, o, [&](const navigation::Leg& leg, const Pose& truth) { progress(legLine(leg, truth, to)); });
-  const nlohmann::json j = writeMissionDirectory(out, world, caster, r);
+      world, caster, from, to, o, [&](const navigation::Leg& leg, const Pose& truth) {
+        folder.appendLeg(leg, truth);
+        progress(legLine(leg, truth, to));
+      });
+  const nlohmann::json j = folder.finish(world, caster, r);
   fmt::print("{}: {} after {} scans; final error {:.2f} m; travelled {:.1f} m ({:.1f} m straight); odometry error {:.2f} %; "
              "collisions {}, tip-overs {}; {:.0f} s -> {}/mission.json, {}/map.png\n",
              j["reached"].get<bool>() ? "reached" : "NOT reached", j["outcome"].get<std::string>(), j["n_scans"].get<int>(),
              j["final_error_m"].get<double>(), j["distance_travelled_m"].get<double>(), j["straight_line_m"].get<double>(),
              j["odometry_error_pct"].get<double>(), j["collisions"].get<int>(), j["tipovers"].get<int>(), j["wall_time_s"].get<double>(),
              out, out);
-  return j["reached"].get<bool>() ? 0 : 4;
+  if (r.mission.status == navigation::MissionOutcome::interrupted) return kExitInterrupted;
+  return j["reached"].get<bool>() ? 0 : kExitNotSucceeded;
 }
 
 void addMissionCommand(CLI::App& app, const GlobalOptions& global) {
@@ -48,9 +56,9 @@ void addMissionCommand(CLI::App& app, const GlobalOptions& global) {
   cmd->add_option("--from", a->from, "Start X,Y")->required();
   cmd->add_option("--to", a->to, "Goal X,Y")->required();
   cmd->add_option("--out", a->out, "Output directory: mission.json, itm_NNN.ply, map.png")->required();
-  cmd->add_option("--seed", a->seed, "Rover seed (slip, sensor noise, scan noise)");
+  cmd->add_option("--seed", a->seed, "Rover seed (slip, sensor noise, scan noise)")->check(seedValue());
   cmd->add_option("--rover", a->rover, "Rover YAML (planning model)")->check(CLI::ExistingFile);
-  cmd->add_option("--max-legs", a->max_legs, "Give up after this many scans (default 60)");
+  cmd->add_option("--max-legs", a->max_legs, "Give up after this many scans (default 60)")->check(wholeIn(1, 100000));
   cmd->callback([a, cmd, &global] {
     const PipelineConfig config = loadConfig(global.config_file);
     experiments::SimMissionOptions o = simMissionOptions(config, a->rover, a->seed);

@@ -6,6 +6,7 @@
 #include <cstdio>
 
 #include "commands.h"
+#include "itmnav/core/errors.h"
 #include "config.h"
 #include "itmnav/io/atomic_file.h"
 #include "itmnav/io/ply.h"
@@ -36,6 +37,7 @@ void addPlanCommand(CLI::App& app, const GlobalOptions& global) {
   cmd->add_option("--time-limit-ms", args->time_limit_ms, "Stop the search after this long (default: none)")->check(finiteIn(0, 1e9));
   cmd->callback([args, cmd, &global] {
     refuseOverwritingInputs({{"--out", args->out}}, {args->itm, args->rover, global.config_file});
+    io::requireWritableFile(args->out, "--out");
     const PipelineConfig config = loadConfig(global.config_file);
     // The config's planner section, then the flags given on the command line over it.
     planning::PlannerOptions o = config.mission.local;
@@ -48,7 +50,9 @@ void addPlanCommand(CLI::App& app, const GlobalOptions& global) {
     args->cost = planning::costKindName(o.cost);
     args->algorithm = o.algorithm == planning::SearchAlgorithm::astar ? "astar" : "dijkstra";
     const Point from = parsePoint(args->from, "--from"), to = parsePoint(args->to, "--to");
-    const terrain::Itm itm = terrain::buildItm(io::readPly(args->itm));
+    TriangleMesh mesh = io::readPly(args->itm);
+    if (mesh.triangles.empty()) throw FileError(args->itm, "the mesh holds no triangle: nothing to plan on");
+    const terrain::Itm itm = terrain::buildItm(std::move(mesh));
     const planning::PlanResult r = planning::plan(itm, from, to, o);
     nlohmann::json j = report::planToJson(r, itm);
     j["itm"] = args->itm;

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "commands.h"
+#include "itmnav/io/atomic_file.h"
 #include "config.h"
 #include "itmnav/io/ply.h"
 #include "itmnav/io/scan_io.h"
@@ -26,13 +27,15 @@ void addScanCommand(CLI::App& app, const GlobalOptions& global) {
       ->required();
   cmd->add_option("--out", args->out, "Output scan: .csv (text), .ply (points + azimuth/elevation/range), else binary")
       ->required();
-  cmd->add_option("--mast-height", args->mast_height, "Sensor height above the ground (m), default 0.8");
-  cmd->add_option("--seed", args->seed, "Range-noise seed");
+  cmd->add_option("--mast-height", args->mast_height, "Sensor height above the ground (m), default 0.8")
+      ->check(finiteIn(0, 100));
+  cmd->add_option("--seed", args->seed, "Range-noise seed")->check(seedValue());
   cmd->callback([args, &global] {
     const auto at = parseNumberList(args->at, "--at", 2, 3);
     const std::filesystem::path world(args->world);
     refuseOverwritingInputs({{"--out", args->out}}, {(world / sim::WorldFiles::kMesh).string(), (world / sim::WorldFiles::kDescription).string(),
                                                      (world / sim::WorldFiles::kGlobalDem).string(), global.config_file});
+    io::requireWritableFile(args->out, "--out");
     const PipelineConfig config = loadConfig(global.config_file);
     sim::LidarOptions lidar = lidarOptions(config, args->sensor);
     if (args->mast_height) lidar.mast_height_m = *args->mast_height;

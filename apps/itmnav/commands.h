@@ -24,8 +24,9 @@ void addNavigationExperiments(CLI::App* experiment, const GlobalOptions& global)
 
 /// The mission options from the configuration, a rover file and a seed.
 experiments::SimMissionOptions simMissionOptions(const PipelineConfig& config, const std::string& rover_file, std::uint64_t seed);
-/// Runs and writes one simulated mission; 0 when reached, 4 otherwise.
+/// Runs and writes one simulated mission into `out` (whole, see MissionFolder); 0 when reached,
+/// 4 otherwise, 130 when interrupted (what was done is written, outcome "interrupted").
 int runMissionCommand(const sim::World& world, const Point& from, const Point& to, const std::string& out,
-                      const experiments::SimMissionOptions& options);
+                      experiments::SimMissionOptions options);
 
 }  // namespace itmnav::cli

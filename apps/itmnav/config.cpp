@@ -79,6 +79,8 @@ void bind(SectionBinder& b, sim::TerrainOptions& o) {
   b.field("rock_max_m", o.rock_max_m);
   b.field("micro_relief_m", o.micro_relief_m);
   b.field("dem_detail_m", o.dem_detail_m);
+  b.field("max_area_m2", o.max_area_m2);
+  b.field("max_rocks", o.max_rocks);
   b.finish();
 }
 

@@ -3,6 +3,7 @@
 #include <cstdio>
 
 #include "commands.h"
+#include "interrupts.h"
 #include "itmnav/core/errors.h"
 
 int main(int argc, char** argv) {
@@ -22,15 +23,24 @@ int main(int argc, char** argv) {
   addPlanCommand(app, global);
   addMissionCommand(app, global);
   addExperimentCommand(app, global);
+  // Exit codes (README): 0 success, 1 bad input, 2 bad command line, 3 a bug (please report),
+  // 4 a plan or mission that did not succeed, 130 interrupted (SIGINT or SIGTERM).
+  startInterruptWatcher();
   try {
     app.parse(argc, argv);
+  } catch (const CLI::RuntimeError& e) {  // a command's own outcome code (4, 130)
+    return e.get_exit_code();
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    const int rc = app.exit(e);
+    return rc == 0 ? 0 : kExitBadCommandLine;  // --help and --version print and succeed
   } catch (const itmnav::Error& e) {
     std::fprintf(stderr, "itmnav: error: %s\n", e.what());
-    return 1;
+    return kExitBadInput;
+  } catch (const std::bad_alloc&) {
+    std::fprintf(stderr, "itmnav: error: out of memory (the input asks for more than this machine has)\n");
+    return kExitBadInput;
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "itmnav: internal error: %s\n", e.what());
+    std::fprintf(stderr, "itmnav: internal error (a bug: please report it with the command line): %s\n", e.what());
     return 3;
   }
   return 0;

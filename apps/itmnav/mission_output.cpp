@@ -2,9 +2,11 @@
 
 #include <fmt/core.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 
+#include "itmnav/core/errors.h"
 #include "itmnav/io/atomic_file.h"
 #include "itmnav/io/ply.h"
 #include "itmnav/io/top_down_map.h"
@@ -31,18 +33,44 @@ Dem surfaceGrid(const sim::World& world, const spatial::RayCaster& caster, doubl
 
 }  // namespace
 
-nlohmann::json writeMissionDirectory(const std::string& dir, const sim::World& world, const spatial::RayCaster& caster,
+namespace {
+std::string itmFileName(int leg_index) { return fmt::format("itm_{:03d}.ply", leg_index); }
+}  // namespace
+
+bool MissionFolder::isMissionFile(const std::string& name) {
+  if (name == "mission.json" || name == "map.png" || name == "legs.jsonl") return true;
+  return name.size() == 11 && name.rfind("itm_", 0) == 0 && name.substr(7) == ".ply" &&
+         std::all_of(name.begin() + 4, name.begin() + 7, [](char c) { return c >= '0' && c <= '9'; });
+}
+
+MissionFolder::MissionFolder(const std::string& out) : folder_(out, isMissionFile) {
+  legs_.open(folder_.path() / "legs.jsonl");
+  if (!legs_) throw FileError(out, "cannot create legs.jsonl in the mission's temporary folder");
+}
+
+void MissionFolder::appendLeg(const navigation::Leg& leg, const Pose& truth) {
+  nlohmann::json j = experiments::legJson(leg);
+  const Point t = truth.translation();
+  j["true_position"] = {t.x(), t.y(), t.z()};
+  if (!leg.map.mesh.triangles.empty()) {
+    j["itm_file"] = itmFileName(leg.index);
+    io::writePly((folder_.path() / itmFileName(leg.index)).string(), leg.map.worldMesh());
+  }
+  legs_ << j.dump() << "\n";
+  legs_.flush();
+  if (!legs_) throw FileError(folder_.target().string(), "cannot write legs.jsonl (disk full?)");
+}
+
+nlohmann::json MissionFolder::finish(const sim::World& world, const spatial::RayCaster& caster,
                                      const experiments::SimMissionResult& result) {
   namespace fs = std::filesystem;
-  fs::create_directories(dir);
+  const fs::path dir = folder_.path();
   nlohmann::json j = experiments::missionJson(result);
   for (std::size_t k = 0; k < result.mission.legs.size(); ++k) {
     const auto& leg = result.mission.legs[k];
-    if (leg.map.mesh.triangles.empty()) continue;
-    const std::string name = fmt::format("itm_{:03d}.ply", k);
-    io::writePly((fs::path(dir) / name).string(), leg.map.worldMesh());
-    j["legs"][k]["itm_file"] = name;
+    if (!leg.map.mesh.triangles.empty()) j["legs"][k]["itm_file"] = itmFileName(leg.index);
   }
+  j["legs_log"] = "legs.jsonl";
   // Fig. 16h: hillshade, global path green, travelled (true) red, odometry black.
   const double extent = std::max(world.width_m, world.depth_m);
   const double cell = std::max(0.05, extent / 1600);
@@ -56,11 +84,13 @@ nlohmann::json writeMissionDirectory(const std::string& dir, const sim::World& w
   markers.push_back({Point(from[0].get<double>(), from[1].get<double>(), 0), {255, 255, 255}, 5});
   markers.push_back({Point(to[0].get<double>(), to[1].get<double>(), 0), {255, 215, 0}, 6});
   for (const auto& leg : result.mission.legs) markers.push_back({leg.start_estimate, {0, 0, 0}, 3});
-  io::writeTopDownPng((fs::path(dir) / "map.png").string(), surfaceGrid(world, caster, cell), 1.0 / cell, lines, markers);
+  io::writeTopDownPng((dir / "map.png").string(), surfaceGrid(world, caster, cell), 1.0 / cell, lines, markers);
   j["map"] = "map.png";
-  io::AtomicFile f((fs::path(dir) / "mission.json").string(), false);
+  io::AtomicFile f((dir / "mission.json").string(), false);
   f.stream() << j.dump(2) << "\n";
   f.commit();
+  legs_.close();
+  folder_.commit();
   return j;
 }
 

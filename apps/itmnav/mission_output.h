@@ -1,16 +1,34 @@
-// Writing a mission's directory: mission.json, each leg's ITM (PLY), map.png (Fig. 16h).
+// Writing a mission's folder: legs.jsonl and each leg's ITM (PLY) as the legs end, then
+// mission.json and map.png (Fig. 16h); all in a staged folder put in place whole at the end.
 #pragma once
 
+#include <fstream>
 #include <string>
 
 #include "itmnav/experiments/sim_mission.h"
+#include "itmnav/io/atomic_file.h"
 #include "itmnav/sim/terrain.h"
 
 namespace itmnav::cli {
 
-/// Writes DIR/mission.json, DIR/itm_NNN.ply and DIR/map.png; returns mission.json's content.
-nlohmann::json writeMissionDirectory(const std::string& dir, const sim::World& world, const spatial::RayCaster& caster,
-                                     const experiments::SimMissionResult& result);
+/// A mission's output folder. Until finish(), files go to a temporary folder beside `out`
+/// (`OUT.tmpPID_N`): a killed mission leaves `out` as it was, and that folder holds
+/// legs.jsonl (one JSON line per finished leg, flushed as it ends) and the legs' ITMs.
+class MissionFolder {
+ public:
+  explicit MissionFolder(const std::string& out);
+  /// Appends the leg to legs.jsonl (with the true position) and writes its ITM.
+  void appendLeg(const navigation::Leg& leg, const Pose& truth);
+  /// Writes mission.json and map.png and puts the folder in place; returns mission.json.
+  nlohmann::json finish(const sim::World& world, const spatial::RayCaster& caster, const experiments::SimMissionResult& result);
+
+  /// True for the names a mission folder holds (mission.json, map.png, legs.jsonl, itm_NNN.ply).
+  static bool isMissionFile(const std::string& name);
+
+ private:
+  io::StagedFolder folder_;
+  std::ofstream legs_;
+};
 
 /// One progress line per leg.
 std::string legLine(const navigation::Leg& leg, const Pose& truth, const Point& goal);

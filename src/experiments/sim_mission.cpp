@@ -55,6 +55,29 @@ SimMissionResult runSimulatedMission(const sim::World& world, const spatial::Ray
   return r;
 }
 
+nlohmann::json legJson(const navigation::Leg& leg) {
+  const auto& c = leg.choice;
+  return {{"index", leg.index},
+          {"start_estimate", {leg.start_estimate.x(), leg.start_estimate.y(), leg.start_estimate.z()}},
+          {"waypoint", {c.waypoint.x(), c.waypoint.y(), c.waypoint.z()}},
+          {"to_goal", c.to_goal},
+          {"effective_range_m", c.range_m},
+          {"scan_coverage", c.coverage},
+          {"step_backs", c.step_backs},
+          {"scan_returns", leg.scan_returns},
+          {"itm_triangles", leg.itm_triangles},
+          {"itm_ms", leg.itm_ms},
+          {"plan_status", planning::statusName(c.plan.status)},
+          {"plan_time_ms", c.plan.stats.time_ms},
+          {"plan_length_m", c.plan.stats.length_m},
+          {"plan_nodes_expanded", c.plan.stats.nodes_expanded},
+          {"local_path", report::pointsToJson(c.plan.waypoints)},
+          {"spline", report::pointsToJson(c.plan.spline)},
+          {"outcome", leg.outcome},
+          {"outcome_code", navigation::outcomeName(leg.status)},
+          {"map_id", leg.map_id}};
+}
+
 nlohmann::json missionJson(const SimMissionResult& r) {
   nlohmann::json j = r.summary;
   j["global_path"] = report::pointsToJson(r.mission.global_plan.waypoints);
@@ -62,28 +85,7 @@ nlohmann::json missionJson(const SimMissionResult& r) {
                       {"length_m", r.mission.global_plan.stats.length_m},
                       {"time_ms", r.mission.global_plan.stats.time_ms}};
   j["legs"] = nlohmann::json::array();
-  for (const auto& leg : r.mission.legs) {
-    const auto& c = leg.choice;
-    j["legs"].push_back({{"index", leg.index},
-                         {"start_estimate", {leg.start_estimate.x(), leg.start_estimate.y(), leg.start_estimate.z()}},
-                         {"waypoint", {c.waypoint.x(), c.waypoint.y(), c.waypoint.z()}},
-                         {"to_goal", c.to_goal},
-                         {"effective_range_m", c.range_m},
-                         {"scan_coverage", c.coverage},
-                         {"step_backs", c.step_backs},
-                         {"scan_returns", leg.scan_returns},
-                         {"itm_triangles", leg.itm_triangles},
-                         {"itm_ms", leg.itm_ms},
-                         {"plan_status", planning::statusName(c.plan.status)},
-                         {"plan_time_ms", c.plan.stats.time_ms},
-                         {"plan_length_m", c.plan.stats.length_m},
-                         {"plan_nodes_expanded", c.plan.stats.nodes_expanded},
-                         {"local_path", report::pointsToJson(c.plan.waypoints)},
-                         {"spline", report::pointsToJson(c.plan.spline)},
-                         {"outcome", leg.outcome},
-                         {"outcome_code", navigation::outcomeName(leg.status)},
-                         {"map_id", leg.map_id}});
-  }
+  for (const auto& leg : r.mission.legs) j["legs"].push_back(legJson(leg));
   j["travelled_true"] = report::pointsToJson(r.true_track);
   j["odometry_track"] = report::pointsToJson(r.mission.odometry_track);
   return j;

@@ -4,6 +4,8 @@
 #include <cpl_error.h>
 #include <gdal_priv.h>
 
+#include <cctype>
+#include <cmath>
 #include <filesystem>
 #include <limits>
 #include <memory>
@@ -11,6 +13,7 @@
 
 #include "itmnav/core/errors.h"
 #include "itmnav/io/atomic_file.h"
+#include "itmnav/io/text_parsing.h"
 
 namespace itmnav::io {
 namespace {
@@ -18,6 +21,46 @@ namespace {
 /// Mariana trench: -11 km): a larger value is not an elevation, and would overflow the
 /// single-precision ray casting the worlds are built on.
 constexpr double kMaxElevation = 100000;
+/// 2^26 cells (a 8192 x 8192 grid, 512 MB as doubles): the largest DEM read whole. Larger ones
+/// are cropped or resampled with gdal_translate first.
+constexpr double kMaxDemCells = 67108864;
+
+/// GDAL's ESRI ASCII reader takes values in sequence whatever the lines, so a header that
+/// disagrees with its data is re-flowed without a word. The rule here: after the header, one
+/// line per row, each of exactly ncols numbers.
+void checkEsriAsciiLayout(const std::string& path) {
+  const std::string text = readWholeFile(path);
+  LineReader lines(path, text);
+  std::string_view line;
+  std::int64_t ncols = -1, nrows = -1, data_rows = 0;
+  std::vector<std::string_view> tokens;
+  while (lines.next(line)) {
+    tokens = splitWhitespace(line);
+    if (tokens.empty()) continue;
+    if (data_rows == 0 && !tokens[0].empty() && std::isalpha(static_cast<unsigned char>(tokens[0][0]))) {
+      std::string key(tokens[0]);
+      for (char& ch : key) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
+      if (tokens.size() != 2) throw ParseError(lines.location(), key, "one value after the key", std::string(line));
+      if (key == "ncols") ncols = parseInt(tokens[1], lines.location(), "ncols");
+      if (key == "nrows") nrows = parseInt(tokens[1], lines.location(), "nrows");
+      continue;
+    }
+    if (ncols <= 0 || nrows <= 0) throw ParseError(lines.location(), "ncols/nrows", "positive ncols and nrows in the header", std::string(line));
+    ++data_rows;
+    if (data_rows > nrows) {
+      throw ParseError(lines.location(), "rows", std::to_string(nrows) + " rows of data (nrows)", "more rows");
+    }
+    if (static_cast<std::int64_t>(tokens.size()) != ncols) {
+      throw ParseError(lines.location(), "row " + std::to_string(data_rows - 1),
+                       std::to_string(ncols) + " values (ncols)", std::to_string(tokens.size()) + " values");
+    }
+    for (const auto& t : tokens) parseDouble(t, lines.location(), "elevation");
+  }
+  if (data_rows != nrows) {
+    throw ParseError({path, lines.lineNumber(), std::nullopt}, "rows", std::to_string(nrows) + " rows of data (nrows)",
+                     std::to_string(data_rows) + " rows");
+  }
+}
 }  // namespace
 namespace {
 
@@ -38,7 +81,7 @@ using DatasetPtr = std::unique_ptr<GDALDataset, DatasetCloser>;
 
 DatasetPtr openRaster(const std::string& path) {
   initGdal();
-  if (!std::filesystem::exists(path)) throw FileError(path, "cannot open file (missing)");
+  requireReadableFile(path);
   CPLErrorReset();
   DatasetPtr ds(static_cast<GDALDataset*>(GDALOpenEx(path.c_str(), GDAL_OF_RASTER | GDAL_OF_READONLY, nullptr, nullptr, nullptr)));
   return ds;
@@ -70,6 +113,17 @@ Dem readDem(const std::string& path) {
     throw ParseError({path, std::nullopt, std::nullopt}, "geotransform", "a north-up grid (no rotation terms)",
                      std::to_string(gt[2]) + ", " + std::to_string(gt[4]));
   }
+  const double cells = static_cast<double>(ds->GetRasterXSize()) * ds->GetRasterYSize();
+  if (cells > kMaxDemCells) {
+    throw ParseError({path, std::nullopt, std::nullopt}, "raster size",
+                     "at most 2^26 cells (crop or resample it with gdal_translate)",
+                     std::to_string(ds->GetRasterXSize()) + " x " + std::to_string(ds->GetRasterYSize()) + " cells");
+  }
+  if (ds->GetDriver() && std::string(ds->GetDriver()->GetDescription()) == "AAIGrid") checkEsriAsciiLayout(path);
+  if (!std::isfinite(gt[0]) || !std::isfinite(gt[3]) || !(std::abs(gt[1]) < 1e6) || !(std::abs(gt[5]) < 1e6)) {
+    throw ParseError({path, std::nullopt, std::nullopt}, "geotransform", "a finite origin and cell sizes below 1000 km",
+                     std::to_string(gt[0]) + ", " + std::to_string(gt[1]) + ", " + std::to_string(gt[3]) + ", " + std::to_string(gt[5]));
+  }
   if (gt[1] <= 0 || gt[5] == 0) {
     throw ParseError({path, std::nullopt, std::nullopt}, "geotransform", "positive cell sizes", std::to_string(gt[1]) + ", " + std::to_string(gt[5]));
   }
@@ -81,6 +135,14 @@ Dem readDem(const std::string& path) {
   dem.origin_x = gt[0];
   dem.origin_y = gt[5] < 0 ? gt[3] : gt[3] + dem.rows * gt[5];
   if (const char* wkt = ds->GetProjectionRef()) dem.projection_wkt = wkt;
+  if (char** items = ds->GetMetadata()) {
+    for (char** item = items; *item; ++item) {
+      char* key = nullptr;
+      const char* value = CPLParseNameValue(*item, &key);
+      if (key && value) dem.metadata[key] = value;
+      CPLFree(key);
+    }
+  }
   dem.z.resize(static_cast<std::size_t>(dem.cols) * dem.rows);
   GDALRasterBand* band = ds->GetRasterBand(1);
   CPLErrorReset();
@@ -125,6 +187,7 @@ void writeDemGeoTiff(const std::string& path, const Dem& dem) {
     double gt[6] = {dem.origin_x, dem.cell_x, 0, dem.origin_y, 0, -dem.cell_y};
     ds->SetGeoTransform(gt);
     if (!dem.projection_wkt.empty()) ds->SetProjection(dem.projection_wkt.c_str());
+    for (const auto& [key, value] : dem.metadata) ds->SetMetadataItem(key.c_str(), value.c_str());
     GDALRasterBand* band = ds->GetRasterBand(1);
     band->SetNoDataValue(kNoData);
     std::vector<float> values(dem.z.size());

@@ -8,6 +8,7 @@
 #include "itmnav/core/geometry.h"
 #include "itmnav/io/dem_io.h"
 #include "itmnav/io/ply.h"
+#include "itmnav/io/text_parsing.h"
 #include "itmnav/io/scan_io.h"
 
 namespace itmnav::io {
@@ -16,6 +17,7 @@ namespace {
 using nlohmann::json;
 
 std::string firstBytes(const std::string& path, std::size_t n) {
+  requireReadableFile(path);
   std::ifstream in(path, std::ios::binary);
   if (!in) throw FileError(path, "cannot open file (missing or unreadable)");
   std::string s(n, '\0');

@@ -244,6 +244,10 @@ class BodyReader {
   std::size_t token_ = 0;
 };
 
+/// No surveyed site lies farther than this from its origin (UTM northings stay below 1e7 m): a
+/// larger coordinate is no position, and would overflow the single-precision ray casting.
+constexpr double kMaxCoordinate = 1e8;
+
 bool isCoordinate(const std::string& name) { return name == "x" || name == "y" || name == "z"; }
 bool isFaceIndexList(const Property& p) {
   return p.is_list && (p.name == "vertex_indices" || p.name == "vertex_index");
@@ -274,6 +278,10 @@ void readVertices(BodyReader& body, const Element& e, TriangleMesh& mesh) {
         continue;
       }
       const double value = body.read(p.type, p.name);
+      if (isCoordinate(p.name) && std::abs(value) > kMaxCoordinate) {
+        throw ParseError(body.location(), p.name, "a coordinate within +-1e8 m (vertex " + std::to_string(v) + ")",
+                         std::to_string(value));
+      }
       if (isCoordinate(p.name)) mesh.vertices[v][p.name[0] - 'x'] = value;
       else mesh.vertex_attributes[p.name].values.push_back(value);
     }
@@ -413,6 +421,7 @@ TriangleMesh readPly(const std::string& path, std::vector<std::string>* comments
 }
 
 PlyHeaderInfo readPlyHeader(const std::string& path) {
+  requireReadableFile(path);
   std::ifstream in(path, std::ios::binary);
   if (!in) throw FileError(path, "cannot open file (missing or unreadable)");
   std::string head(64 * 1024, '\0');

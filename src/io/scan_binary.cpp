@@ -65,9 +65,10 @@ PolarScan readScanBinaryBytes(const std::string& path, const std::string& bytes)
   }
   in.get<std::uint32_t>("reserved");
   double pose[7];
+  const auto pose_at = static_cast<std::int64_t>(in.pos());
   for (double& v : pose) v = in.get<double>("sensor_pose");
   PolarScan scan;
-  scan.sensor_pose = poseFromValues(pose);
+  scan.sensor_pose = poseFromValues(pose, {path, std::nullopt, pose_at});
   scan.rows = in.get<std::int32_t>("rows");
   scan.cols = in.get<std::int32_t>("cols");
   const auto name_at = static_cast<std::int64_t>(in.pos());
@@ -101,8 +102,7 @@ PolarScan readScanBinaryBytes(const std::string& path, const std::string& bytes)
       throw ParseError({path, std::nullopt, at + 8}, "range", "a finite positive range", std::to_string(s.range));
     }
   }
-  requireReturns(path, scan);
-  return scan;
+  return scan;  // readScan applies the rules every format shares (validateScan)
 }
 
 }  // namespace detail

@@ -88,14 +88,17 @@ void readComment(std::string_view line, PolarScan& scan, LineReader& lines) {
       words >> token;
       x = parseDouble(token, lines.location(), "sensor_pose");
     }
-    scan.sensor_pose = poseFromValues(v);
+    scan.sensor_pose = poseFromValues(v, lines.location());
     return;
   }
   if (key == "grid") {
     std::string r, c;
     words >> r >> c;
-    scan.rows = static_cast<std::int32_t>(parseInt(r, lines.location(), "grid rows"));
-    scan.cols = static_cast<std::int32_t>(parseInt(c, lines.location(), "grid cols"));
+    const auto rows = parseInt(r, lines.location(), "grid rows"), cols = parseInt(c, lines.location(), "grid cols");
+    requireGridIndex(lines.location(), "grid rows", rows - 1, kMaxRows);
+    requireGridIndex(lines.location(), "grid cols", cols - 1, kMaxCols);
+    scan.rows = static_cast<std::int32_t>(rows);
+    scan.cols = static_cast<std::int32_t>(cols);
     return;
   }
   if (key == "sensor") {
@@ -109,8 +112,11 @@ void readComment(std::string_view line, PolarScan& scan, LineReader& lines) {
     const auto eq = pair.find('=');
     if (eq == std::string::npos) continue;
     const std::string k = pair.substr(0, eq), v = pair.substr(eq + 1);
-    if (k == "rows") scan.rows = static_cast<std::int32_t>(parseInt(v, lines.location(), "rows"));
-    if (k == "cols") scan.cols = static_cast<std::int32_t>(parseInt(v, lines.location(), "cols"));
+    if (k == "rows" || k == "cols") {
+      const auto n = parseInt(v, lines.location(), k);
+      requireGridIndex(lines.location(), k == "rows" ? "rows" : "cols", n - 1, k == "rows" ? kMaxRows : kMaxCols);
+      (k == "rows" ? scan.rows : scan.cols) = static_cast<std::int32_t>(n);
+    }
     if (k == "prod_line") scan.sensor = v;
   }
 }
@@ -171,13 +177,18 @@ PolarScan readScanCsvText(const std::string& path, const std::string& text) {
     }
     const LineReader& at = lines;  // the location is built only for an error
     const double range = parseDouble(fields[c.range], at, "range_m");
-    if (range < 0) throw ParseError(at.location(), "range_m", "a non-negative range (0 = no return)", std::string(fields[c.range]));
+    if (range < 0 || range > kMaxRange) {
+      throw ParseError(at.location(), "range_m", "a non-negative range of at most 1e5 m (0 = no return)", std::string(fields[c.range]));
+    }
     const char* az_name = c.layout == Layout::Itmnav ? "azimuth_rad" : "azimuth_deg";
     const char* el_name = c.layout == Layout::Itmnav ? "elevation_rad" : "elevation_deg";
     const double az = parseDouble(fields[c.azimuth], at, az_name) * c.angle_scale;
     const double el = parseDouble(fields[c.elevation], at, el_name) * c.angle_scale;
     if (std::abs(el) > M_PI / 2 + 1e-9) {
       throw ParseError(at.location(), el_name, "an elevation within [-90, 90] degrees", std::string(fields[c.elevation]));
+    }
+    if (std::abs(az) > 2 * M_PI + 1e-9) {
+      throw ParseError(at.location(), az_name, "an azimuth within [-360, 360] degrees", std::string(fields[c.azimuth]));
     }
     PolarSample s;
     s.range = range;
@@ -189,14 +200,19 @@ PolarScan readScanCsvText(const std::string& path, const std::string& text) {
       const auto packet = parseInt(fields[c.packet], at, "packet");
       const auto block = parseInt(fields[c.block], at, "block");
       const auto firing = parseInt(fields[c.firing], at, "firing_seq");
-      s.col = static_cast<std::int32_t>(packet * 24 + block * 2 + firing);
+      const auto column = packet * 24 + block * 2 + firing;
+      requireGridIndex(at.location(), "packet/block/firing_seq column", column, kMaxCols);
+      s.col = static_cast<std::int32_t>(column);
       const int laser = static_cast<int>(parseInt(fields[c.laser], at, "laser_id"));
       if (laser < 0 || laser > 255) throw ParseError(at.location(), "laser_id", "an id in [0, 255]", std::string(fields[c.laser]));
       if (static_cast<int>(velodyne_lasers.size()) <= laser) velodyne_lasers.resize(laser + 1, 0);
       if (range > 0) s.row = laser;  // remapped below
     } else if (c.row >= 0 && c.col >= 0) {
-      s.row = static_cast<std::int32_t>(parseInt(fields[c.row], at, "row"));
-      s.col = static_cast<std::int32_t>(parseInt(fields[c.col], at, "col"));
+      const auto row = parseInt(fields[c.row], at, "row"), col = parseInt(fields[c.col], at, "col");
+      requireGridIndex(at.location(), "row", row, kMaxRows);
+      requireGridIndex(at.location(), "col", col, kMaxCols);
+      s.row = static_cast<std::int32_t>(row);
+      s.col = static_cast<std::int32_t>(col);
     }
     max_row = std::max(max_row, s.row);
     max_col = std::max(max_col, s.col);
@@ -222,15 +238,7 @@ PolarScan readScanCsvText(const std::string& path, const std::string& text) {
     scan.rows = max_row + 1;
     scan.cols = max_col + 1;
   }
-  for (const auto& s : scan.samples) {
-    if (scan.organized() && (s.row < 0 || s.row >= scan.rows || s.col < 0 || s.col >= scan.cols)) {
-      throw ParseError({path, std::nullopt, std::nullopt}, "row/col",
-                       "indices inside the " + std::to_string(scan.rows) + "x" + std::to_string(scan.cols) + " grid",
-                       std::to_string(s.row) + "," + std::to_string(s.col));
-    }
-  }
-  requireReturns(path, scan);
-  return scan;
+  return scan;  // readScan applies the rules every format shares (validateScan)
 }
 
 }  // namespace detail

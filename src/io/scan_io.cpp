@@ -1,5 +1,7 @@
 #include "itmnav/io/scan_io.h"
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <sstream>
 
@@ -12,10 +14,48 @@
 namespace itmnav::io {
 namespace detail {
 
-void requireReturns(const std::string& path, const PolarScan& scan) {
-  if (scan.samples.empty()) {
-    throw ParseError({path, std::nullopt, std::nullopt}, "range", "at least one return (range > 0)",
-                     "an empty scan");
+namespace {
+std::string number(double v) {
+  std::ostringstream s;
+  s.precision(9);
+  s << v;
+  return s.str();
+}
+}  // namespace
+
+void requireGridIndex(const FileLocation& where, const char* field, std::int64_t value, std::int64_t limit) {
+  if (value < -1 || value >= limit) {
+    throw ParseError(where, field, "an index in [0, " + std::to_string(limit) + ") (or -1: not organized)", std::to_string(value));
+  }
+}
+
+void validateScan(const std::string& path, PolarScan& scan) {
+  const FileLocation file{path, std::nullopt, std::nullopt};
+  if (scan.samples.empty()) throw ParseError(file, "range", "at least one return (range > 0)", "an empty scan");
+  if (scan.rows < 0 || scan.cols < 0 || (scan.rows == 0) != (scan.cols == 0) || scan.rows >= kMaxRows || scan.cols >= kMaxCols) {
+    throw ParseError(file, "grid rows/cols",
+                     "both 0 (unorganized) or rows in [1, " + std::to_string(kMaxRows) + ") and cols in [1, " + std::to_string(kMaxCols) + ")",
+                     std::to_string(scan.rows) + " x " + std::to_string(scan.cols));
+  }
+  for (std::size_t i = 0; i < scan.samples.size(); ++i) {
+    PolarSample& s = scan.samples[i];
+    const std::string at = " (sample " + std::to_string(i) + ")";
+    if (!(std::abs(s.azimuth) <= 2 * M_PI + 1e-6)) {
+      throw ParseError(file, "azimuth", "a finite angle within +-2 pi radians (degrees in a radians field?)" + at, number(s.azimuth));
+    }
+    if (!(std::abs(s.elevation) <= M_PI / 2 + 1e-6)) {
+      throw ParseError(file, "elevation", "a finite angle within +-pi/2 radians" + at, number(s.elevation));
+    }
+    if (!(s.range > 0 && s.range <= kMaxRange)) {
+      throw ParseError(file, "range", "a range in (0, " + number(kMaxRange) + "] m" + at, number(s.range));
+    }
+    if (!std::isfinite(s.intensity)) throw ParseError(file, "intensity", "a finite number" + at, number(s.intensity));
+    if (scan.organized() && (s.row < 0 || s.row >= scan.rows || s.col < 0 || s.col >= scan.cols)) {
+      throw ParseError(file, "row/col", "indices inside the " + std::to_string(scan.rows) + "x" + std::to_string(scan.cols) + " grid" + at,
+                       std::to_string(s.row) + "," + std::to_string(s.col));
+    }
+    s.azimuth = wrapTwoPi(s.azimuth);
+    s.elevation = std::clamp(s.elevation, -M_PI / 2, M_PI / 2);
   }
 }
 
@@ -28,7 +68,15 @@ std::string poseToText(const Pose& pose) {
   return s.str();
 }
 
-Pose poseFromValues(const double v[7]) {
+Pose poseFromValues(const double v[7], const FileLocation& where) {
+  for (int k = 0; k < 7; ++k) {
+    if (!std::isfinite(v[k]) || (k < 3 && std::abs(v[k]) > 1e8)) {
+      throw ParseError(where, "sensor_pose", "finite values (x, y, z within +-1e8 m; quaternion w, x, y, z)", number(v[k]));
+    }
+  }
+  if (std::sqrt(v[3] * v[3] + v[4] * v[4] + v[5] * v[5] + v[6] * v[6]) < 1e-6) {
+    throw ParseError(where, "sensor_pose", "a rotation quaternion of non-zero length", "0 0 0 0");
+  }
   Pose pose = Pose::Identity();
   pose.translation() = Point(v[0], v[1], v[2]);
   pose.linear() = Eigen::Quaterniond(v[3], v[4], v[5], v[6]).normalized().toRotationMatrix();
@@ -41,13 +89,24 @@ namespace {
 
 bool startsWith(const std::string& s, const char* prefix) { return s.rfind(prefix, 0) == 0; }
 
+/// Text scans hold printable ASCII (and UTF-8 in comments): a NUL or other control byte in the
+/// first 4 KB means binary data of some other kind.
+bool looksBinary(const std::string& bytes) {
+  const std::size_t n = std::min<std::size_t>(bytes.size(), 4096);
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto c = static_cast<unsigned char>(bytes[i]);
+    if (c < 0x20 && c != '\n' && c != '\r' && c != '\t') return true;
+  }
+  return false;
+}
+
 PolarScan scanFromPly(const std::string& path, const ScanReadOptions& options) {
   std::vector<std::string> comments;
   const TriangleMesh cloud = readPly(path, &comments);
   const auto& va = cloud.vertex_attributes;
   if (!(va.count("azimuth") && va.count("elevation") && va.count("range"))) {
     PolarScan scan = scanFromPointCloud(cloud, options.ply_origin);
-    detail::requireReturns(path, scan);
+    detail::validateScan(path, scan);
     return scan;
   }
   PolarScan scan;
@@ -64,30 +123,37 @@ PolarScan scanFromPly(const std::string& path, const ScanReadOptions& options) {
     }
     if (rg[i] == 0) continue;
     PolarSample s;
-    s.azimuth = wrapTwoPi(az[i]);
+    s.azimuth = az[i];
     s.elevation = el[i];
     s.range = rg[i];
     if (in) s.intensity = static_cast<float>((*in)[i]);
-    if (row) s.row = static_cast<std::int32_t>((*row)[i]);
-    if (col) s.col = static_cast<std::int32_t>((*col)[i]);
+    if (row) s.row = static_cast<std::int32_t>(std::clamp<double>((*row)[i], -1, detail::kMaxRows));
+    if (col) s.col = static_cast<std::int32_t>(std::clamp<double>((*col)[i], -1, detail::kMaxCols));
     scan.samples.push_back(s);
   }
   for (const auto& c : comments) {
     std::istringstream words(c);
     std::string key;
     words >> key;
+    const FileLocation where{path, std::nullopt, std::nullopt};
     if (key == "sensor_pose") {
       double v[7];
-      for (double& x : v) words >> x;
-      if (words) scan.sensor_pose = detail::poseFromValues(v);
+      for (double& x : v) {
+        std::string token;
+        words >> token;
+        x = parseDouble(token, where, "comment sensor_pose");
+      }
+      scan.sensor_pose = detail::poseFromValues(v, where);
     } else if (key == "grid") {
-      words >> scan.rows >> scan.cols;
-      if (!words) scan.rows = scan.cols = 0;
+      std::string r, c;
+      words >> r >> c;
+      scan.rows = static_cast<std::int32_t>(std::clamp<std::int64_t>(parseInt(r, where, "comment grid rows"), -1, detail::kMaxRows));
+      scan.cols = static_cast<std::int32_t>(std::clamp<std::int64_t>(parseInt(c, where, "comment grid cols"), -1, detail::kMaxCols));
     } else if (key == "sensor") {
       words >> scan.sensor;
     }
   }
-  detail::requireReturns(path, scan);
+  detail::validateScan(path, scan);
   return scan;
 }
 
@@ -102,9 +168,14 @@ std::string detectScanFormat(const std::string& path) {
 
 PolarScan readScan(const std::string& path, const ScanReadOptions& options) {
   const std::string bytes = readWholeFile(path);
-  if (detail::isBinaryScan(bytes)) return detail::readScanBinaryBytes(path, bytes);
   if (startsWith(bytes, "ply")) return scanFromPly(path, options);
-  return detail::readScanCsvText(path, bytes);
+  if (!detail::isBinaryScan(bytes) && looksBinary(bytes)) {
+    throw ParseError({path, std::nullopt, 0}, "content", "a polar scan (itmnav CSV or binary, Ouster or Velodyne CSV, PLY)",
+                     "not a scan: binary data beginning " + bytes.substr(0, 8));
+  }
+  PolarScan scan = detail::isBinaryScan(bytes) ? detail::readScanBinaryBytes(path, bytes) : detail::readScanCsvText(path, bytes);
+  detail::validateScan(path, scan);
+  return scan;
 }
 
 void writeScan(const std::string& path, const PolarScan& scan) {

@@ -10,23 +10,43 @@
 
 namespace itmnav::io {
 
-std::string readWholeFile(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw FileError(path, "cannot open file (missing or unreadable)");
+bool requireReadableFile(const std::string& path) {
+  namespace fs = std::filesystem;
   std::error_code ec;
-  if (std::filesystem::is_regular_file(path, ec)) {  // one read into a buffer of the file's size
-    const auto size = std::filesystem::file_size(path, ec);
-    if (!ec) {
-      std::string data(static_cast<std::size_t>(size), '\0');
-      in.read(data.data(), static_cast<std::streamsize>(size));
-      if (in.bad() || static_cast<std::uintmax_t>(in.gcount()) != size) throw FileError(path, "read failed");
-      return data;
-    }
+  const fs::file_status status = fs::status(path, ec);
+  if (!fs::exists(status)) throw FileError(path, "cannot open file (missing or unreadable)");
+  if (fs::is_directory(status)) throw FileError(path, "is a directory, not a file");
+  const bool pipe = fs::is_fifo(status);
+  if (!fs::is_regular_file(status) && !pipe) {
+    throw FileError(path, "not a regular file (a device or socket): itmnav reads files and pipes only");
   }
-  std::ostringstream buffer;  // a pipe or a device: read until the end
-  buffer << in.rdbuf();
+  return pipe;
+}
+
+std::string readWholeFile(const std::string& path) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const bool pipe = requireReadableFile(path);
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw FileError(path, "cannot open file (unreadable)");
+  if (!pipe) {  // one read into a buffer of the file's size
+    const auto size = fs::file_size(path, ec);
+    if (ec) throw FileError(path, "cannot read its size: " + ec.message());
+    std::string data(static_cast<std::size_t>(size), '\0');
+    in.read(data.data(), static_cast<std::streamsize>(size));
+    if (in.bad() || static_cast<std::uintmax_t>(in.gcount()) != size) throw FileError(path, "read failed");
+    return data;
+  }
+  // A pipe: read until its end, up to a limit no scan, mesh or DEM of ours comes near.
+  constexpr std::size_t kMaxPipeBytes = std::size_t{1} << 31;
+  std::string data;
+  char buffer[1 << 16];
+  while (in.read(buffer, sizeof buffer) || in.gcount() > 0) {
+    data.append(buffer, static_cast<std::size_t>(in.gcount()));
+    if (data.size() > kMaxPipeBytes) throw FileError(path, "a pipe of more than 2 GiB: write it to a file first");
+  }
   if (in.bad()) throw FileError(path, "read failed");
-  return std::move(buffer).str();
+  return data;
 }
 
 bool LineReader::next(std::string_view& line) {

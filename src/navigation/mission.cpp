@@ -37,6 +37,7 @@ const char* outcomeName(MissionOutcome o) {
     case MissionOutcome::safety_stop: return "safety_stop";
     case MissionOutcome::no_waypoint: return "no_waypoint";
     case MissionOutcome::leg_limit: return "leg_limit";
+    case MissionOutcome::interrupted: return "interrupted";
   }
   return "?";
 }
@@ -105,6 +106,9 @@ class MissionRun {
   }
 
   void runLeg(int leg_index, const std::function<void(const Leg&)>& on_leg) {
+    if (o_.stop_requested && o_.stop_requested()) {
+      return finish(MissionOutcome::interrupted, "interrupted after " + std::to_string(leg_index) + " legs");
+    }
     if (const auto why = rover_.halted()) return finish(MissionOutcome::safety_stop, "safety stop: " + *why);
     Leg leg;
     leg.index = leg_index;

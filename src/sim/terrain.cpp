@@ -120,6 +120,13 @@ std::vector<Rock> scatterRocks(const std::vector<RockField>& fields, double back
     rocks.push_back(r);
   };
   const double scale = o.rock_density_scale;
+  double expected = background_density * scale * width * depth;
+  for (const auto& f : fields) expected += f.density * scale * M_PI * f.radius * f.radius;
+  if (expected > o.max_rocks) {
+    throw InvalidArgument("the world would hold " + std::to_string(static_cast<long long>(expected)) +
+                          " rocks, more than terrain.max_rocks (" + std::to_string(static_cast<long long>(o.max_rocks)) +
+                          "): lower terrain.rock_density_scale or raise the cap");
+  }
   const int background = static_cast<int>(std::round(background_density * scale * width * depth));
   for (int k = 0; k < background; ++k) place(rng.uniform(0, width), rng.uniform(0, depth));
   for (const auto& f : fields) {
@@ -195,6 +202,11 @@ void validate(const TerrainOptions& o) {
   if (!(o.global_dem_cell_m >= o.cell_m)) throw InvalidArgument("terrain.global_dem_cell_m must be >= cell_m");
   if (!(o.rock_min_m > 0 && o.rock_max_m >= o.rock_min_m)) throw InvalidArgument("terrain.rock_min_m/rock_max_m must satisfy 0 < min <= max");
   if (!(o.rock_density_scale >= 0)) throw InvalidArgument("terrain.rock_density_scale must be >= 0");
+  if (!(o.max_area_m2 > 0) || !(o.max_rocks >= 0)) throw InvalidArgument("terrain.max_area_m2 must be > 0 and terrain.max_rocks >= 0");
+  if (!(o.max_fine_vertices >= 1000 && o.max_fine_vertices <= 1e8)) throw InvalidArgument("terrain.max_fine_vertices must be in [1000, 1e8]");
+  if (!(o.width_m > 0 && o.depth_m > 0 && o.width_m * o.depth_m <= o.max_area_m2)) {
+    throw InvalidArgument("terrain.width_m x depth_m must be positive and at most terrain.max_area_m2");
+  }
 }
 
 }  // namespace
@@ -202,6 +214,10 @@ void validate(const TerrainOptions& o) {
 World makeMetWorld(std::uint64_t seed, const TerrainOptions& o) {
   validate(o);
   if (!(o.width_m >= 10 && o.depth_m >= 10)) throw InvalidArgument("terrain.width_m and depth_m must be >= 10 m");
+  if (o.width_m * o.depth_m / (o.cell_m * o.cell_m) > o.max_fine_vertices) {
+    throw InvalidArgument("terrain: a " + std::to_string(o.width_m) + " m x " + std::to_string(o.depth_m) + " m world at cell_m " +
+                          std::to_string(o.cell_m) + " needs more than terrain.max_fine_vertices vertices: raise cell_m");
+  }
   Rng rng(hashCombine(seed, 0x4D4554));
   World w;
   w.preset = "met";
@@ -251,6 +267,12 @@ World makeDemWorld(const Dem& dem, std::uint64_t seed, const TerrainOptions& o) 
   w.width_m = dem.width();
   w.depth_m = dem.height();
   const double area = w.width_m * w.depth_m;
+  if (!(area <= o.max_area_m2)) {
+    throw InvalidArgument("DEM world: the DEM spans " + std::to_string(static_cast<long long>(w.width_m)) + " m x " +
+                          std::to_string(static_cast<long long>(w.depth_m)) + " m = " + std::to_string(static_cast<long long>(area)) +
+                          " m^2, more than terrain.max_area_m2 (" + std::to_string(static_cast<long long>(o.max_area_m2)) +
+                          " m^2): crop it (gdal_translate -srcwin) or raise the cap in the config");
+  }
   const double cell = std::max(o.cell_m, std::sqrt(area / o.max_fine_vertices));
   const std::uint64_t noise_seed = hashCombine(seed, 9);
   // Bicubic (Catmull-Rom) interpolation of the DEM in the local frame (lower-left at 0, 0).

@@ -77,6 +77,10 @@ void addFacingSensor(PolarMesh& m, int a, int b, int c) {
 // Grid path: rows of constant elevation, columns of constant azimuth step (rows may be shifted
 // by whole columns, as Ouster's staggered beams are). O(n).
 
+/// An Ouster frame of 128 x 2048 with one return in 60 still passes; an absurd grid does not.
+constexpr double kMaxGridCellsPerReturn = 64;
+constexpr double kGridCellsAlwaysAllowed = 1 << 20;
+
 struct GridLayout {
   int rows = 0, cols = 0;      // cols after de-staggering (wider than the scan's when not a full turn)
   bool full_turn = false;
@@ -86,6 +90,13 @@ struct GridLayout {
 bool buildGrid(const PolarScan& scan, const std::vector<Direction>& dirs, GridLayout& g, std::string& why) {
   if (!scan.organized()) return why = "the scan is not organized (no rows/cols)", false;
   const int R = scan.rows, C = scan.cols;
+  // Work bounded by the returns, not by the declared grid: a grid far emptier than any real
+  // sensor's (a 30,000 x 30,000 grid for 9 returns) is meshed as unorganized instead.
+  const double cells = static_cast<double>(R) * C;
+  if (cells > kMaxGridCellsPerReturn * static_cast<double>(dirs.size()) + kGridCellsAlwaysAllowed) {
+    return why = "the declared " + std::to_string(R) + "x" + std::to_string(C) + " grid has more than " +
+                 std::to_string(static_cast<int>(kMaxGridCellsPerReturn)) + " cells per return", false;
+  }
   std::vector<int> raw(static_cast<std::size_t>(R) * C, -1);
   for (std::size_t i = 0; i < dirs.size(); ++i) {
     const auto& s = scan.samples[dirs[i].sample];

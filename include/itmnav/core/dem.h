@@ -2,6 +2,7 @@
 #pragma once
 
 #include <cmath>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -19,6 +20,7 @@ struct Dem {
   double cell_x = 1, cell_y = 1;      ///< cell size, metres, both > 0
   std::vector<double> z;              ///< rows*cols heights, row-major, NaN = missing
   std::string projection_wkt;         ///< coordinate system as WKT, may be empty
+  std::map<std::string, std::string> metadata;  ///< key=value items of the file (GDAL's default domain)
 
   double at(int r, int c) const { return z[static_cast<std::size_t>(r) * cols + c]; }
   double& at(int r, int c) { return z[static_cast<std::size_t>(r) * cols + c]; }

@@ -41,6 +41,8 @@ SimMissionResult runSimulatedMission(const sim::World& world, const spatial::Ray
 
 /// mission.json's content (without the per-leg meshes): the summary, the global path, per-leg
 /// way-point, local path and plan time, the true and odometry tracks.
+/// One leg as mission.json's "legs" entries (and the lines of a mission's legs.jsonl) hold it.
+nlohmann::json legJson(const navigation::Leg& leg);
 nlohmann::json missionJson(const SimMissionResult& result);
 
 }  // namespace itmnav::experiments

@@ -10,7 +10,10 @@
 
 namespace itmnav::io {
 
-/// The whole file as bytes; throws FileError when it is missing or unreadable.
+/// Throws FileError unless `path` is a regular file or a pipe (a device such as /dev/zero, a
+/// folder or a socket is refused before any read). Returns true for a pipe.
+bool requireReadableFile(const std::string& path);
+/// The whole file as bytes; throws FileError when it is missing, unreadable or not a file.
 std::string readWholeFile(const std::string& path);
 
 /// Iterates over the lines of an in-memory text, tracking the 1-based line number.

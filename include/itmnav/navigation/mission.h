@@ -41,6 +41,8 @@ struct MissionOptions {
   /// `max_drive_m`), and a rover turning in place at a re-scan stop 0.6 m from a 26 cm rock,
   /// 0.75 m away in its plan, clipped it (its body reaches 0.42 m from its centre).
   double drift_margin_m = 0.1;
+  /// Polled before each leg; when it returns true the mission ends as `interrupted`.
+  std::function<bool()> stop_requested;
   bool keep_itms = true;                    ///< keep each leg's map (sensor frame + pose) in the result
 
   MissionOptions();
@@ -53,7 +55,8 @@ enum class MissionOutcome {
   arrived,                   ///< the estimate within goal_tolerance_m of the goal
   arrived_nearest_safe,      ///< the goal was off limits; at the nearest cell the rover may stand on
   arrived_as_close_as_safe,  ///< no way-point left, within near_goal_radius_m of the goal
-  no_global_path, safety_stop, no_waypoint, leg_limit
+  no_global_path, safety_stop, no_waypoint, leg_limit,
+  interrupted                ///< stop_requested() turned true (the operator's SIGINT, say)
 };
 const char* outcomeName(LegOutcome outcome);
 const char* outcomeName(MissionOutcome outcome);

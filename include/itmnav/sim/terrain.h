@@ -28,6 +28,8 @@ struct TerrainOptions {
   double rock_max_m = 0.60;       ///< largest rock diameter
   double micro_relief_m = 0.012;  ///< amplitude of sandy ripples and grain-scale noise
   double dem_detail_m = 0.05;     ///< DEM worlds: amplitude of the added fractal detail
+  double max_area_m2 = 250000;    ///< larger worlds are refused (a 15 KB DEM of 30 m cells spans 2 km^2)
+  double max_rocks = 200000;      ///< a world that would hold more rocks is refused
 };
 
 /// A rock as the safety monitors see it: footprint centre, radius, top height above ground.
