@@ -260,9 +260,7 @@ void bind(SectionBinder& b, sim::RoverSimOptions& o) {
   b.finish();
 }
 
-}  // namespace
-
-planning::RoverModel loadRover(const std::string& path, planning::RoverModel rover) {
+planning::RoverModel loadRoverUnchecked(const std::string& path, planning::RoverModel rover) {
   if (path.empty()) return rover;
   YAML::Node root = loadYaml(path, "rover file");
   SectionBinder b(root, "rover", path);
@@ -271,7 +269,7 @@ planning::RoverModel loadRover(const std::string& path, planning::RoverModel rov
   return rover;
 }
 
-PipelineConfig loadConfig(const std::string& path) {
+PipelineConfig loadConfigUnchecked(const std::string& path) {
   PipelineConfig config;
   if (path.empty()) return config;
   config.file = path;
@@ -324,12 +322,36 @@ PipelineConfig loadConfig(const std::string& path) {
   return config;
 }
 
+/// yaml-cpp's own exceptions (a key that is a mapping, say) as a ConfigError naming the file
+/// and line, in our words rather than yaml-cpp's.
+template <class Load>
+auto withYamlErrorsNamed(const std::string& path, Load&& load) {
+  try {
+    return load();
+  } catch (const YAML::Exception& e) {
+    const std::string where = e.mark.is_null() ? path : path + ":" + std::to_string(e.mark.line + 1);
+    throw ConfigError(where + ": expected a mapping of names (plain words) to values; a key or value here is of another kind");
+  }
+}
+
+}  // namespace
+
+planning::RoverModel loadRover(const std::string& path, planning::RoverModel rover) {
+  return withYamlErrorsNamed(path, [&] { return loadRoverUnchecked(path, rover); });
+}
+
+PipelineConfig loadConfig(const std::string& path) {
+  return withYamlErrorsNamed(path, [&] { return loadConfigUnchecked(path); });
+}
+
 sim::LidarOptions lidarOptions(const PipelineConfig& config, const std::string& sensor) {
-  sim::LidarOptions o = sim::sensorPreset(sensor);
-  SectionBinder b(config.lidar, "lidar", config.file);
-  bind(b, o);
-  o.sensor = sensor;
-  return o;
+  return withYamlErrorsNamed(config.file, [&] {
+    sim::LidarOptions o = sim::sensorPreset(sensor);
+    SectionBinder b(config.lidar, "lidar", config.file);
+    bind(b, o);
+    o.sensor = sensor;
+    return o;
+  });
 }
 
 }  // namespace itmnav::cli

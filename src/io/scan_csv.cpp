@@ -64,7 +64,8 @@ bool identify(const std::vector<std::string_view>& names, Columns& c) {
   } else {
     return false;
   }
-  return c.azimuth >= 0 && c.elevation >= 0 && c.range >= 0;
+  const bool velodyne_columns = c.layout != Layout::Velodyne || (c.packet >= 0 && c.block >= 0 && c.firing >= 0);
+  return c.azimuth >= 0 && c.elevation >= 0 && c.range >= 0 && velodyne_columns;
 }
 
 const char* layoutName(Layout l) {
@@ -163,7 +164,8 @@ PolarScan readScanCsvText(const std::string& path, const std::string& text) {
       if (!identify(fields, c)) {
         throw ParseError(lines.location(), "header",
                          std::string("a scan CSV header such as '") + kItmnavHeader +
-                             "' (or the Ouster/Velodyne layouts)",
+                             "' (Ouster: row,col,azimuth_deg,elevation_deg,range_m; Velodyne: packet,block,firing_seq,laser_id,"
+                             "elevation_deg,azimuth_deg,range_m)",
                          std::string(line.substr(0, 80)));
       }
       have_header = true;

@@ -8,7 +8,7 @@
 
 namespace itmnav::planning {
 
-FootprintGrid::FootprintGrid(const terrain::Itm& itm, double radius, std::size_t max_bins) : itm_(itm), radius_(radius) {
+FootprintGrid::FootprintGrid(const terrain::Itm& itm, double radius, std::size_t max_bins) : itm_(itm) {
   Bounds box;
   for (const Point& p : itm.mesh.vertices) box.add(p);
   if (box.empty()) return;

@@ -203,6 +203,14 @@ def build_cases(root, itmnav):
          ["mine", "notes.txt", "refusing"], {"mine/notes.txt": "my thesis\n"})
     case("mission: --out a folder of someone else's files", ["mission", "--world", "@W", "--from", "5,5", "--to", "8,5",
                                                             "--out", "@mine"], 1, ["mine", "notes.txt", "refusing"])
+    # ---- found by the fuzzers (scripts/fuzz.sh), kept as regressions
+    case("fuzz: Velodyne header without its block column", ["mesh", "@noblock.csv"] + mesh_out, 1, ["noblock.csv:1", "header"],
+         {"noblock.csv": "packet,gridblock,firing_seq,laser_id,elevation_deg,azimuth_deg,range_m,intensity\n"
+                         "0,0,0,0,-15,0,3,1\n0,0,0,1,-13,0,3,1\n0,0,1,0,-15,0.2,3,1\n"})
+    case("fuzz: a config key that is a mapping", ["--config", "@mapkey.yaml", "mesh", "@good.csv"] + mesh_out, 1,
+         ["mapkey.yaml:", "a mapping of names"], {"mapkey.yaml": "planner:\n? {a: 1}\n: 2\n"})
+    case("fuzz: a rover key that is a list", ["plan", "@good.ply", "--from", "2,0", "--to", "3,0", "--rover", "@listkey.yaml",
+                                             "--out", "@p.json"], 1, ["listkey.yaml"], {"listkey.yaml": "? [a, b]\n: 1\n"})
     # ---- a good run still works, and a re-run replaces the whole folder
     case("mesh: the good scan", ["mesh", "@good.csv", "--out", "@ok.ply"], 0, [], may_change=["ok.ply"])
 

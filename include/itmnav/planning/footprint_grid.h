@@ -29,7 +29,6 @@ class FootprintGrid {
 
  private:
   const terrain::Itm& itm_;
-  double radius_;
   XyGrid grid_;
   std::vector<float> area_x_, area_y_, area_z_;
   std::vector<float> zmin_, zmax_;     ///< per bin, relative to z0_; kNoMin / kNoMax when empty (zmax < zmin)
