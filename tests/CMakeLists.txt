@@ -54,6 +54,13 @@ endif()
 add_test(NAME HostileInputSuite COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/hostile/run_hostile.py
          $<TARGET_FILE:itmnav> ${ITMNAV_HOSTILE_FLAGS})
 set_tests_properties(HostileInputSuite PROPERTIES TIMEOUT 900)
+# terrain, mesh and mission killed with SIGKILL and SIGINT at random moments, 20 times each: the
+# output is the old one or a complete new one, and SIGINT leaves no temporary. Release builds
+# only (under the sanitizers it takes ten times as long and proves nothing more).
+if(NOT ITMNAV_SANITIZE)
+  add_test(NAME KillTest COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/hostile/kill_test.py $<TARGET_FILE:itmnav> --runs 20)
+  set_tests_properties(KillTest PROPERTIES TIMEOUT 900)
+endif()
 
 # Oracles from CGAL (GPL): a test program of their own, so nothing GPL reaches the library,
 # the CLI or the main test program. Without CGAL the tests are built and skip, saying why.

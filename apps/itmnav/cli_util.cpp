@@ -1,5 +1,6 @@
 #include "cli_util.h"
 
+#include "itmnav/core/errors.h"
 #include "itmnav/io/atomic_file.h"
 
 #include <charconv>
@@ -75,6 +76,19 @@ CLI::Validator seedValue() {
         return {};
       },
       "SEED in [0, 2^64-1]");
+}
+
+CLI::Validator writableOutputFile() {
+  return CLI::Validator(
+      [](std::string& value) -> std::string {
+        try {
+          io::requireWritableFile(value, "output");
+        } catch (const Error& e) {
+          return e.what();
+        }
+        return {};
+      },
+      "FILE (writable)");
 }
 
 CLI::Validator wholeIn(long long lo, long long hi) {

@@ -30,6 +30,10 @@ CLI::Validator finiteIn(double lo, double hi, bool open_lo = false, bool open_hi
 /// wrapped or saturated, so that different seeds gave the same world).
 CLI::Validator seedValue();
 
+/// A CLI11 check for an output file: its folder exists and takes new files, and it is not a
+/// folder itself (io::requireWritableFile), so a long run does not fail at its very end.
+CLI::Validator writableOutputFile();
+
 /// A CLI11 check: a whole number in [lo, hi].
 CLI::Validator wholeIn(long long lo, long long hi);
 

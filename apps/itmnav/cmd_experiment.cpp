@@ -25,7 +25,7 @@ void addCommon(CLI::App* cmd, CommonArgs& a) {
   cmd->add_option("--scans", a.scans, "Number of sick360 scans (default 20)")->check(wholeIn(1, 100000));
   cmd->add_option("--seed", a.seed, "World seed")->check(seedValue());
   cmd->add_option("--range", a.range, "Effective range in metres (default 15)")->check(finiteIn(0, 1000, true));
-  cmd->add_option("--out", a.out, "Write the results as JSON");
+  cmd->add_option("--out", a.out, "Write the results as JSON")->check(writableOutputFile());
 }
 
 }  // namespace
@@ -44,7 +44,7 @@ void addExperimentCommand(CLI::App& app, const GlobalOptions& global) {
   dec->add_option("--ilris", args->ilris, "Number of ilris3d scans (default 90)")->check(wholeIn(0, 100000));
   dec->add_option("--seed", args->seed, "World seed; positions, headings and noise derive from it")->check(seedValue());
   dec->add_option("--bound", args->bound, "both (default) or points (the paper's sense)")->check(CLI::IsMember({"both", "points"}));
-  dec->add_option("--out", args->out, "Write the results as JSON");
+  dec->add_option("--out", args->out, "Write the results as JSON")->check(writableOutputFile());
   dec->callback([args, &global] {
     const PipelineConfig config = loadConfig(global.config_file);
     experiments::DecimationExperimentOptions o;

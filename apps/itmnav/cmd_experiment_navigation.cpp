@@ -19,7 +19,7 @@ void addNavigationExperiments(CLI::App* cmd, const GlobalOptions& global) {
   auto* od = cmd->add_subcommand("odometry", "Closed-loop trajectories driven on odometry: error as % of distance (paper 2.19 % +- 2.25 %)");
   od->add_option("--runs", a->runs, "Closed loops (default 29)")->check(wholeIn(1, 100000));
   od->add_option("--seed", a->seed, "World seed; loop places, sizes and sensor noise derive from it")->check(seedValue());
-  od->add_option("--out", a->out, "Write the results as JSON");
+  od->add_option("--out", a->out, "Write the results as JSON")->check(writableOutputFile());
   od->callback([a, &global] {
     const PipelineConfig config = loadConfig(global.config_file);
     experiments::OdometryExperimentOptions o;
@@ -41,7 +41,7 @@ void addNavigationExperiments(CLI::App* cmd, const GlobalOptions& global) {
       ->check(CLI::ExistingFile);
   mi->add_option("--min-distance", a->min_distance, "Start and goal at least this far apart (default 40 m)")->check(finiteIn(0, 1e6));
   mi->add_option("--rover", a->rover, "Rover YAML (planning model)")->check(CLI::ExistingFile);
-  mi->add_option("--out", a->out, "Write the results as JSON");
+  mi->add_option("--out", a->out, "Write the results as JSON")->check(writableOutputFile());
   mi->callback([a, &global] {
     const PipelineConfig config = loadConfig(global.config_file);
     experiments::MissionsExperimentOptions o;

@@ -25,7 +25,7 @@ void addPlanningExperiments(CLI::App* cmd, const GlobalOptions& global) {
       ->check(CLI::ExistingFile);
   pl->add_option("--cost", a->cost, "distance | slope | footprint (default)")->check(CLI::IsMember({"distance", "slope", "footprint"}));
   pl->add_option("--rover", a->rover, "Rover YAML")->check(CLI::ExistingFile);
-  pl->add_option("--out", a->out, "Write the results as JSON");
+  pl->add_option("--out", a->out, "Write the results as JSON")->check(writableOutputFile());
   pl->callback([a, pl, &global] {
     const PipelineConfig config = loadConfig(global.config_file);
     experiments::PlanningExperimentOptions o;
@@ -51,7 +51,7 @@ void addPlanningExperiments(CLI::App* cmd, const GlobalOptions& global) {
   cf->add_option("--to", a->to, "Goal X,Y (default 57,26)");
   cf->add_option("--dem", a->dem, "Use this DEM as the global map instead of the emulated terrain's")->check(CLI::ExistingFile);
   cf->add_option("--rover", a->rover, "Rover YAML")->check(CLI::ExistingFile);
-  cf->add_option("--out", a->out, "Write the results (with the paths) as JSON");
+  cf->add_option("--out", a->out, "Write the results (with the paths) as JSON")->check(writableOutputFile());
   cf->callback([a, &global] {
     const PipelineConfig config = loadConfig(global.config_file);
     experiments::CostFunctionsOptions o;

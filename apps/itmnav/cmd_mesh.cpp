@@ -57,7 +57,7 @@ void addMeshCommand(CLI::App& app, const GlobalOptions& global) {
                 "Also measure the bound independently, both ways (every filtered point to the ITM; samples of the ITM "
                 "to the filtered mesh): verified_max_error_m / verified_max_error_reverse_m in the report. Slow");
   cmd->add_option("--verify-spacing", args->verify_spacing, "Sample spacing on the ITM for --verify's reverse check, metres")
-      ->check(CLI::Range(0.001, 10.0));
+      ->check(finiteIn(0.001, 10));
   cmd->callback([args, &global] {
     refuseOverwritingInputs({{"--out", args->out}, {"--report", args->report}, {"--filtered-out", args->filtered_out}},
                             {args->scan, global.config_file});

@@ -97,10 +97,9 @@ std::string demDriverName(const std::string& path) {
 
 Dem readDem(const std::string& path) {
   const auto ds = openRaster(path);
-  if (!ds) {
-    const std::string why = CPLGetLastErrorMsg();
-    throw ParseError({path, std::nullopt, std::nullopt}, "raster",
-                     "a DEM GDAL can read (ESRI ASCII grid, GeoTIFF, PDS)", why.empty() ? "unrecognized content" : why);
+  if (!ds) {  // GDAL's own message stays out of ours: it names its internals, not the user's file
+    throw ParseError({path, std::nullopt, std::nullopt}, "raster", "a DEM GDAL can read (ESRI ASCII grid, GeoTIFF, PDS)",
+                     "unrecognized or corrupt content");
   }
   if (ds->GetRasterCount() < 1) throw ParseError({path, std::nullopt, std::nullopt}, "bands", "at least one raster band", "none");
   double gt[6];
@@ -147,7 +146,8 @@ Dem readDem(const std::string& path) {
   GDALRasterBand* band = ds->GetRasterBand(1);
   CPLErrorReset();
   if (band->RasterIO(GF_Read, 0, 0, dem.cols, dem.rows, dem.z.data(), dem.cols, dem.rows, GDT_Float64, 0, 0) != CE_None) {
-    throw ParseError({path, std::nullopt, std::nullopt}, "raster data", "readable elevation values", CPLGetLastErrorMsg());
+    throw ParseError({path, std::nullopt, std::nullopt}, "raster data", "readable elevation values",
+                     "data that cannot be decoded (truncated or corrupt)");
   }
   int has_nodata = 0;
   const double nodata = band->GetNoDataValue(&has_nodata);

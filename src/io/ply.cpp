@@ -1,5 +1,6 @@
 #include "itmnav/io/ply.h"
 
+#include <cstdio>
 #include <cstring>
 #include <fstream>
 #include <sstream>
@@ -203,6 +204,8 @@ class BodyReader {
     return v;
   }
 
+  std::size_t size() const { return data_.size(); }
+
   FileLocation location() const {
     if (format_ == Format::Ascii) return {path_, line_, std::nullopt};
     return {path_, std::nullopt, static_cast<std::int64_t>(pos_)};
@@ -248,6 +251,22 @@ class BodyReader {
 /// larger coordinate is no position, and would overflow the single-precision ray casting.
 constexpr double kMaxCoordinate = 1e8;
 
+std::string numberText(double v) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.10g", v);
+  return text;
+}
+
+/// A list's length as read from the body: a whole number, and no longer than the file could
+/// hold (each entry takes at least one byte), so that a length of 1e100 is refused at once.
+std::size_t listLength(BodyReader& body, const Property& p) {
+  const double n = body.read(p.count_type, p.name);
+  if (!(n >= 0 && n == std::floor(n) && n <= static_cast<double>(body.size()))) {
+    throw ParseError(body.location(), p.name, "a list length: a whole number no larger than the file", numberText(n));
+  }
+  return static_cast<std::size_t>(n);
+}
+
 bool isCoordinate(const std::string& name) { return name == "x" || name == "y" || name == "z"; }
 bool isFaceIndexList(const Property& p) {
   return p.is_list && (p.name == "vertex_indices" || p.name == "vertex_index");
@@ -273,7 +292,7 @@ void readVertices(BodyReader& body, const Element& e, TriangleMesh& mesh) {
     for (std::size_t i = 0; i < e.properties.size(); ++i) {
       const auto& p = e.properties[i];
       if (p.is_list) {
-        const auto n = static_cast<std::size_t>(body.read(p.count_type, p.name));
+        const std::size_t n = listLength(body, p);
         for (std::size_t k = 0; k < n; ++k) body.read(p.type, p.name);
         continue;
       }
@@ -307,19 +326,19 @@ void readFaces(BodyReader& body, const Element& e, TriangleMesh& mesh) {
     std::vector<std::pair<std::string, double>> scalars;
     for (const auto& p : e.properties) {
       if (p.is_list) {
-        const double n = body.read(p.count_type, p.name);
+        const std::size_t n = listLength(body, p);
         std::vector<int>* target = isFaceIndexList(p) ? &polygon : nullptr;
         if (target) {
-          if (n < 3) throw ParseError(body.location(), p.name, "at least 3 vertex indices", std::to_string(int(n)));
+          if (n < 3) throw ParseError(body.location(), p.name, "at least 3 vertex indices", std::to_string(n));
           polygon.clear();
         }
-        for (std::size_t k = 0; k < static_cast<std::size_t>(n); ++k) {
+        for (std::size_t k = 0; k < n; ++k) {
           const double idx = body.read(p.type, p.name);
           if (!target) continue;
           if (idx < 0 || idx >= n_vertices || idx != std::floor(idx)) {
             throw ParseError(body.location(), p.name,
                              "a vertex index in [0, " + std::to_string(mesh.vertices.size()) + ")",
-                             std::to_string(static_cast<long long>(idx)));
+                             numberText(idx));
           }
           polygon.push_back(static_cast<int>(idx));
         }
@@ -345,7 +364,7 @@ void skipElement(BodyReader& body, const Element& e) {
   for (std::size_t r = 0; r < e.count; ++r) {
     body.beginRecord();
     for (const auto& p : e.properties) {
-      const std::size_t n = p.is_list ? static_cast<std::size_t>(body.read(p.count_type, p.name)) : 1;
+      const std::size_t n = p.is_list ? listLength(body, p) : 1;
       for (std::size_t k = 0; k < n; ++k) body.read(p.type, p.name);
     }
     body.endRecord(e.name);

@@ -211,6 +211,10 @@ def build_cases(root, itmnav):
          ["mapkey.yaml:", "a mapping of names"], {"mapkey.yaml": "planner:\n? {a: 1}\n: 2\n"})
     case("fuzz: a rover key that is a list", ["plan", "@good.ply", "--from", "2,0", "--to", "3,0", "--rover", "@listkey.yaml",
                                              "--out", "@p.json"], 1, ["listkey.yaml"], {"listkey.yaml": "? [a, b]\n: 1\n"})
+    case("fuzz: PLY face index of 1e100", ["info", "@idx100.ply"], 1, ["idx100.ply:", "vertex index"],
+         {"idx100.ply": hf.mesh_ply_ascii(grid_v, grid_f).replace("3 0 1 7\n", "3 0 1 1.8e100\n", 1)})
+    case("fuzz: PLY list length of 1e100", ["info", "@len100.ply"], 1, ["len100.ply:", "a list length"],
+         {"len100.ply": hf.mesh_ply_ascii(grid_v, grid_f).replace("3 0 1 7\n", "1e100 0 1 7\n", 1)})
     # ---- a good run still works, and a re-run replaces the whole folder
     case("mesh: the good scan", ["mesh", "@good.csv", "--out", "@ok.ply"], 0, [], may_change=["ok.ply"])
 
