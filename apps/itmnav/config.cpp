@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <set>
 #include <vector>
 
@@ -9,6 +10,24 @@
 
 namespace itmnav::cli {
 namespace {
+
+/// Where a config number may lie: physically plausible, generous, and never a value that would
+/// hang or blow up a run (a control step of 0, a negative gain, a billion legs).
+struct Range {
+  double lo, hi;
+  bool open_lo = false, open_hi = false;
+  std::string text() const {
+    return std::string(open_lo ? "(" : "[") + numberText(lo) + ", " + numberText(hi) + (open_hi ? ")" : "]");
+  }
+  static std::string numberText(double v) {
+    char t[32];
+    std::snprintf(t, sizeof t, "%g", v);
+    return t;
+  }
+};
+Range closed(double lo, double hi) { return {lo, hi}; }
+Range positive(double hi) { return {0, hi, true, false}; }  ///< (0, hi]
+Range share() { return {0, 1}; }                            ///< [0, 1]
 
 /// Maps the keys of one YAML section onto struct fields, rejecting unknown keys.
 class SectionBinder {
@@ -29,6 +48,14 @@ class SectionBinder {
     if constexpr (std::is_floating_point_v<T>) {
       if (!std::isfinite(value)) fail(section_ + "." + key, "a finite number");
     }
+  }
+  /// The same with the value's range checked here, where the file and key are known.
+  template <class T>
+  void field(const char* key, T& value, const Range& range) {
+    field(key, value);
+    const double v = static_cast<double>(value);
+    const bool ok = (range.open_lo ? v > range.lo : v >= range.lo) && (range.open_hi ? v < range.hi : v <= range.hi);
+    if (!ok) fail(section_ + "." + key, "a value in " + range.text() + ", got " + Range::numberText(v));
   }
   /// A named choice (an enum) read as a string and parsed by `parse`, which throws
   /// InvalidArgument on an unknown name.
@@ -65,75 +92,75 @@ class SectionBinder {
 };
 
 void bind(SectionBinder& b, sim::TerrainOptions& o) {
-  b.field("width_m", o.width_m);
-  b.field("depth_m", o.depth_m);
-  b.field("cell_m", o.cell_m);
-  b.field("max_fine_vertices", o.max_fine_vertices);
-  b.field("global_dem_cell_m", o.global_dem_cell_m);
-  b.field("hill_height_m", o.hill_height_m);
-  b.field("hill_radius_m", o.hill_radius_m);
-  b.field("canyon_depth_m", o.canyon_depth_m);
-  b.field("canyon_width_m", o.canyon_width_m);
-  b.field("rock_density_scale", o.rock_density_scale);
-  b.field("rock_min_m", o.rock_min_m);
-  b.field("rock_max_m", o.rock_max_m);
-  b.field("micro_relief_m", o.micro_relief_m);
-  b.field("dem_detail_m", o.dem_detail_m);
-  b.field("max_area_m2", o.max_area_m2);
-  b.field("max_rocks", o.max_rocks);
+  b.field("width_m", o.width_m, positive(100000));
+  b.field("depth_m", o.depth_m, positive(100000));
+  b.field("cell_m", o.cell_m, positive(1));
+  b.field("max_fine_vertices", o.max_fine_vertices, closed(1000,1e8));
+  b.field("global_dem_cell_m", o.global_dem_cell_m, positive(1000));
+  b.field("hill_height_m", o.hill_height_m, closed(-1000,1000));
+  b.field("hill_radius_m", o.hill_radius_m, positive(10000));
+  b.field("canyon_depth_m", o.canyon_depth_m, closed(-1000,1000));
+  b.field("canyon_width_m", o.canyon_width_m, positive(10000));
+  b.field("rock_density_scale", o.rock_density_scale, closed(0,100));
+  b.field("rock_min_m", o.rock_min_m, positive(100));
+  b.field("rock_max_m", o.rock_max_m, positive(100));
+  b.field("micro_relief_m", o.micro_relief_m, closed(0,10));
+  b.field("dem_detail_m", o.dem_detail_m, closed(0,100));
+  b.field("max_area_m2", o.max_area_m2, positive(1e10));
+  b.field("max_rocks", o.max_rocks, closed(0,1e8));
   b.finish();
 }
 
 void bind(SectionBinder& b, sim::LidarOptions& o) {
   b.field("sensor", o.sensor);
-  b.field("azimuth_min_deg", o.azimuth_min_deg);
-  b.field("azimuth_fov_deg", o.azimuth_fov_deg);
-  b.field("azimuth_step_deg", o.azimuth_step_deg);
-  b.field("elevation_min_deg", o.elevation_min_deg);
-  b.field("elevation_max_deg", o.elevation_max_deg);
-  b.field("elevation_step_deg", o.elevation_step_deg);
-  b.field("min_range_m", o.min_range_m);
-  b.field("max_range_m", o.max_range_m);
-  b.field("range_noise_m", o.range_noise_m);
-  b.field("mast_height_m", o.mast_height_m);
+  b.field("azimuth_min_deg", o.azimuth_min_deg, closed(-360,360));
+  b.field("azimuth_fov_deg", o.azimuth_fov_deg, positive(360));
+  b.field("azimuth_step_deg", o.azimuth_step_deg, positive(360));
+  b.field("elevation_min_deg", o.elevation_min_deg, closed(-90,90));
+  b.field("elevation_max_deg", o.elevation_max_deg, closed(-90,90));
+  b.field("elevation_step_deg", o.elevation_step_deg, positive(180));
+  b.field("min_range_m", o.min_range_m, closed(0,100000));
+  b.field("max_range_m", o.max_range_m, positive(100000));
+  b.field("range_noise_m", o.range_noise_m, closed(0,100));
+  b.field("mast_height_m", o.mast_height_m, closed(0,100));
   b.field("seed", o.seed);
   b.finish();
 }
 
 void bind(SectionBinder& b, terrain::TriangulationOptions& o) {
-  b.field("direction_quantum_rad", o.direction_quantum_rad);
+  b.field("direction_quantum_rad", o.direction_quantum_rad, closed(0,0.1));
   b.field("method", o.method);
   b.finish();
 }
 
 void bind(SectionBinder& b, terrain::FilterOptions& o) {
-  b.field("min_range_ratio", o.min_range_ratio);
-  b.field("max_perimeter_m", o.max_perimeter_m);
-  b.field("max_incidence_deg", o.max_incidence_deg);
+  b.field("min_range_ratio", o.min_range_ratio, share());
+  b.field("max_perimeter_m", o.max_perimeter_m, positive(100000));
+  b.field("max_incidence_deg", o.max_incidence_deg, closed(0,90));
   b.finish();
 }
 
 void bind(SectionBinder& b, terrain::DecimationOptions& o) {
-  b.field("max_error_m", o.max_error_m);
-  b.field("target_ratio", o.target_ratio);
+  b.field("max_error_m", o.max_error_m, positive(10));
+  b.field("target_ratio", o.target_ratio, Range{0,1,false,true});
   b.field("along_line_of_sight", o.along_line_of_sight);
   b.finish();
 }
 
 void bind(SectionBinder& b, planning::RoverModel& o) {
-  b.field("footprint_radius_m", o.footprint_radius_m);
-  b.field("width_m", o.width_m);
-  b.field("length_m", o.length_m);
-  b.field("theta_min_deg", o.theta_min_deg);
-  b.field("theta_max_deg", o.theta_max_deg);
-  b.field("phi_max_deg", o.phi_max_deg);
-  b.field("delta_max_m", o.delta_max_m);
-  b.field("ka", o.ka);
-  b.field("slope_max_deg", o.slope_max_deg);
-  b.field("slope_weight", o.slope_weight);
-  b.field("hard_cell_slope_deg", o.hard_cell_slope_deg);
-  b.field("wall_min_area_m2", o.wall_min_area_m2);
-  b.field("min_hole_m", o.min_hole_m);
+  b.field("footprint_radius_m", o.footprint_radius_m, positive(100));
+  b.field("width_m", o.width_m, positive(100));
+  b.field("length_m", o.length_m, positive(100));
+  b.field("theta_min_deg", o.theta_min_deg, closed(-90,90));
+  b.field("theta_max_deg", o.theta_max_deg, closed(-90,90));
+  b.field("phi_max_deg", o.phi_max_deg, closed(0,90));
+  b.field("delta_max_m", o.delta_max_m, positive(100));
+  b.field("ka", o.ka, closed(0,1e6));
+  b.field("slope_max_deg", o.slope_max_deg, closed(0,90));
+  b.field("slope_weight", o.slope_weight, closed(0,1e6));
+  b.field("hard_cell_slope_deg", o.hard_cell_slope_deg, closed(0,90));
+  b.field("wall_min_area_m2", o.wall_min_area_m2, closed(0,1e6));
+  b.field("min_hole_m", o.min_hole_m, closed(0,100));
   b.field("exact_footprint", o.exact_footprint);
   b.finish();
 }
@@ -144,7 +171,7 @@ YAML::Node loadYaml(const std::string& path, const char* what) {
   } catch (const YAML::BadFile&) {
     throw FileError(path, std::string("cannot open ") + what);
   } catch (const YAML::ParserException& e) {
-    throw ParseError({path, e.mark.line + 1, std::nullopt}, "yaml", "valid YAML", e.msg);
+    throw ParseError({path, e.mark.line + 1, std::nullopt}, "yaml", "valid YAML", "a syntax error on this line or the one before");
   }
 }
 
@@ -161,40 +188,40 @@ void bind(SectionBinder& b, planning::PlannerOptions& o) {  // all but the rover
   b.choice("area_term", o.area_term, &planning::parseAreaTerm);
   b.choice("algorithm", o.algorithm, &planning::parseSearchAlgorithm);
   b.choice("smoothing", o.smoothing, &planning::parseSmoothing);
-  b.field("start_snap_radius_m", o.start_snap_radius_m);
-  b.field("start_snap_max_dz_m", o.start_snap_max_dz_m);
-  b.field("spline_spacing_m", o.spline_spacing_m);
-  b.field("time_limit_ms", o.time_limit_ms);
+  b.field("start_snap_radius_m", o.start_snap_radius_m, closed(0,100));
+  b.field("start_snap_max_dz_m", o.start_snap_max_dz_m, closed(0,100));
+  b.field("spline_spacing_m", o.spline_spacing_m, positive(100));
+  b.field("time_limit_ms", o.time_limit_ms, closed(0,1e9));
   b.finish();
 }
 
 void bind(SectionBinder& b, navigation::SegmentationOptions& o) {
-  b.field("open_range_m", o.open_range_m);
-  b.field("cluttered_range_m", o.cluttered_range_m);
-  b.field("min_coverage", o.min_coverage);
-  b.field("coverage_inner_m", o.coverage_inner_m);
-  b.field("search_radius_m", o.search_radius_m);
-  b.field("step_back_m", o.step_back_m);
-  b.field("min_leg_m", o.min_leg_m);
-  b.field("level_dz_m", o.level_dz_m);
-  b.field("detour_min_distance_m", o.detour_min_distance_m);
-  b.field("detour_spacing_m", o.detour_spacing_m);
-  b.field("detour_min_gain", o.detour_min_gain);
-  b.field("detour_max_plans", o.detour_max_plans);
+  b.field("open_range_m", o.open_range_m, positive(1000));
+  b.field("cluttered_range_m", o.cluttered_range_m, positive(1000));
+  b.field("min_coverage", o.min_coverage, share());
+  b.field("coverage_inner_m", o.coverage_inner_m, closed(0,1000));
+  b.field("search_radius_m", o.search_radius_m, positive(100));
+  b.field("step_back_m", o.step_back_m, positive(100));
+  b.field("min_leg_m", o.min_leg_m, closed(0,1000));
+  b.field("level_dz_m", o.level_dz_m, positive(1000));
+  b.field("detour_min_distance_m", o.detour_min_distance_m, closed(0,1000));
+  b.field("detour_spacing_m", o.detour_spacing_m, positive(100));
+  b.field("detour_min_gain", o.detour_min_gain, closed(0,1e6));
+  b.field("detour_max_plans", o.detour_max_plans, closed(0,1000));
   b.finish();
 }
 
 void bind(SectionBinder& b, navigation::ControllerOptions& o) {
-  b.field("k_rho", o.k_rho);
-  b.field("k_alpha", o.k_alpha);
-  b.field("k_beta", o.k_beta);
-  b.field("max_speed", o.max_speed);
-  b.field("uphill_boost", o.uphill_boost);
-  b.field("uphill_deg", o.uphill_deg);
-  b.field("max_turn_rate", o.max_turn_rate);
-  b.field("lookahead_m", o.lookahead_m);
-  b.field("turn_in_place_deg", o.turn_in_place_deg);
-  b.field("goal_tolerance_m", o.goal_tolerance_m);
+  b.field("k_rho", o.k_rho, positive(100));
+  b.field("k_alpha", o.k_alpha, positive(100));
+  b.field("k_beta", o.k_beta, Range{-100,0,false,true});
+  b.field("max_speed", o.max_speed, positive(10));
+  b.field("uphill_boost", o.uphill_boost, closed(1,10));
+  b.field("uphill_deg", o.uphill_deg, closed(0,90));
+  b.field("max_turn_rate", o.max_turn_rate, positive(20));
+  b.field("lookahead_m", o.lookahead_m, positive(100));
+  b.field("turn_in_place_deg", o.turn_in_place_deg, closed(0,180));
+  b.field("goal_tolerance_m", o.goal_tolerance_m, positive(100));
   b.finish();
 }
 
@@ -207,55 +234,55 @@ void bind(SectionBinder& b, estimation::OdometryOptions& o) {  // track_m comes 
 }
 
 void bind(SectionBinder& b, estimation::OdometryNoise& o) {
-  b.field("sigma_along", o.sigma_along);
-  b.field("sigma_lateral", o.sigma_lateral);
-  b.field("sigma_vertical", o.sigma_vertical);
-  b.field("sigma_tilt", o.sigma_tilt);
-  b.field("sigma_yaw_per_m", o.sigma_yaw_per_m);
-  b.field("sigma_yaw_per_rad", o.sigma_yaw_per_rad);
-  b.field("level_sigma_rad", o.level_sigma_rad);
-  b.field("compass_sigma_rad", o.compass_sigma_rad);
-  b.field("initial_sigma_m", o.initial_sigma_m);
-  b.field("initial_sigma_rad", o.initial_sigma_rad);
+  b.field("sigma_along", o.sigma_along, closed(0,10));
+  b.field("sigma_lateral", o.sigma_lateral, closed(0,10));
+  b.field("sigma_vertical", o.sigma_vertical, closed(0,10));
+  b.field("sigma_tilt", o.sigma_tilt, closed(0,10));
+  b.field("sigma_yaw_per_m", o.sigma_yaw_per_m, closed(0,10));
+  b.field("sigma_yaw_per_rad", o.sigma_yaw_per_rad, closed(0,10));
+  b.field("level_sigma_rad", o.level_sigma_rad, closed(0,10));
+  b.field("compass_sigma_rad", o.compass_sigma_rad, closed(0,10));
+  b.field("initial_sigma_m", o.initial_sigma_m, closed(0,1000));
+  b.field("initial_sigma_rad", o.initial_sigma_rad, closed(0,10));
   b.finish();
 }
 
 void bind(SectionBinder& b, navigation::MissionOptions& o) {  // the executive's own scalars
-  b.field("goal_tolerance_m", o.goal_tolerance_m);
-  b.field("near_goal_radius_m", o.near_goal_radius_m);
-  b.field("max_legs", o.max_legs);
-  b.field("control_dt_s", o.control_dt_s);
-  b.field("max_leg_time_s", o.max_leg_time_s);
-  b.field("rest_s", o.rest_s);
-  b.field("max_drive_m", o.max_drive_m);
-  b.field("drift_margin_m", o.drift_margin_m);
+  b.field("goal_tolerance_m", o.goal_tolerance_m, positive(1000));
+  b.field("near_goal_radius_m", o.near_goal_radius_m, closed(0,1000));
+  b.field("max_legs", o.max_legs, closed(1,100000));
+  b.field("control_dt_s", o.control_dt_s, closed(0.001,10));
+  b.field("max_leg_time_s", o.max_leg_time_s, positive(86400));
+  b.field("rest_s", o.rest_s, closed(0,3600));
+  b.field("max_drive_m", o.max_drive_m, positive(1000));
+  b.field("drift_margin_m", o.drift_margin_m, closed(0,100));
   b.field("keep_itms", o.keep_itms);
   b.finish();
 }
 
 void bind(SectionBinder& b, sim::RoverSimOptions& o) {
-  b.field("length_m", o.length_m);
-  b.field("width_m", o.width_m);
-  b.field("track_m", o.track_m);
-  b.field("ground_clearance_m", o.ground_clearance_m);
-  b.field("body_margin_m", o.body_margin_m);
-  b.field("max_speed", o.max_speed);
-  b.field("max_turn_rate", o.max_turn_rate);
-  b.field("slip_straight", o.slip_straight);
-  b.field("slip_per_slope", o.slip_per_slope);
-  b.field("slip_turn", o.slip_turn);
-  b.field("slip_noise", o.slip_noise);
-  b.field("gyro_bias_rad_s", o.gyro_bias_rad_s);
-  b.field("gyro_noise_rad_s", o.gyro_noise_rad_s);
-  b.field("accel_bias_m_s2", o.accel_bias_m_s2);
-  b.field("accel_noise_m_s2", o.accel_noise_m_s2);
-  b.field("compass_noise_rad", o.compass_noise_rad);
-  b.field("encoder_counts_per_m", o.encoder_counts_per_m);
-  b.field("rest_settle_s", o.rest_settle_s);
-  b.field("tip_roll_deg", o.tip_roll_deg);
-  b.field("tip_pitch_deg", o.tip_pitch_deg);
-  b.field("stuck_after_s", o.stuck_after_s);
-  b.field("max_climb_deg", o.max_climb_deg);
+  b.field("length_m", o.length_m, positive(100));
+  b.field("width_m", o.width_m, positive(100));
+  b.field("track_m", o.track_m, positive(100));
+  b.field("ground_clearance_m", o.ground_clearance_m, closed(0,100));
+  b.field("body_margin_m", o.body_margin_m, closed(0,100));
+  b.field("max_speed", o.max_speed, positive(10));
+  b.field("max_turn_rate", o.max_turn_rate, positive(20));
+  b.field("slip_straight", o.slip_straight, Range{0,1,false,true});
+  b.field("slip_per_slope", o.slip_per_slope, closed(0,100));
+  b.field("slip_turn", o.slip_turn, Range{0,1,false,true});
+  b.field("slip_noise", o.slip_noise, closed(0,1));
+  b.field("gyro_bias_rad_s", o.gyro_bias_rad_s, closed(0,1));
+  b.field("gyro_noise_rad_s", o.gyro_noise_rad_s, closed(0,1));
+  b.field("accel_bias_m_s2", o.accel_bias_m_s2, closed(0,10));
+  b.field("accel_noise_m_s2", o.accel_noise_m_s2, closed(0,10));
+  b.field("compass_noise_rad", o.compass_noise_rad, closed(0,3.2));
+  b.field("encoder_counts_per_m", o.encoder_counts_per_m, positive(1e7));
+  b.field("rest_settle_s", o.rest_settle_s, closed(0,3600));
+  b.field("tip_roll_deg", o.tip_roll_deg, closed(0,90));
+  b.field("tip_pitch_deg", o.tip_pitch_deg, closed(0,90));
+  b.field("stuck_after_s", o.stuck_after_s, positive(86400));
+  b.field("max_climb_deg", o.max_climb_deg, closed(0,90));
   b.field("noise_free", o.noise_free);
   b.finish();
 }

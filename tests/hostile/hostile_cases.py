@@ -158,6 +158,16 @@ def build_cases(root, itmnav):
              {f"rover_{key}.yaml": f"{key}: {value}\n"})
     case("plan: rover YAML that is not YAML", ["plan", "@good.ply", "--from", "10,15", "--to", "12,15", "--rover", "@broken.yaml",
                                               "--out", "@p.json"], 1, ["broken.yaml", "ka"], {"broken.yaml": "ka: 1\n  - [\n"})
+    # Values that once hung a mission (a control step of 0, a negative gain) or ran it
+    # with nonsense (a slip of 500 %), refused where they enter with the file and key named.
+    for section, key, value in (("mission", "control_dt_s", "0"), ("controller", "k_rho", "-1"), ("mission", "max_legs", "-5"),
+                                ("mission", "goal_tolerance_m", "-1"), ("rover_sim", "slip_straight", "5"),
+                                ("segmentation", "open_range_m", "-3"), ("odometry_noise", "sigma_along", "-1"),
+                                ("planner", "start_snap_radius_m", "-1"), ("decimation", "target_ratio", "5"),
+                                ("lidar", "azimuth_step_deg", "0"), ("terrain", "cell_m", "0"), ("mission", "max_leg_time_s", "1e300")):
+        case(f"config: {section}.{key} {value}", ["--config", f"@range_{key}.yaml", "mission", "--world", "@W", "--from", "5,5",
+                                                   "--to", "8,5", "--out", "@m_range"], 1, [f"range_{key}.yaml", f"{section}.{key}"],
+             {f"range_{key}.yaml": f"{section}:\n  {key}: {value}\n"})
     case("config: unknown key", ["--config", "@unk.yaml", "mesh", "@good.csv"] + mesh_out, 1, ["unk.yaml", "max_eror_m"],
          {"unk.yaml": "decimation:\n  max_eror_m: 0.02\n"})
     case("config: YAML syntax error", ["--config", "@syn.yaml", "mesh", "@good.csv"] + mesh_out, 1, ["syn.yaml:", "valid YAML"],
