@@ -61,7 +61,8 @@ void addMeshCommand(CLI::App& app, const GlobalOptions& global) {
   cmd->callback([args, &global] {
     refuseOverwritingInputs({{"--out", args->out}, {"--report", args->report}, {"--filtered-out", args->filtered_out}},
                             {args->scan, global.config_file});
-    for (const auto& [flag, path] : {std::pair{"--out", args->out}, {"--report", args->report}, {"--filtered-out", args->filtered_out}})
+    io::requireWritableFile(args->out, "--out");
+    for (const auto& [flag, path] : {std::pair{"--report", args->report}, {"--filtered-out", args->filtered_out}})
       if (!path.empty()) io::requireWritableFile(path, flag);
     PipelineConfig config = loadConfig(global.config_file);
     terrain::ItmPipelineOptions options = config.itm;

@@ -41,8 +41,8 @@ void addScanCommand(CLI::App& app, const GlobalOptions& global) {
     if (args->mast_height) lidar.mast_height_m = *args->mast_height;
     if (args->seed) lidar.seed = *args->seed;
     const auto start = std::chrono::steady_clock::now();
-    const TriangleMesh mesh = io::readPly((std::filesystem::path(args->world) / sim::WorldFiles::kMesh).string());
-    const spatial::RayCaster caster(mesh);
+    const sim::World w = sim::readWorld(args->world);  // checks that its files are of one world
+    const spatial::RayCaster caster(w.mesh);
     const double load_ms = elapsedMs(start);
     const double yaw = at.size() > 2 ? at[2] * M_PI / 180.0 : 0.0;
     const Pose pose = sim::sensorPoseAt(caster, at[0], at[1], yaw, lidar.mast_height_m);

@@ -104,6 +104,7 @@ void ensureDirectory(const fs::path& dir) {
 }
 
 void requireWritableFile(const fs::path& target, const std::string& what) {
+  if (target.empty()) throw FileError(what, "an empty path: expected a file name");
   std::error_code ec;
   const fs::path dir = folderOf(target);
   if (!fs::is_directory(dir, ec)) {
@@ -117,6 +118,7 @@ void requireWritableFile(const fs::path& target, const std::string& what) {
 }
 
 void requireWritableFolder(const fs::path& target, const OwnFileTest& ours, const std::string& what) {
+  if (target.empty()) throw FileError(what, "an empty path: expected a folder name");
   std::error_code ec;
   if (fs::exists(target, ec)) {
     if (!fs::is_directory(target, ec)) throw FileError(target.string(), what + ": exists and is not a folder");

@@ -101,6 +101,10 @@ def build_cases(root, itmnav):
     case("mesh: bad input keeps the old output", ["mesh", "@deg.csv", "--out", "@old_output.ply"], 1, ["deg.csv"])
     case("mesh: output in a missing folder", ["mesh", "@good.csv", "--out", "@no/such/dir/m.ply"], 1,
          ["no/such/dir", "folder"])
+    case("mesh: an empty output path", ["mesh", "@good.csv", "--out", ""], 1, ["--out", "empty path"])
+    case("terrain: an empty output path", ["terrain", "--preset", "met", "--out", ""], 1, ["--out", "empty path"])
+    case("mesh: a CSV scan with a UTF-8 byte-order mark reads", ["mesh", "@bom.csv", "--out", "@bom.ply"], 0, [],
+         {"bom.csv": "\ufeff" + hf.small_csv_scan()}, may_change=["bom.ply"])
     case("mesh: output is a directory", ["mesh", "@good.csv", "--out", "@W"], 1, ["W", "directory"])
     case("mesh: report in a read-only place", ["mesh", "@good.csv", "--out", "@out2.ply", "--report", "/proc/version"], 1,
          ["/proc/version"])

@@ -16,10 +16,13 @@ bool requireReadableFile(const std::string& path);
 /// The whole file as bytes; throws FileError when it is missing, unreadable or not a file.
 std::string readWholeFile(const std::string& path);
 
-/// Iterates over the lines of an in-memory text, tracking the 1-based line number.
+/// Iterates over the lines of an in-memory text, tracking the 1-based line number. A UTF-8
+/// byte-order mark at the start (spreadsheet exports) is skipped.
 class LineReader {
  public:
-  LineReader(std::string path, std::string_view text) : path_(std::move(path)), text_(text) {}
+  LineReader(std::string path, std::string_view text) : path_(std::move(path)), text_(text) {
+    if (text_.substr(0, 3) == "\xEF\xBB\xBF") pos_ = 3;
+  }
   /// Next line without its terminator ("\n" or "\r\n"); false at the end.
   bool next(std::string_view& line);
   std::int64_t lineNumber() const { return line_; }
