@@ -26,6 +26,7 @@ add_executable(itmnav_tests
   navigation_test.cpp
   navigation_executive_test.cpp
   hostile_input_test.cpp
+  io_staged_output_test.cpp
   estimation_odometry_test.cpp
 )
 target_link_libraries(itmnav_tests PRIVATE itmnav::itmnav GTest::gtest TBB::tbb)
