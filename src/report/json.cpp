@@ -48,6 +48,7 @@ void addVerification(nlohmann::json& j, const spatial::BoundCheck& b, double ver
   j["verified_max_error_reverse_m"] = b.reverse_max_m;
   j["max_error_reverse_m"] = b.reverse_max_m;
   j["reverse_samples"] = b.reverse_samples;
+  j["reverse_sample_spacing_m"] = b.spacing_m;  // coarser than --verify-spacing when the sample budget required
   j["timings_ms"]["verify"] = verify_ms;
 }
 

@@ -57,8 +57,27 @@ double MeshDistance::distance(const Point& p, double max_radius) const {
   return st.best;
 }
 
-BoundCheck measureBound(const TriangleMesh& reference, const TriangleMesh& mesh, double spacing_m) {
+namespace {
+double samplePieces(const TriangleMesh& mesh, const Triangle& t, double spacing_m) {
+  const Point &a = mesh.vertices[t[0]], &b = mesh.vertices[t[1]], &c = mesh.vertices[t[2]];
+  const double longest = std::max({(b - a).norm(), (c - b).norm(), (a - c).norm()});
+  return std::clamp(std::ceil(longest / spacing_m), 1.0, 24.0);
+}
+}  // namespace
+
+BoundCheck measureBound(const TriangleMesh& reference, const TriangleMesh& mesh, double spacing_m, std::size_t max_samples) {
   BoundCheck out;
+  // The sample budget: a coarser spacing rather than unbounded work (k pieces: (k+1)(k+2)/2 samples).
+  for (int round = 0; round < 64; ++round) {
+    double total = 0;
+    for (const auto& t : mesh.triangles) {
+      const double k = samplePieces(mesh, t, spacing_m);
+      total += (k + 1) * (k + 2) / 2;
+    }
+    if (total <= static_cast<double>(max_samples)) break;
+    spacing_m *= std::max(1.1, std::sqrt(total / static_cast<double>(max_samples)));
+  }
+  out.spacing_m = spacing_m;
   const MeshDistance to_mesh(mesh), to_reference(reference);
   // Only vertices used by a triangle of the reference are its points.
   std::vector<char> used(reference.vertices.size(), 0);
@@ -82,8 +101,7 @@ BoundCheck measureBound(const TriangleMesh& reference, const TriangleMesh& mesh,
         for (std::size_t f = r.begin(); f < r.end(); ++f) {
           const auto& t = mesh.triangles[f];
           const Point &a = mesh.vertices[t[0]], &b = mesh.vertices[t[1]], &c = mesh.vertices[t[2]];
-          const double longest = std::max({(b - a).norm(), (c - b).norm(), (a - c).norm()});
-          const double pieces = std::clamp(std::ceil(longest / spacing_m), 1.0, 24.0);
+          const double pieces = samplePieces(mesh, t, spacing_m);
           const auto k = static_cast<unsigned>(pieces);
           for (unsigned i = 0; i <= k; ++i) {
             for (unsigned j = 0; j <= k - i; ++j) {

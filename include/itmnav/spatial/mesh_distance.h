@@ -26,11 +26,14 @@ struct BoundCheck {
   double forward_max_m = 0;  ///< max over the points of `reference` of the distance to `mesh`
   double reverse_max_m = 0;  ///< max over dense samples of `mesh` of the distance to `reference`
   std::size_t reverse_samples = 0;
+  double spacing_m = 0;      ///< the sample spacing used (coarser than asked when the budget required)
 };
 
 /// Measures both directions of the decimation bound: every vertex of `reference` against
 /// `mesh`, and samples of every triangle of `mesh` (edges split so samples are at most
-/// `spacing_m` apart, 24 pieces per edge at most) against `reference`. Parallel.
-BoundCheck measureBound(const TriangleMesh& reference, const TriangleMesh& mesh, double spacing_m = 0.05);
+/// `spacing_m` apart, 24 pieces per edge at most) against `reference`. Parallel. At most
+/// `max_samples` reverse samples: beyond it the spacing is made coarser (BoundCheck::spacing_m).
+BoundCheck measureBound(const TriangleMesh& reference, const TriangleMesh& mesh, double spacing_m = 0.05,
+                        std::size_t max_samples = 10000000);
 
 }  // namespace itmnav::spatial
