@@ -81,8 +81,14 @@ itmnav_module(experiments
          itmnav::estimation itmnav::navigation itmnav::report nlohmann_json::nlohmann_json
   PRIVATE TBB::tbb fmt::fmt)
 
+# The Atlas: maps, relations between them, poses derived through chains (SQLite, R*Tree).
+itmnav_module(atlas
+  SOURCES atlas/atlas.cpp atlas/relation_graph.cpp atlas/sha256.cpp
+  PUBLIC itmnav::core
+  PRIVATE SQLite::SQLite3)
+
 # Everything, for programs that use the whole library (the CLI, the tests).
 add_library(itmnav_all INTERFACE)
 add_library(itmnav::itmnav ALIAS itmnav_all)
 set_target_properties(itmnav_all PROPERTIES EXPORT_NAME itmnav)
-target_link_libraries(itmnav_all INTERFACE itmnav::experiments)
+target_link_libraries(itmnav_all INTERFACE itmnav::experiments itmnav::atlas)

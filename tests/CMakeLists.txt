@@ -27,9 +27,10 @@ add_executable(itmnav_tests
   navigation_executive_test.cpp
   hostile_input_test.cpp
   io_staged_output_test.cpp
+  atlas_test.cpp
   estimation_odometry_test.cpp
 )
-target_link_libraries(itmnav_tests PRIVATE itmnav::itmnav GTest::gtest TBB::tbb)
+target_link_libraries(itmnav_tests PRIVATE itmnav::itmnav GTest::gtest TBB::tbb SQLite::SQLite3)
 target_compile_definitions(itmnav_tests PRIVATE
   ITMNAV_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data"
   ITMNAV_CLI="$<TARGET_FILE:itmnav>")

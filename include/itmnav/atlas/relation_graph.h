@@ -1,0 +1,50 @@
+// The Atlas's arithmetic on relations (paper §8): fusing several estimates of how two maps lie
+// relative to each other, and finding the chain of relations that links two maps with the least
+// uncertainty. Pure functions of their inputs; the store (atlas.h) feeds them.
+//
+// A relation from map A to map B is T_AB (a point in B's frame, expressed in A's frame is
+// T_AB * p) with a 6x6 covariance in core's convention (right perturbation, translation then
+// rotation: T = T_AB exp(e), e ~ N(0, C)).
+#pragma once
+
+#include <optional>
+#include <vector>
+
+#include "itmnav/core/se3.h"
+
+namespace itmnav::atlas {
+
+/// Information-weighted fusion of independent estimates of one relative pose, on the tangent
+/// space at a common linearisation point T0, iterated (Gauss-Newton, T0 <- result) until the
+/// step is below 1e-12: with e_i = log(T0^-1 T_i), the result is T0 exp(d), d = (sum C_i^-1)^-1
+/// sum C_i^-1 e_i, covariance (sum C_i^-1)^-1. The Jacobian of log between nearby poses is
+/// taken as the identity (exact when the estimates agree, first-order otherwise). Every
+/// covariance must be positive definite (InvalidArgument otherwise); one estimate is returned as is.
+PoseWithCovariance fuseRelations(const std::vector<PoseWithCovariance>& estimates);
+
+/// One edge of the relation graph: the (fused or selected) relation from `from` to `to`.
+struct GraphEdge {
+  long long from = 0, to = 0;
+  PoseWithCovariance relation;
+};
+
+/// The chain linking two maps: the maps in order, and the composed relation from the first to
+/// the last with its propagated covariance (relations independent).
+struct Chain {
+  std::vector<long long> maps;
+  PoseWithCovariance relation;
+  double cost = 0;  ///< the sum of the edges' costs (see chainSearch)
+};
+
+/// Cost of traversing an edge: the trace of its covariance, translation (m^2) plus rotation
+/// (rad^2) weighted by `rotation_weight_m2` (metres^2 per rad^2; default 1 m^2: a radian of
+/// yaw at 1 m range is a metre). Traces add along a chain to first order, which makes the
+/// least-uncertain chain a shortest path.
+double edgeCost(const Matrix6& covariance, double rotation_weight_m2 = 1.0);
+
+/// Dijkstra over `edges` (each usable both ways: backwards as the inverse relation) from map
+/// `from` to map `to`. Empty when they are not linked. Deterministic for a given edge order.
+std::optional<Chain> chainSearch(const std::vector<GraphEdge>& edges, long long from, long long to,
+                                 double rotation_weight_m2 = 1.0);
+
+}  // namespace itmnav::atlas
