@@ -83,7 +83,11 @@ DatasetPtr openRaster(const std::string& path) {
   initGdal();
   requireReadableFile(path);
   CPLErrorReset();
-  DatasetPtr ds(static_cast<GDALDataset*>(GDALOpenEx(path.c_str(), GDAL_OF_RASTER | GDAL_OF_READONLY, nullptr, nullptr, nullptr)));
+  // Only the DEM formats itmnav documents: GDAL's other drivers (XYZ point lists, say) would
+  // grid a few bytes of text into a raster of any size.
+  static const char* const kDemDrivers[] = {"GTiff", "AAIGrid", "PDS", "PDS4", "ISIS3", "ISIS2", nullptr};
+  DatasetPtr ds(static_cast<GDALDataset*>(
+      GDALOpenEx(path.c_str(), GDAL_OF_RASTER | GDAL_OF_READONLY, kDemDrivers, nullptr, nullptr)));
   return ds;
 }
 
@@ -98,7 +102,7 @@ std::string demDriverName(const std::string& path) {
 Dem readDem(const std::string& path) {
   const auto ds = openRaster(path);
   if (!ds) {  // GDAL's own message stays out of ours: it names its internals, not the user's file
-    throw ParseError({path, std::nullopt, std::nullopt}, "raster", "a DEM GDAL can read (ESRI ASCII grid, GeoTIFF, PDS)",
+    throw ParseError({path, std::nullopt, std::nullopt}, "raster", "a DEM: GeoTIFF, ESRI ASCII grid, PDS/PDS4 or ISIS cube",
                      "unrecognized or corrupt content");
   }
   if (ds->GetRasterCount() < 1) throw ParseError({path, std::nullopt, std::nullopt}, "bands", "at least one raster band", "none");

@@ -229,6 +229,8 @@ def build_cases(root, itmnav):
          {"idx100.ply": hf.mesh_ply_ascii(grid_v, grid_f).replace("3 0 1 7\n", "3 0 1 1.8e100\n", 1)})
     case("fuzz: PLY list length of 1e100", ["info", "@len100.ply"], 1, ["len100.ply:", "a list length"],
          {"len100.ply": hf.mesh_ply_ascii(grid_v, grid_f).replace("3 0 1 7\n", "1e100 0 1 7\n", 1)})
+    case("fuzz: an XYZ point list given as a DEM", ["terrain", "--dem", "@points.xyz", "--out", "@w_xyz"], 1, ["points.xyz", "a DEM"],
+         {"points.xyz": "0.01 0.02 5\n0.12 0 0.006\n0.03 0.04 0.05\n90050 0.8 0.06\n"})
     # ---- a good run still works, and a re-run replaces the whole folder
     case("mesh: the good scan", ["mesh", "@good.csv", "--out", "@ok.ply"], 0, [], may_change=["ok.ply"])
 
