@@ -11,6 +11,7 @@ add_executable(itmnav
   cmd_experiment.cpp
   cmd_plan.cpp
   cmd_mission.cpp
+  cmd_atlas.cpp
   mission_output.cpp
   cmd_experiment_planning.cpp
   cmd_experiment_navigation.cpp

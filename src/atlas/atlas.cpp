@@ -534,6 +534,8 @@ std::vector<Relation> Atlas::relations(long long a, long long b) const {
       "WHERE (from_map = ?1 AND to_map = ?2) OR (from_map = ?2 AND to_map = ?1)", {a, b});
 }
 
+std::vector<Relation> Atlas::allRelations() const { return impl_->selectRelations("", {}); }
+
 std::vector<Relation> Atlas::activeRelations() const {
   return impl_->selectRelations("WHERE status = 'active'", {});
 }

@@ -94,6 +94,8 @@ class Atlas {
   /// Every relation stored between the two maps, whichever way, whatever its status.
   std::vector<Relation> relations(long long a, long long b) const;
   std::vector<Relation> activeRelations() const;
+  /// Every relation, whatever its status, in the order they were added.
+  std::vector<Relation> allRelations() const;
   void disableRelation(long long id);
   /// Adds `replacement` and marks `old_id` superseded by it, in one transaction.
   long long supersedeRelation(long long old_id, Relation replacement);

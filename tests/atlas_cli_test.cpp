@@ -1,0 +1,62 @@
+// itmnav atlas: every verb from the command line, answers as JSON on stdout.
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include "test_util.h"
+
+namespace itmnav {
+namespace {
+
+using test::runCli;
+
+nlohmann::json lastJson(const std::string& out) {
+  const auto start = out.find('{');
+  return nlohmann::json::parse(out.substr(start));
+}
+
+TEST(AtlasCli, EveryVerbAnswersInJson) {
+  test::TempDir dir;
+  const std::string db = dir.file("site.db");
+  std::string out;
+  test::writeText(dir.file("s.csv"), "# grid 2 2\nazimuth_rad,elevation_rad,range_m,intensity,row,col\n"
+                                     "0,-0.3,2,0,0,0\n0.1,-0.3,2,0,0,1\n0,-0.4,2,0,1,0\n0.1,-0.4,2,0,1,1\n");
+  ASSERT_EQ(runCli("atlas init " + db, &out), 0) << out;
+  EXPECT_EQ(lastJson(out)["schema_version"], 1);
+  EXPECT_NE(runCli("atlas init " + db, &out), 0);  // never replaced
+  ASSERT_EQ(runCli("atlas add " + db + " " + dir.file("s.csv") + " --kind scan --sensor sick360 --pose 10,20,0,0,0,0", &out), 0) << out;
+  EXPECT_EQ(lastJson(out)["id"], 1);
+  ASSERT_EQ(runCli("atlas add " + db + " " + dir.file("s.csv") + " --kind scan --pose 12,20,0,0,0,90 --by-reference", &out), 0) << out;
+  EXPECT_EQ(lastJson(out)["payload_path"], "s.csv");
+  ASSERT_EQ(runCli("atlas relate " + db + " 1 2 --pose 2,0,0,0,0,90 --cov 0.01 --source odometry", &out), 0) << out;
+  EXPECT_EQ(lastJson(out)["status"], "active");
+  ASSERT_EQ(runCli("atlas relate " + db + " 2 1 --pose 0,2,0,0,0,-90 --cov 0.01,0.01,0.01,0.001,0.001,0.001 --source icp", &out), 0) << out;
+  ASSERT_EQ(runCli("atlas pose " + db + " 2", &out), 0) << out;
+  const auto pose = lastJson(out);
+  EXPECT_EQ(pose["anchor"], 1);
+  EXPECT_NEAR(pose["pose"]["xyz"][0].get<double>(), 2, 1e-9);
+  EXPECT_NEAR(pose["pose"]["roll_pitch_yaw_deg"][2].get<double>(), 90, 1e-9);
+  ASSERT_EQ(runCli("atlas chain " + db + " 1 2", &out), 0) << out;
+  EXPECT_EQ(lastJson(out)["maps"], (nlohmann::json{1, 2}));
+  ASSERT_EQ(runCli("atlas query " + db + " --covering 11.85,20.05", &out), 0) << out;
+  EXPECT_EQ(lastJson(out)["maps"].size(), 1u);
+  ASSERT_EQ(runCli("atlas query " + db + " --kind scan", &out), 0) << out;
+  EXPECT_EQ(lastJson(out)["maps"].size(), 2u);
+  test::writeText(dir.file("p.json"), R"({"waypoints": [[0, 0, 0], [11, 20, 0]]})");
+  ASSERT_EQ(runCli("atlas query " + db + " --near-path " + dir.file("p.json") + " --within 1", &out), 0) << out;
+  EXPECT_EQ(lastJson(out)["maps"].size(), 1u);
+  ASSERT_EQ(runCli("atlas export " + db + " 1 --out " + dir.file("back.csv"), &out), 0) << out;
+  EXPECT_EQ(test::readText(dir.file("back.csv")), test::readText(dir.file("s.csv")));
+  ASSERT_EQ(runCli("atlas show " + db, &out), 0) << out;
+  EXPECT_EQ(lastJson(out)["relations"].size(), 2u);
+  // Bad input: a map that is not there, a covariance that is no covariance, a changed payload.
+  EXPECT_EQ(runCli("atlas relate " + db + " 1 7 --pose 0,0,0,0,0,0 --cov 1 --source operator", &out), 1) << out;
+  EXPECT_EQ(runCli("atlas relate " + db + " 1 2 --pose 0,0,0,0,0,0 --cov -1 --source operator", &out), 2) << out;
+  test::writeText(dir.file("s.csv"), "edited\n");
+  EXPECT_EQ(runCli("atlas export " + db + " 2 --out " + dir.file("x.csv"), &out), 1) << out;
+  EXPECT_NE(out.find("SHA-256"), std::string::npos) << out;
+  EXPECT_FALSE(std::filesystem::exists(dir.file("x.csv")));
+}
+
+}  // namespace
+}  // namespace itmnav
