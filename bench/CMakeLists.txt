@@ -8,6 +8,10 @@ add_executable(bench_planning bench_planning.cpp)
 target_link_libraries(bench_planning PRIVATE itmnav::itmnav)
 itmnav_target_defaults(bench_planning)
 
+add_executable(bench_atlas bench_atlas.cpp)
+target_link_libraries(bench_atlas PRIVATE itmnav::itmnav)
+itmnav_target_defaults(bench_atlas)
+
 # Scenario benchmark against the peers (GPL CGAL is linked into this executable only).
 find_package(VTK 9 COMPONENTS CommonCore CommonDataModel FiltersCore FiltersGeneral QUIET)
 set(CGAL_DO_NOT_WARN_ABOUT_CMAKE_BUILD_TYPE TRUE)

@@ -327,6 +327,20 @@ struct Atlas::Impl {
     return sqlite3_last_insert_rowid(db);
   }
 
+  /// The fused relation graph, rebuilt only when the database changed since (this connection's
+  /// writes: total_changes; another's: PRAGMA data_version).
+  template <class Build>
+  const RelationGraph& graph(Build&& build) const {
+    const long long stamp = static_cast<long long>(sqlite3_total_changes64(db)) * 1000003 + pragmaInt("PRAGMA data_version");
+    if (!cached_graph || stamp != cached_stamp) {
+      cached_graph = std::make_unique<RelationGraph>(build());
+      cached_stamp = stamp;
+    }
+    return *cached_graph;
+  }
+  mutable std::unique_ptr<RelationGraph> cached_graph;
+  mutable long long cached_stamp = 0;
+
   bool mapExists(long long id) const {
     Statement s(*this, "SELECT 1 FROM maps WHERE id = ?");
     s.bind(1, id);
@@ -577,7 +591,7 @@ std::optional<PoseWithCovariance> Atlas::bestRelation(long long a, long long b) 
 
 namespace {
 /// One fused edge per linked pair, oriented from the smaller id.
-std::vector<GraphEdge> fusedGraph(const std::vector<Relation>& active) {
+std::vector<GraphEdge> fusedEdges(const std::vector<Relation>& active) {
   std::map<std::pair<long long, long long>, std::vector<PoseWithCovariance>> pairs;
   for (const Relation& r : active) {
     if (r.from < r.to)
@@ -593,7 +607,7 @@ std::vector<GraphEdge> fusedGraph(const std::vector<Relation>& active) {
 }  // namespace
 
 std::optional<Chain> Atlas::chain(long long a, long long b) const {
-  return chainSearch(fusedGraph(activeRelations()), a, b);
+  return impl_->graph([this] { return fusedEdges(activeRelations()); }).chain(a, b);
 }
 
 long long Atlas::anchor() const {

@@ -42,8 +42,30 @@ struct Chain {
 /// least-uncertain chain a shortest path.
 double edgeCost(const Matrix6& covariance, double rotation_weight_m2 = 1.0);
 
-/// Dijkstra over `edges` (each usable both ways: backwards as the inverse relation) from map
-/// `from` to map `to`. Empty when they are not linked. Deterministic for a given edge order.
+/// The relation graph, indexed once for repeated chain searches.
+class RelationGraph {
+ public:
+  explicit RelationGraph(std::vector<GraphEdge> edges, double rotation_weight_m2 = 1.0);
+  /// Dijkstra over the edges (each usable both ways: backwards as the inverse relation) from map
+  /// `from` to map `to`. Empty when they are not linked. Deterministic for a given edge order.
+  std::optional<Chain> chain(long long from, long long to) const;
+  std::size_t edgeCount() const { return edges_.size(); }
+
+ private:
+  struct Step {
+    int next;         ///< node index
+    int edge;         ///< index into edges_
+    bool forward;
+    double cost;
+  };
+  std::vector<GraphEdge> edges_;
+  std::vector<long long> map_of_node_;
+  std::vector<std::vector<Step>> adjacent_;
+  std::vector<std::pair<long long, int>> node_of_map_;  ///< sorted by map id
+  int node(long long map) const;
+};
+
+/// One search on a graph built for it (RelationGraph for many).
 std::optional<Chain> chainSearch(const std::vector<GraphEdge>& edges, long long from, long long to,
                                  double rotation_weight_m2 = 1.0);
 
