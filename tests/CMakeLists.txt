@@ -29,6 +29,7 @@ add_executable(itmnav_tests
   io_staged_output_test.cpp
   atlas_test.cpp
   atlas_cli_test.cpp
+  atlas_reliability_test.cpp
   estimation_odometry_test.cpp
 )
 target_link_libraries(itmnav_tests PRIVATE itmnav::itmnav GTest::gtest TBB::tbb SQLite::SQLite3)
