@@ -3,6 +3,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include <fstream>
+
 #include "test_util.h"
 
 namespace itmnav {
@@ -56,6 +58,40 @@ TEST(AtlasCli, EveryVerbAnswersInJson) {
   EXPECT_EQ(runCli("atlas export " + db + " 2 --out " + dir.file("x.csv"), &out), 1) << out;
   EXPECT_NE(out.find("SHA-256"), std::string::npos) << out;
   EXPECT_FALSE(std::filesystem::exists(dir.file("x.csv")));
+}
+
+}  // namespace
+}  // namespace itmnav
+
+namespace itmnav {
+namespace {
+
+TEST(AtlasCli, AMissionRecordsEveryScanItsItmAndTheOdometryBetweenThem) {
+  test::TempDir dir;
+  std::string out;
+  ASSERT_EQ(test::runCli("terrain --preset met --seed 2 --out " + dir.file("w"), &out), 0) << out;
+  const std::string db = dir.file("site.db");
+  const int rc = test::runCli("mission --world " + dir.file("w") + " --from 5,8 --to 20,9 --out " + dir.file("m") + " --atlas " + db, &out);
+  ASSERT_TRUE(rc == 0 || rc == 4) << out;
+  std::vector<nlohmann::json> legs;
+  {
+    std::ifstream in(dir.file("m/legs.jsonl"));
+    for (std::string line; std::getline(in, line);) legs.push_back(nlohmann::json::parse(line));
+  }
+  ASSERT_GE(legs.size(), 2u);
+  ASSERT_EQ(test::runCli("atlas show " + db, &out), 0) << out;
+  const auto shown = nlohmann::json::parse(out.substr(out.find('{')));
+  EXPECT_EQ(shown["maps"].size(), 1 + 2 * legs.size());       // the site, then a scan and an ITM per leg
+  EXPECT_EQ(shown["relations"].size(), 2 * legs.size());      // scan->ITM per leg, site->first, odometry between
+  for (std::size_t k = 0; k < legs.size(); ++k) {
+    const long long scan_id = 2 + 2 * static_cast<long long>(k);
+    ASSERT_EQ(test::runCli("atlas pose " + db + " " + std::to_string(scan_id), &out), 0) << out;
+    const auto pose = nlohmann::json::parse(out.substr(out.find('{')))["pose"]["xyz"];
+    const auto& est = legs[k]["start_estimate"];
+    // The sensor sits on a mast a few centimetres off the body's origin.
+    EXPECT_NEAR(pose[0].get<double>(), est[0].get<double>(), 0.3) << "leg " << k;
+    EXPECT_NEAR(pose[1].get<double>(), est[1].get<double>(), 0.3) << "leg " << k;
+  }
 }
 
 }  // namespace

@@ -1,8 +1,12 @@
 // itmnav mission --world DIR --from X,Y --to X,Y --out DIR [--seed S] [--rover ROVER.yaml] [--max-legs N]
 #include <fmt/core.h>
 
+#include <filesystem>
+#include <optional>
+
 #include "commands.h"
 #include "config.h"
+#include "atlas_recorder.h"
 #include "interrupts.h"
 #include "mission_output.h"
 #include "itmnav/sim/world_io.h"
@@ -21,8 +25,13 @@ experiments::SimMissionOptions simMissionOptions(const PipelineConfig& config, c
 }
 
 int runMissionCommand(const sim::World& world, const Point& from, const Point& to, const std::string& out,
-                      experiments::SimMissionOptions o) {
+                      experiments::SimMissionOptions o, const std::string& atlas_path) {
   MissionFolder folder(out);  // refuses a folder of someone else's files before any work
+  std::optional<MissionAtlasRecorder> atlas;
+  if (!atlas_path.empty()) {
+    atlas.emplace(atlas_path, std::filesystem::absolute(out).string());
+    o.mission.keep_scans = true;
+  }
   const spatial::RayCaster caster(world.mesh);
   progress(fmt::format("mission from ({:.1f}, {:.1f}) to ({:.1f}, {:.1f}), {:.1f} m straight", from.x(), from.y(), to.x(), to.y(),
                        std::hypot(to.x() - from.x(), to.y() - from.y())));
@@ -31,6 +40,7 @@ int runMissionCommand(const sim::World& world, const Point& from, const Point& t
   const experiments::SimMissionResult r = experiments::runSimulatedMission(
       world, caster, from, to, o, [&](const navigation::Leg& leg, const Pose& truth) {
         folder.appendLeg(leg, truth);
+        if (atlas) atlas->record(leg);
         progress(legLine(leg, truth, to));
       });
   const nlohmann::json j = folder.finish(world, caster, r);
@@ -46,7 +56,7 @@ int runMissionCommand(const sim::World& world, const Point& from, const Point& t
 
 void addMissionCommand(CLI::App& app, const GlobalOptions& global) {
   struct Args {
-    std::string world, from, to, out, rover;
+    std::string world, from, to, out, rover, atlas;
     std::uint64_t seed = 1;
     int max_legs = 60;
   };
@@ -58,6 +68,7 @@ void addMissionCommand(CLI::App& app, const GlobalOptions& global) {
   cmd->add_option("--out", a->out, "Output directory: mission.json, itm_NNN.ply, map.png")->required();
   cmd->add_option("--seed", a->seed, "Rover seed (slip, sensor noise, scan noise)")->check(seedValue());
   cmd->add_option("--rover", a->rover, "Rover YAML (planning model)")->check(CLI::ExistingFile);
+  cmd->add_option("--atlas", a->atlas, "Record every scan, its ITM and the odometry relations into this Atlas (created when missing)");
   cmd->add_option("--max-legs", a->max_legs, "Give up after this many scans (default 60)")->check(wholeIn(1, 100000));
   cmd->callback([a, cmd, &global] {
     const PipelineConfig config = loadConfig(global.config_file);
@@ -65,7 +76,7 @@ void addMissionCommand(CLI::App& app, const GlobalOptions& global) {
     if (cmd->count("--max-legs")) o.mission.max_legs = a->max_legs;
     const sim::World world = sim::readWorld(a->world);
     const Point from = parsePoint(a->from, "--from"), to = parsePoint(a->to, "--to");
-    const int rc = runMissionCommand(world, from, to, a->out, o);
+    const int rc = runMissionCommand(world, from, to, a->out, o, a->atlas);
     if (rc != 0) throw CLI::RuntimeError(rc);
   });
 }

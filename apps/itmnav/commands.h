@@ -27,7 +27,8 @@ void addNavigationExperiments(CLI::App* experiment, const GlobalOptions& global)
 experiments::SimMissionOptions simMissionOptions(const PipelineConfig& config, const std::string& rover_file, std::uint64_t seed);
 /// Runs and writes one simulated mission into `out` (whole, see MissionFolder); 0 when reached,
 /// 4 otherwise, 130 when interrupted (what was done is written, outcome "interrupted").
+/// With `atlas_path`, every leg's scan and ITM are also recorded into that Atlas.
 int runMissionCommand(const sim::World& world, const Point& from, const Point& to, const std::string& out,
-                      experiments::SimMissionOptions options);
+                      experiments::SimMissionOptions options, const std::string& atlas_path = "");
 
 }  // namespace itmnav::cli

@@ -459,6 +459,13 @@ PlyHeaderInfo readPlyHeader(const std::string& path) {
 }
 
 void writePly(const std::string& path, const TriangleMesh& mesh, const PlyWriteOptions& options) {
+  const std::string out = plyBytes(mesh, options, path);
+  AtomicFile file(path);
+  file.stream().write(out.data(), static_cast<std::streamsize>(out.size()));
+  file.commit();
+}
+
+std::string plyBytes(const TriangleMesh& mesh, const PlyWriteOptions& options, const std::string& path) {
   checkColumns(path, mesh.vertex_attributes, mesh.vertices.size(), "vertex");
   checkColumns(path, mesh.face_attributes, mesh.triangles.size(), "face");
   const bool bin = options.binary;
@@ -525,9 +532,7 @@ void writePly(const std::string& path, const TriangleMesh& mesh, const PlyWriteO
     }
     if (!bin) out += '\n';
   }
-  AtomicFile file(path);
-  file.stream().write(out.data(), static_cast<std::streamsize>(out.size()));
-  file.commit();
+  return out;
 }
 
 }  // namespace itmnav::io

@@ -108,6 +108,13 @@ PolarScan readScanBinaryBytes(const std::string& path, const std::string& bytes)
 }  // namespace detail
 
 void writeScanBinary(const std::string& path, const PolarScan& scan) {
+  const std::string out = scanBinaryBytes(scan);
+  AtomicFile file(path);
+  file.stream().write(out.data(), static_cast<std::streamsize>(out.size()));
+  file.commit();
+}
+
+std::string scanBinaryBytes(const PolarScan& scan) {
   std::string out;
   out.reserve(128 + scan.samples.size() * detail::kSampleBytes);
   out.append(detail::kMagic, sizeof(detail::kMagic));
@@ -129,9 +136,7 @@ void writeScanBinary(const std::string& path, const PolarScan& scan) {
     detail::put(out, s.row);
     detail::put(out, s.col);
   }
-  AtomicFile file(path);
-  file.stream().write(out.data(), static_cast<std::streamsize>(out.size()));
-  file.commit();
+  return out;
 }
 
 }  // namespace itmnav::io

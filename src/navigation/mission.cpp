@@ -136,6 +136,7 @@ class MissionRun {
   void record(Leg leg, const std::function<void(const Leg&)>& on_leg) {
     m_.legs.push_back(std::move(leg));
     if (on_leg) on_leg(m_.legs.back());
+    m_.legs.back().scan = PolarScan{};  // seen by on_leg; not kept for the whole mission
   }
 
   bool checkArrival(const Pose& est) {
@@ -157,6 +158,8 @@ class MissionRun {
     PolarScan scan = rover_.scan();
     scan.sensor_pose = est * rover_.sensorMount();
     leg.scan_returns = scan.samples.size();
+    leg.scan_estimate = pose_.estimate();
+    if (o_.keep_scans) leg.scan = scan;
     const auto t0 = std::chrono::steady_clock::now();
     if (scan.samples.size() < 3) {  // nothing to mesh (a blind sensor, a fault): an empty map
       leg.map_id = maps_.add(TriangleMesh{}, scan.sensor_pose);

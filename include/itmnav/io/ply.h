@@ -23,6 +23,8 @@ TriangleMesh readPly(const std::string& path, std::vector<std::string>* comments
 
 /// Writes atomically (temporary + rename). Attribute columns must match the element counts.
 void writePly(const std::string& path, const TriangleMesh& mesh, const PlyWriteOptions& options = {});
+/// The bytes writePly() writes (`path` names the mesh in errors only).
+std::string plyBytes(const TriangleMesh& mesh, const PlyWriteOptions& options = {}, const std::string& path = "mesh");
 
 /// The header of a PLY file: format and element counts, without reading the body.
 struct PlyHeaderInfo {

@@ -37,6 +37,8 @@ void writeScan(const std::string& path, const PolarScan& scan);
 
 void writeScanCsv(const std::string& path, const PolarScan& scan);
 void writeScanBinary(const std::string& path, const PolarScan& scan);
+/// The bytes writeScanBinary() writes.
+std::string scanBinaryBytes(const PolarScan& scan);
 void writeScanPly(const std::string& path, const PolarScan& scan);
 
 /// A point cloud (mesh vertices) converted to an unorganized polar scan about `origin`;

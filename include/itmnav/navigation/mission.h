@@ -43,6 +43,8 @@ struct MissionOptions {
   double drift_margin_m = 0.1;
   /// Polled before each leg; when it returns true the mission ends as `interrupted`.
   std::function<bool()> stop_requested;
+  /// Keep each leg's scan in its Leg until `on_leg` has seen it (an Atlas recorder), then drop it.
+  bool keep_scans = false;
   bool keep_itms = true;                    ///< keep each leg's map (sensor frame + pose) in the result
 
   MissionOptions();
@@ -69,6 +71,8 @@ struct Leg {
   double itm_ms = 0;
   int map_id = -1;                     ///< this leg's map in the mission's MapStore
   LocalMap map;                        ///< a copy (sensor frame + pose), when kept
+  PolarScan scan;                      ///< the scan (sensor frame, its pose the estimate), only while on_leg runs and keep_scans
+  PoseWithCovariance scan_estimate;    ///< the body's estimate with its covariance when it scanned
   std::vector<Point> driven_estimate;  ///< odometry during the leg
   LegOutcome status = LegOutcome::timeout;
   std::string outcome;                 ///< "goal reached", "way-point reached", "timeout", "re-scan after N m", or the halt reason
