@@ -7,6 +7,8 @@
 
 #include "commands.h"
 #include "config.h"
+#include "itmnav/io/atomic_file.h"
+#include "mission_output.h"
 #include "itmnav/sim/world_io.h"
 
 namespace itmnav::cli {
@@ -23,6 +25,9 @@ void addDemoCommand(CLI::App& app, const GlobalOptions& global) {
   cmd->add_option("--rover", args->rover, "Rover YAML (planning model)")->check(CLI::ExistingFile);
   cmd->callback([args, &global] {
     namespace fs = std::filesystem;
+    // Both output folders checked before the world is built (a folder of someone else's files is refused).
+    io::requireWritableFolder(fs::path(args->out) / "world", sim::WorldFiles::isWorldFile, "--out (world/)");
+    io::requireWritableFolder(fs::path(args->out) / "mission", MissionFolder::isMissionFile, "--out (mission/)");
     const PipelineConfig config = loadConfig(global.config_file);
     const auto start = std::chrono::steady_clock::now();
     progress(fmt::format("[1/2] building the Mars emulation terrain (seed {})", args->seed));
