@@ -24,6 +24,7 @@ constexpr double kMaxElevation = 100000;
 /// 2^26 cells (a 8192 x 8192 grid, 512 MB as doubles): the largest DEM read whole. Larger ones
 /// are cropped or resampled with gdal_translate first.
 constexpr double kMaxDemCells = 67108864;
+constexpr int kMaxDemBands = 16;
 
 /// GDAL's ESRI ASCII reader takes values in sequence whatever the lines, so a header that
 /// disagrees with its data is re-flowed without a word. The rule here: after the header, one
@@ -106,6 +107,12 @@ Dem readDem(const std::string& path) {
                      "unrecognized or corrupt content");
   }
   if (ds->GetRasterCount() < 1) throw ParseError({path, std::nullopt, std::nullopt}, "bands", "at least one raster band", "none");
+  // A DEM is band 1; a file of thousands of pixel-interleaved bands would have GDAL read them
+  // all with it (a fuzz finding: 38 GB asked for by 570 bytes).
+  if (ds->GetRasterCount() > kMaxDemBands) {
+    throw ParseError({path, std::nullopt, std::nullopt}, "bands", "at most " + std::to_string(kMaxDemBands) + " raster bands (a DEM)",
+                     std::to_string(ds->GetRasterCount()) + " bands");
+  }
   double gt[6];
   const bool has_transform = ds->GetGeoTransform(gt) == CE_None;
   if (!has_transform) {  // pixel grid: 1 m cells, row 0 on top, lower-left corner at (0, 0)

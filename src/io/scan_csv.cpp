@@ -199,9 +199,14 @@ PolarScan readScanCsvText(const std::string& path, const std::string& text) {
     s.azimuth = wrapTwoPi(c.layout == Layout::Velodyne ? M_PI / 2 - az : az);
     if (c.intensity >= 0) s.intensity = static_cast<float>(parseDouble(fields[c.intensity], at, "intensity"));
     if (c.layout == Layout::Velodyne) {
+      // A VLP-16 packet holds 12 blocks of 2 firing sequences: each bounded before the column is
+      // computed (a packet number of 5.6e18 once overflowed it: a fuzz finding).
       const auto packet = parseInt(fields[c.packet], at, "packet");
       const auto block = parseInt(fields[c.block], at, "block");
       const auto firing = parseInt(fields[c.firing], at, "firing_seq");
+      requireGridIndex(at.location(), "packet", packet, kMaxCols / 24);
+      requireGridIndex(at.location(), "block", block, 12);
+      requireGridIndex(at.location(), "firing_seq", firing, 2);
       const auto column = packet * 24 + block * 2 + firing;
       requireGridIndex(at.location(), "packet/block/firing_seq column", column, kMaxCols);
       s.col = static_cast<std::int32_t>(column);

@@ -3,6 +3,7 @@
 Exit codes (README): 0 success, 1 bad input, 2 bad command line, 4 planning/mission outcome not
 success, 130 interrupted.
 """
+import base64
 import math
 import os
 import subprocess
@@ -231,6 +232,13 @@ def build_cases(root, itmnav):
          {"len100.ply": hf.mesh_ply_ascii(grid_v, grid_f).replace("3 0 1 7\n", "1e100 0 1 7\n", 1)})
     case("fuzz: an XYZ point list given as a DEM", ["terrain", "--dem", "@points.xyz", "--out", "@w_xyz"], 1, ["points.xyz", "a DEM"],
          {"points.xyz": "0.01 0.02 5\n0.12 0 0.006\n0.03 0.04 0.05\n90050 0.8 0.06\n"})
+    case("fuzz: a Velodyne packet number of 5.6e18", ["mesh", "@packet.csv"] + mesh_out, 1, ["packet.csv:2", "packet"],
+         {"packet.csv": "packet,block,firing_seq,laser_id,elevation_deg,azimuth_deg,range_m,intensity\n"
+                        "5555555555555555555,0,0,0,-15,0,3,1\n0,0,0,1,-13,0,3,1\n0,0,1,0,-15,0.2,3,1\n"})
+    # 570 bytes of TIFF declaring 27,502 pixel-interleaved bands: GDAL asked for 38 GB reading band 1.
+    many_bands = base64.b64decode("SUkqAAgAAAAQAAABAwABAAAAPC0AAAEBAwABAAAAHgAAAAIBAwABAAAAIAAAAAMBAwABAAAACAAAAAYBAwABAAAAAQAAABEBBAABAAAAhgEAABUBAwABAAAAbmtub3duIGZpZWxkHgAAABcBBAABAAAAPRpJSSoACAAAABAAAAEDAAEAAAA8AAAAAQEDAAEAAAAeAAAAAgEDAAEAAAAgAAAAAwEDAAEAAAAIAAAABgEDAAEAAAABAAAAEQEEAAEAAACGAQAAFQEDAAEAAAABAAAAFgEDAAEAAAAeAAAAFwEEAAEAAAA9GgAAHAEDAAEAAAABAAAAPQEDAAEAAAABAAAAUwEDAAEAAAADAAAADoMMAAMAAAAmAQAAgoQMAAYAAAA+AQAAgKQCAFcAAADOAAAAgaQCABgAAABuAQAAAAAAADxHREFMTWV0YWRhdGE+CiAgPEl0ZW0gbmFtZT0iSVRNTkFWX1dPAAAcAQMAAQAAAAEAAAA9AQMAAQAAAAEAAABTAQMAAQAAAAMAAAAOgwwAA/7//9kBcHwZ4EwtcHg8FGz7VzCDkZHM9E83m+jylvUYxLLWGTtZxv0ETk5hPUXPKSA4f4ZcLK5SL7tLc1uKqMXgMV0+M0iw+qYoLDccLpzYNljojGik/gaPKWTTWfK8NJvKtvbFacp1fvsajl+s9zT9tGO4/lN7a+5+5EKuO66dVNi+edls1WRlOKezDLxyDgdcUkxEX0lEIj4zZjSHZMU3NmMyNjlm")
+    case("fuzz: a GeoTIFF of 27,502 bands", ["info", "@bands.tif"], 1, ["bands.tif", "bands"], {"bands.tif": many_bands})
+    case("fuzz: a GeoTIFF of 27,502 bands as a DEM", ["terrain", "--dem", "@bands.tif", "--out", "@w_bands"], 1, ["bands.tif", "bands"])
     # ---- a good run still works, and a re-run replaces the whole folder
     case("mesh: the good scan", ["mesh", "@good.csv", "--out", "@ok.ply"], 0, [], may_change=["ok.ply"])
 
