@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Builds the libFuzzer harnesses with clang (ASan + UBSan) and runs each from a seed corpus of
 # real captures and the project's own files: FUZZ_RUNS inputs per reader with the fixed
-# FUZZ_SEED (default 1), so that a run is the same on every machine (what .ci/run does), or
+# FUZZ_SEED (default 1), so that CI explores much the same inputs on every machine (what .ci/run does; libFuzzer is not strictly reproducible), or
 # for FUZZ_SECONDS each when that is set (by hand: FUZZ_SECONDS=600 scripts/fuzz.sh; new inputs
 # every time). Prints executions per reader; any crash, leak, slow input (> 5 s) or input
 # needing more than 1 GB is a failure, kept in build-fuzz/findings/. FUZZ_DATA: the real
