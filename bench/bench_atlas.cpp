@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <unistd.h>
 #include <filesystem>
@@ -90,6 +91,6 @@ int main(int argc, char** argv) {
   std::printf("chain between two maps: median %.3f ms (goal 10 ms) over %d random pairs; the first after a write %.1f ms "
               "(loads and fuses every relation)\n",
               median(chain_ms), n_queries, cold_ms);
-  std::filesystem::remove_all(dir);
+  if (!std::getenv("ITMNAV_BENCH_KEEP")) std::filesystem::remove_all(dir); else std::printf("kept %s\n", path.c_str());
   return 0;
 }

@@ -59,9 +59,16 @@ itmnav_module(estimation
   SOURCES estimation/odometry.cpp
   PUBLIC itmnav::core)
 
+itmnav_module(atlas
+  SOURCES atlas/atlas_open.cpp atlas/atlas_maps.cpp atlas/atlas_relations.cpp atlas/footprint.cpp
+          atlas/relation_graph.cpp atlas/sha256.cpp
+  PUBLIC itmnav::core
+  PRIVATE SQLite::SQLite3)
+
 itmnav_module(navigation
   SOURCES navigation/path_follower.cpp navigation/segmentation.cpp navigation/map_store.cpp navigation/mission.cpp
-  PUBLIC itmnav::core itmnav::terrain itmnav::planning itmnav::estimation)
+  PUBLIC itmnav::core itmnav::terrain itmnav::planning itmnav::estimation itmnav::atlas
+  PRIVATE itmnav::io)
 
 itmnav_module(sim
   SOURCES sim/random.cpp sim/terrain.cpp sim/world_io.cpp sim/lidar.cpp sim/rover_sim.cpp
@@ -82,11 +89,6 @@ itmnav_module(experiments
   PRIVATE TBB::tbb fmt::fmt)
 
 # The Atlas: maps, relations between them, poses derived through chains (SQLite, R*Tree).
-itmnav_module(atlas
-  SOURCES atlas/atlas.cpp atlas/relation_graph.cpp atlas/sha256.cpp
-  PUBLIC itmnav::core
-  PRIVATE SQLite::SQLite3)
-
 # Everything, for programs that use the whole library (the CLI, the tests).
 add_library(itmnav_all INTERFACE)
 add_library(itmnav::itmnav ALIAS itmnav_all)

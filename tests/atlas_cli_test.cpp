@@ -24,7 +24,7 @@ TEST(AtlasCli, EveryVerbAnswersInJson) {
   test::writeText(dir.file("s.csv"), "# grid 2 2\nazimuth_rad,elevation_rad,range_m,intensity,row,col\n"
                                      "0,-0.3,2,0,0,0\n0.1,-0.3,2,0,0,1\n0,-0.4,2,0,1,0\n0.1,-0.4,2,0,1,1\n");
   ASSERT_EQ(runCli("atlas init " + db, &out), 0) << out;
-  EXPECT_EQ(lastJson(out)["schema_version"], 1);
+  EXPECT_EQ(lastJson(out)["schema_version"], 2);
   EXPECT_NE(runCli("atlas init " + db, &out), 0);  // never replaced
   ASSERT_EQ(runCli("atlas add " + db + " " + dir.file("s.csv") + " --kind scan --sensor sick360 --pose 10,20,0,0,0,0", &out), 0) << out;
   EXPECT_EQ(lastJson(out)["id"], 1);

@@ -8,6 +8,8 @@
 
 #include "itmnav/core/geometry.h"
 #include "itmnav/core/errors.h"
+#include "itmnav/atlas/atlas.h"
+#include "itmnav/navigation/map_store.h"
 #include "itmnav/navigation/mission.h"
 
 namespace itmnav {
@@ -165,21 +167,42 @@ TEST(Executive, AWallTheGlobalMapDoesNotKnowIsNeverDrivenInto) {
   EXPECT_LT(rover.max_x, 9.0 - 0.42) << m.outcome;
 }
 
-TEST(MapStore, MapsCoveringAPointNewestFirstAndRePlacedByTheirPose) {
+TEST(MapStore, MapsCoveringAPointNewestFirstAndRePlacedByTheirRelations) {
   TriangleMesh square;
   square.vertices = {Point(0, 0, 0), Point(4, 0, 0), Point(4, 4, 0), Point(0, 4, 0)};
   square.triangles = {{0, 1, 2}, {0, 2, 3}};
-  navigation::InMemoryMapStore store;
-  const int a = store.add(square, makePose(Point(0, 0, 0), 0));
-  const int b = store.add(square, makePose(Point(2, 0, 0), 0));
+  atlas::Atlas db = atlas::Atlas::inMemory();
+  navigation::AtlasMapStore store(db, {"test", true, 0});
+  PolarScan scan;
+  scan.sensor = "sick360";
+  scan.samples = {{0.1, -0.3, 2.0, 0, -1, -1}};
+  const auto placed = [](double x, double variance) { return withDiagonalCovariance(makePose(Point(x, 0, 0), 0), Tangent6::Constant(variance)); };
+  const int a = store.add(square, placed(0, 1e-4), &scan);
+  const int b = store.add(square, placed(2, 1.0), &scan);  // odometry: far less sure of b
   EXPECT_EQ(store.mapsCovering(3, 2), (std::vector<int>{b, a}));
   EXPECT_EQ(store.mapsCovering(5, 2), (std::vector<int>{b}));
   EXPECT_TRUE(store.mapsCovering(7, 2).empty());
   EXPECT_EQ(store.mapsCovering(7, 2, 2.5), (std::vector<int>{b}));  // a centroid within 2.5 m
-  store.setPose(a, makePose(Point(10, 0, 0), 0));
-  EXPECT_EQ(store.mapsCovering(11, 2), (std::vector<int>{a}));
-  EXPECT_NEAR(store.worldItm(a).mesh.vertices[1].x(), 14.0, 1e-12);
-  EXPECT_NEAR(store.map(a).mesh.vertices[1].x(), 4.0, 1e-12);  // geometry untouched
+  EXPECT_NEAR(store.map(b).pose.translation().x(), 2.0, 1e-12);
+  // The Atlas holds the site, per leg an ITM and its scan, and the relations that place them;
+  // the odometry relation a -> b carries only what odometry added between them.
+  EXPECT_EQ(db.maps("site").size(), 1u);
+  EXPECT_EQ(db.maps("itm").size(), 2u);
+  EXPECT_EQ(db.maps("scan").size(), 2u);
+  const auto odometry = db.relations(store.atlasId(a), store.atlasId(b));
+  ASSERT_EQ(odometry.size(), 1u);
+  EXPECT_NEAR(odometry[0].relative.covariance(0, 0), 1.0 - 1e-4, 1e-9);
+  const auto derived = db.pose(store.atlasId(b));
+  ASSERT_TRUE(derived);
+  EXPECT_NEAR(derived->chain.relation.covariance(0, 0), 1.0, 1e-9);  // the estimate's own, not twice the drift
+  EXPECT_EQ(db.mapsCovering(5, 2), (std::vector<long long>{store.atlasId(b), *store.atlasScanId(b)}));
+  // A scan match puts b 10 m from a: b and its world ITM move, its geometry does not.
+  store.relate(a, b, placed(10, 1e-6), "icp");
+  EXPECT_NEAR(store.map(b).pose.translation().x(), 10.0, 1e-3);
+  EXPECT_EQ(store.mapsCovering(13, 2), (std::vector<int>{b}));
+  EXPECT_NEAR(store.worldItm(b).mesh.vertices[1].x(), 14.0, 1e-3);
+  EXPECT_NEAR(store.map(b).mesh.vertices[1].x(), 4.0, 1e-12);  // geometry untouched
+  EXPECT_NEAR(store.map(a).pose.translation().x(), 0.0, 1e-12);  // a's chain does not pass through b
   EXPECT_THROW(store.map(7), InvalidArgument);
 }
 

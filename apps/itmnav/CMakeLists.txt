@@ -12,7 +12,6 @@ add_executable(itmnav
   cmd_plan.cpp
   cmd_mission.cpp
   cmd_atlas.cpp
-  atlas_recorder.cpp
   mission_output.cpp
   cmd_experiment_planning.cpp
   cmd_experiment_navigation.cpp

@@ -1,9 +1,10 @@
-// itmnav atlas init|add|relate|query|chain|pose|export|show: the map database from the command
+// itmnav atlas init|add|relate|query|chain|pose|export|check|show: the map database from the command
 // line. Every answer is JSON on stdout; a map is an object with its `id`.
 #include <Eigen/Eigenvalues>
 #include <fmt/core.h>
 
 #include <cmath>
+#include <ctime>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -67,6 +68,7 @@ json mapJson(const atlas::MapRecord& m) {
             {"metadata", json::parse(m.metadata_json, nullptr, false)}};
   if (!m.payload_path.empty()) j["payload_path"] = m.payload_path;
   if (m.bounds) j["bounds"] = {{"min_x", m.bounds->min_x}, {"max_x", m.bounds->max_x}, {"min_y", m.bounds->min_y}, {"max_y", m.bounds->max_y}};
+  if (!m.footprint.empty()) j["footprint"] = {{"rings", m.footprint.rings.size()}, {"vertices", m.footprint.vertexCount()}};
   return j;
 }
 
@@ -83,24 +85,34 @@ json chainJson(const atlas::Chain& c) { return {{"maps", c.maps}, {"relation", p
 
 void print(const json& j) { std::cout << j.dump(2) << "\n"; }
 
-/// The content's extent in its own frame, placed in the site by `pose` (a scan's own frame is its
+/// Where a map lies in the site: its bounds, and for a mesh or a DEM the footprint of the
+/// ground it covers. The content is in its own frame, placed by `pose` (a scan's own frame is its
 /// sensor's; without --pose a scan is placed by the sensor pose it carries).
-std::optional<atlas::SiteBounds> siteBounds(const std::string& file, const std::string& kind, std::optional<Pose> pose) {
+struct Placement {
+  std::optional<atlas::SiteBounds> bounds;
+  atlas::Footprint footprint;
+};
+
+Placement placementOf(const std::string& file, const std::string& kind, std::optional<Pose> pose) {
   Bounds b;
+  Placement out;
   if (kind == "scan") {
     const PolarScan scan = io::readScan(file);
     if (!pose) pose = scan.sensor_pose;
     for (const auto& sample : scan.samples) b.add(polarToCartesian(sample));
   } else if (kind == "itm" || kind == "mesh" || kind == "cloud") {
-    b = meshBounds(io::readPly(file));
+    const TriangleMesh mesh = io::readPly(file);
+    b = meshBounds(mesh);
+    out.footprint = atlas::meshFootprint(mesh, pose ? *pose : Pose::Identity());
   } else if (kind == "dem") {
     const Dem d = io::readDem(file);
     b.add(Point(d.origin_x, d.origin_y - d.height(), 0));
     b.add(Point(d.origin_x + d.width(), d.origin_y, 0));
+    if (!pose) out.footprint = atlas::boxFootprint(b.min.x(), b.max.x(), b.min.y(), b.max.y());
   } else {
-    return std::nullopt;  // an image or another kind: no extent known
+    return out;  // an image or another kind: no extent known
   }
-  if (b.empty()) return std::nullopt;
+  if (b.empty()) return out;
   atlas::SiteBounds s{1e300, -1e300, 1e300, -1e300};
   for (int k = 0; k < 8; ++k) {
     const Point corner((k & 1) ? b.max.x() : b.min.x(), (k & 2) ? b.max.y() : b.min.y(), (k & 4) ? b.max.z() : b.min.z());
@@ -108,7 +120,23 @@ std::optional<atlas::SiteBounds> siteBounds(const std::string& file, const std::
     s.min_x = std::min(s.min_x, p.x()), s.max_x = std::max(s.max_x, p.x());
     s.min_y = std::min(s.min_y, p.y()), s.max_y = std::max(s.max_y, p.y());
   }
-  return s;
+  out.bounds = s;
+  return out;
+}
+
+/// --prefer SRC,... and --select fuse|newest.
+atlas::RelationPolicy policyOf(const std::string& prefer, const std::string& select) {
+  atlas::RelationPolicy p;
+  std::stringstream list(prefer);
+  for (std::string source; std::getline(list, source, ',');)
+    if (!source.empty()) p.prefer.push_back(source);
+  p.newest = select == "newest";
+  return p;
+}
+
+void addPolicyOptions(CLI::App* cmd, std::string& prefer, std::string& select) {
+  cmd->add_option("--prefer", prefer, "Sources in order of trust (e.g. operator,icp): between two maps, the relations of the first present are used alone");
+  cmd->add_option("--select", select, "fuse (information-weighted, default) or newest")->check(CLI::IsMember({"fuse", "newest"}));
 }
 
 std::vector<Point> pathFromJson(const std::string& file) {
@@ -133,9 +161,9 @@ void addAtlasCommand(CLI::App& app, const GlobalOptions&) {
   auto* atlas_cmd = app.add_subcommand("atlas", "The Atlas: maps never fused, every relation between them, poses derived through chains");
   atlas_cmd->require_subcommand(1);
   struct Args {
-    std::string db, file, kind, sensor, pose, cov, source, path_json, covering, out, metadata = "{}";
+    std::string db, file, kind, sensor, pose, cov, source, path_json, covering, out, metadata = "{}", prefer, select = "fuse";
     long long a = 0, b = 0;
-    double time = 0, within = 0;
+    double time = 0, within = 0, time_min = -1e300, time_max = 1e300;
     bool by_reference = false;
   };
   auto a = std::make_shared<Args>();
@@ -166,7 +194,9 @@ void addAtlasCommand(CLI::App& app, const GlobalOptions&) {
     m.sensor = a->sensor;
     m.time = a->time;
     m.metadata_json = meta.dump();
-    m.bounds = siteBounds(a->file, a->kind, pose);
+    Placement placed = placementOf(a->file, a->kind, pose);
+    m.bounds = placed.bounds;
+    m.footprint = std::move(placed.footprint);
     if (a->by_reference) {
       const auto folder = std::filesystem::absolute(a->db).parent_path();
       m.payload_path = std::filesystem::relative(std::filesystem::absolute(a->file), folder).string();
@@ -184,30 +214,41 @@ void addAtlasCommand(CLI::App& app, const GlobalOptions&) {
   relate->add_option("--pose", a->pose, "x,y,z,roll,pitch,yaw (m, degrees)")->required();
   relate->add_option("--cov", a->cov, "One variance for all six axes, six (diagonal) or 36 numbers; m^2 and rad^2")->required();
   relate->add_option("--source", a->source, "odometry, icp, operator, gps or another word")->required();
-  relate->add_option("--time", a->time, "Time of the estimate, seconds")->check(finiteIn(-1e12, 1e12));
-  relate->callback([a] {
+  auto* relate_time = relate->add_option("--time", a->time, "Time of the estimate, seconds (default: now, Unix time)")->check(finiteIn(-1e12, 1e12));
+  relate->callback([a, relate_time] {
     atlas::Atlas db = atlas::Atlas::open(a->db);
     atlas::Relation r;
     r.from = a->a;
     r.to = a->b;
     r.relative = {parseSixDof(a->pose, "--pose"), parseCovariance(a->cov)};
     r.source = a->source;
-    r.time = a->time;
+    r.time = relate_time->count() ? a->time : static_cast<double>(std::time(nullptr));
     const long long id = db.addRelation(r);
     for (const auto& stored : db.relations(a->a, a->b))
       if (stored.id == id) print(relationJson(stored));
   });
 
-  auto* query = atlas_cmd->add_subcommand("query", "Maps covering a point, near a path, or of a kind");
+  auto* query = atlas_cmd->add_subcommand("query", "Maps covering a point or near a path, filtered by kind, sensor and time (or only filtered)");
   query->add_option("DB", a->db, "Database file")->required();
   auto* covering = query->add_option("--covering", a->covering, "X,Y in the site frame");
   auto* near = query->add_option("--near-path", a->path_json, "PATH.json (itmnav plan's output)")->check(CLI::ExistingFile);
   query->add_option("--within", a->within, "Distance from the path, metres")->check(finiteIn(0, 1e6));
   auto* kind = query->add_option("--kind", a->kind, "Maps of this kind");
+  auto* sensor = query->add_option("--sensor", a->sensor, "Maps from this sensor");
+  auto* t0 = query->add_option("--time-min", a->time_min, "Maps acquired at or after this time, seconds")->check(finiteIn(-1e12, 1e12));
+  auto* t1 = query->add_option("--time-max", a->time_max, "Maps acquired at or before this time, seconds")->check(finiteIn(-1e12, 1e12));
   covering->excludes(near);
-  query->callback([a, covering, near, kind] {
+  query->callback([a, covering, near, kind, sensor, t0, t1] {
+    if (!covering->count() && !near->count() && !kind->count() && !sensor->count() && !t0->count() && !t1->count()) {
+      throw CLI::ValidationError("query", "expected --covering X,Y or --near-path PATH.json [--within M], and/or --kind K, --sensor S, --time-min T, --time-max T");
+    }
     const atlas::Atlas db = atlas::Atlas::open(a->db, true);
     std::vector<atlas::MapRecord> found;
+    const std::string kind_filter = kind->count() ? a->kind : "", sensor_filter = sensor->count() ? a->sensor : "";
+    auto keep = [&](const atlas::MapRecord& m) {
+      return (kind_filter.empty() || m.kind == kind_filter) && (sensor_filter.empty() || m.sensor == sensor_filter) &&
+             m.time >= a->time_min && m.time <= a->time_max;
+    };
     if (covering->count() || near->count()) {
       std::vector<long long> ids;
       if (covering->count()) {
@@ -218,12 +259,10 @@ void addAtlasCommand(CLI::App& app, const GlobalOptions&) {
       }
       for (long long id : ids) {
         atlas::MapRecord m = db.map(id, false);
-        if (kind->count() == 0 || m.kind == a->kind) found.push_back(std::move(m));
+        if (keep(m)) found.push_back(std::move(m));
       }
-    } else if (kind->count()) {
-      found = db.maps(a->kind);
     } else {
-      throw CLI::ValidationError("query", "expected --covering X,Y, --near-path PATH.json [--within M] or --kind K");
+      found = db.maps(kind_filter, sensor_filter, a->time_min, a->time_max);
     }
     json out = json::array();
     for (const auto& m : found) out.push_back(mapJson(m));
@@ -234,30 +273,34 @@ void addAtlasCommand(CLI::App& app, const GlobalOptions&) {
   chain->add_option("DB", a->db, "Database file")->required();
   chain->add_option("A", a->a, "From map id")->required();
   chain->add_option("B", a->b, "To map id")->required();
+  addPolicyOptions(chain, a->prefer, a->select);
   chain->callback([a] {
     const atlas::Atlas db = atlas::Atlas::open(a->db, true);
     db.map(a->a, false), db.map(a->b, false);  // both exist
-    const auto c = db.chain(a->a, a->b);
+    const atlas::RelationPolicy policy = policyOf(a->prefer, a->select);
+    const auto c = db.chain(a->a, a->b, policy);
     if (!c) {
       print({{"from", a->a}, {"to", a->b}, {"linked", false}});
       throw CLI::RuntimeError(kExitNotSucceeded);
     }
     json j = chainJson(*c);
-    j["from"] = a->a, j["to"] = a->b, j["linked"] = true;
+    j["from"] = a->a, j["to"] = a->b, j["linked"] = true, j["policy"] = policy.name();
     print(j);
   });
 
   auto* pose = atlas_cmd->add_subcommand("pose", "A map's pose in the site (anchor) frame, derived through the chain, with its covariance");
   pose->add_option("DB", a->db, "Database file")->required();
   pose->add_option("A", a->a, "Map id")->required();
+  addPolicyOptions(pose, a->prefer, a->select);
   pose->callback([a] {
     const atlas::Atlas db = atlas::Atlas::open(a->db, true);
-    const auto p = db.pose(a->a);
+    const atlas::RelationPolicy policy = policyOf(a->prefer, a->select);
+    const auto p = db.pose(a->a, policy);
     if (!p) {
       print({{"map", a->a}, {"anchor", db.anchor()}, {"linked", false}});
       throw CLI::RuntimeError(kExitNotSucceeded);
     }
-    print({{"map", p->map}, {"anchor", p->anchor}, {"linked", true}, {"pose", poseJson(p->chain.relation)}, {"chain", p->chain.maps}});
+    print({{"map", p->map}, {"anchor", p->anchor}, {"linked", true}, {"pose", poseJson(p->chain.relation)}, {"chain", p->chain.maps}, {"policy", policy.name()}});
   });
 
   auto* exp = atlas_cmd->add_subcommand("export", "Write a map's payload to a file (its SHA-256 checked)");
@@ -275,6 +318,15 @@ void addAtlasCommand(CLI::App& app, const GlobalOptions&) {
     json j = mapJson(m);
     j["exported_to"] = a->out;
     print(j);
+  });
+
+  auto* check = atlas_cmd->add_subcommand("check", "Check every page of the database (SQLite's integrity_check); upgrades an older schema");
+  check->add_option("DB", a->db, "Database file")->required();
+  check->callback([a] {
+    const atlas::Atlas db = atlas::Atlas::open(a->db);
+    const std::string verdict = db.integrityCheck();
+    print({{"atlas", a->db}, {"schema_version", atlas::Atlas::kSchemaVersion}, {"integrity", verdict}, {"ok", verdict == "ok"}});
+    if (verdict != "ok") throw CLI::RuntimeError(kExitBadInput);
   });
 
   auto* show = atlas_cmd->add_subcommand("show", "Every map and relation");

@@ -2,13 +2,14 @@
 #include <fmt/core.h>
 
 #include <filesystem>
+#include <ctime>
 #include <optional>
 
 #include "commands.h"
 #include "config.h"
-#include "atlas_recorder.h"
 #include "interrupts.h"
 #include "mission_output.h"
+#include "itmnav/navigation/map_store.h"
 #include "itmnav/sim/world_io.h"
 
 namespace itmnav::cli {
@@ -27,11 +28,16 @@ experiments::SimMissionOptions simMissionOptions(const PipelineConfig& config, c
 int runMissionCommand(const sim::World& world, const Point& from, const Point& to, const std::string& out,
                       experiments::SimMissionOptions o, const std::string& atlas_path) {
   MissionFolder folder(out);  // refuses a folder of someone else's files before any work
-  std::optional<MissionAtlasRecorder> atlas;
-  if (!atlas_path.empty()) {
-    atlas.emplace(atlas_path, std::filesystem::absolute(out).string());
-    o.mission.keep_scans = true;
-  }
+  // The maps go into the Atlas file when there is one (each leg's scan too), into one in memory
+  // otherwise.
+  atlas::Atlas atlas = atlas_path.empty()               ? atlas::Atlas::inMemory()
+                       : std::filesystem::exists(atlas_path) ? atlas::Atlas::open(atlas_path)
+                                                             : atlas::Atlas::create(atlas_path);
+  navigation::AtlasMapStoreOptions store_options;
+  store_options.mission = std::filesystem::absolute(out).string();
+  store_options.keep_scans = !atlas_path.empty();
+  store_options.time = static_cast<double>(std::time(nullptr));
+  navigation::AtlasMapStore maps(atlas, store_options);
   const spatial::RayCaster caster(world.mesh);
   progress(fmt::format("mission from ({:.1f}, {:.1f}) to ({:.1f}, {:.1f}), {:.1f} m straight", from.x(), from.y(), to.x(), to.y(),
                        std::hypot(to.x() - from.x(), to.y() - from.y())));
@@ -40,9 +46,9 @@ int runMissionCommand(const sim::World& world, const Point& from, const Point& t
   const experiments::SimMissionResult r = experiments::runSimulatedMission(
       world, caster, from, to, o, [&](const navigation::Leg& leg, const Pose& truth) {
         folder.appendLeg(leg, truth);
-        if (atlas) atlas->record(leg);
         progress(legLine(leg, truth, to));
-      });
+      },
+      &maps);
   const nlohmann::json j = folder.finish(world, caster, r);
   fmt::print("{}: {} after {} scans; final error {:.2f} m; travelled {:.1f} m ({:.1f} m straight); odometry error {:.2f} %; "
              "collisions {}, tip-overs {}; {:.0f} s -> {}/mission.json, {}/map.png\n",

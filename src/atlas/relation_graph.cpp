@@ -7,6 +7,7 @@
 #include <limits>
 #include <map>
 #include <queue>
+#include <tuple>
 
 #include "itmnav/core/errors.h"
 
@@ -40,36 +41,78 @@ PoseWithCovariance fuseRelations(const std::vector<PoseWithCovariance>& estimate
   return {t0, 0.5 * (covariance + covariance.transpose())};
 }
 
+std::string RelationPolicy::name() const {
+  std::string out;
+  if (!prefer.empty()) {
+    out = "prefer=";
+    for (std::size_t i = 0; i < prefer.size(); ++i) out += (i ? "," : "") + prefer[i];
+    out += ";";
+  }
+  return out + (newest ? "newest" : "fuse");
+}
+
+PoseWithCovariance selectRelation(const std::vector<Candidate>& candidates, const RelationPolicy& policy) {
+  if (candidates.empty()) throw InvalidArgument("selectRelation: no relation to select from");
+  std::vector<const Candidate*> chosen;
+  for (const std::string& source : policy.prefer) {
+    for (const Candidate& c : candidates)
+      if (c.source == source) chosen.push_back(&c);
+    if (!chosen.empty()) break;
+  }
+  if (chosen.empty())
+    for (const Candidate& c : candidates) chosen.push_back(&c);
+  if (policy.newest) {
+    return (*std::max_element(chosen.begin(), chosen.end(), [](const Candidate* x, const Candidate* y) {
+             return std::tie(x->time, x->id) < std::tie(y->time, y->id);
+           }))->relative;
+  }
+  if (chosen.size() == 1) return chosen.front()->relative;  // stored relations are checked positive definite
+  std::vector<PoseWithCovariance> estimates;
+  for (const Candidate* c : chosen) estimates.push_back(c->relative);
+  return fuseRelations(estimates);
+}
+
 double edgeCost(const Matrix6& covariance, double rotation_weight_m2) {
   return covariance.topLeftCorner<3, 3>().trace() + rotation_weight_m2 * covariance.bottomRightCorner<3, 3>().trace();
 }
 
-RelationGraph::RelationGraph(std::vector<GraphEdge> edges, double rotation_weight_m2) : edges_(std::move(edges)) {
-  for (const auto& e : edges_) {
-    node_of_map_.emplace_back(e.from, 0);
-    node_of_map_.emplace_back(e.to, 0);
-  }
-  std::sort(node_of_map_.begin(), node_of_map_.end());
-  node_of_map_.erase(std::unique(node_of_map_.begin(), node_of_map_.end(),
-                                 [](const auto& x, const auto& y) { return x.first == y.first; }),
-                     node_of_map_.end());
-  map_of_node_.resize(node_of_map_.size());
-  for (std::size_t i = 0; i < node_of_map_.size(); ++i) {
-    node_of_map_[i].second = static_cast<int>(i);
-    map_of_node_[i] = node_of_map_[i].first;
-  }
-  adjacent_.resize(node_of_map_.size());
-  for (std::size_t k = 0; k < edges_.size(); ++k) {
-    const int a = node(edges_[k].from), b = node(edges_[k].to);
-    const double c = edgeCost(edges_[k].relation.covariance, rotation_weight_m2);
-    adjacent_[a].push_back({b, static_cast<int>(k), true, c});
-    adjacent_[b].push_back({a, static_cast<int>(k), false, c});
-  }
+RelationGraph::RelationGraph(std::vector<GraphEdge> edges, double rotation_weight_m2) : rotation_weight_m2_(rotation_weight_m2) {
+  edges_.reserve(edges.size());
+  for (const auto& e : edges) setEdge(e);
 }
 
 int RelationGraph::node(long long map) const {
-  const auto it = std::lower_bound(node_of_map_.begin(), node_of_map_.end(), std::pair<long long, int>(map, -1));
-  return it != node_of_map_.end() && it->first == map ? it->second : -1;
+  const auto it = node_of_map_.find(map);
+  return it == node_of_map_.end() ? -1 : it->second;
+}
+
+int RelationGraph::addNode(long long map) {
+  const auto [it, added] = node_of_map_.emplace(map, static_cast<int>(map_of_node_.size()));
+  if (added) {
+    map_of_node_.push_back(map);
+    adjacent_.emplace_back();
+  }
+  return it->second;
+}
+
+void RelationGraph::setEdge(const GraphEdge& e) {
+  if (e.from == e.to) throw InvalidArgument("relation graph: an edge links two different maps");
+  const GraphEdge oriented = e.from < e.to ? e : GraphEdge{e.to, e.from, inverse(e.relation)};
+  const double cost = edgeCost(oriented.relation.covariance, rotation_weight_m2_);
+  const int a = addNode(oriented.from), b = addNode(oriented.to);
+  auto& row = edge_of_pair_[oriented.from];
+  const auto found = row.find(oriented.to);
+  if (found != row.end()) {  // replaced: both directions' steps carry the new cost
+    edges_[found->second] = oriented;
+    for (Step& s : adjacent_[a]) if (s.edge == found->second) s.cost = cost;
+    for (Step& s : adjacent_[b]) if (s.edge == found->second) s.cost = cost;
+    return;
+  }
+  const int k = static_cast<int>(edges_.size());
+  edges_.push_back(oriented);
+  row.emplace(oriented.to, k);
+  adjacent_[a].push_back({b, k, true, cost});
+  adjacent_[b].push_back({a, k, false, cost});
 }
 
 std::optional<Chain> RelationGraph::chain(long long from, long long to) const {

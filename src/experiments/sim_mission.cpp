@@ -9,7 +9,8 @@
 namespace itmnav::experiments {
 SimMissionResult runSimulatedMission(const sim::World& world, const spatial::RayCaster& caster, const Point& from, const Point& to,
                                      const SimMissionOptions& o,
-                                     const std::function<void(const navigation::Leg&, const Pose&)>& on_leg) {
+                                     const std::function<void(const navigation::Leg&, const Pose&)>& on_leg,
+                                     navigation::MapStore* maps) {
   const auto t0 = std::chrono::steady_clock::now();
   const double yaw = std::atan2(to.y() - from.y(), to.x() - from.x());
   sim::SimulatedRover rover(world, caster, o.lidar, from.x(), from.y(), yaw, o.rover);
@@ -17,7 +18,7 @@ SimMissionResult runSimulatedMission(const sim::World& world, const spatial::Ray
   Pose initial = makePose(rover.truePose().translation(), yaw);
   SimMissionResult r;
   r.mission = navigation::runMission(rover, world.global_dem, initial, to, o.mission,
-                                     [&](const navigation::Leg& leg) { if (on_leg) on_leg(leg, rover.truePose()); });
+                                     [&](const navigation::Leg& leg) { if (on_leg) on_leg(leg, rover.truePose()); }, maps);
   r.true_track = rover.trueTrack();
   const Point truth = rover.truePose().translation();
   const double final_error = std::hypot(truth.x() - to.x(), truth.y() - to.y());

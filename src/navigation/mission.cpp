@@ -161,13 +161,14 @@ class MissionRun {
     leg.scan_estimate = pose_.estimate();
     if (o_.keep_scans) leg.scan = scan;
     const auto t0 = std::chrono::steady_clock::now();
+    const PoseWithCovariance sensor_estimate = compose(leg.scan_estimate, {rover_.sensorMount(), Matrix6::Zero()});
     if (scan.samples.size() < 3) {  // nothing to mesh (a blind sensor, a fault): an empty map
-      leg.map_id = maps_.add(TriangleMesh{}, scan.sensor_pose);
+      leg.map_id = maps_.add(TriangleMesh{}, sensor_estimate, &scan);
       leg.itm_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
       return;
     }
     terrain::ItmPipelineResult built = terrain::buildItmFromScan(scan, o_.itm);
-    leg.map_id = maps_.add(std::move(built.decimated.mesh), built.decimated.sensor_pose);
+    leg.map_id = maps_.add(std::move(built.decimated.mesh), {built.decimated.sensor_pose, sensor_estimate.covariance}, &scan);
     leg.itm_triangles = maps_.worldItm(leg.map_id).cellCount();
     leg.itm_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     if (o_.keep_itms) leg.map = maps_.map(leg.map_id);
@@ -265,12 +266,14 @@ MissionResult runMission(RoverInterface& rover, estimation::PoseSource& pose, Ma
 }
 
 MissionResult runMission(RoverInterface& rover, const Dem& global_map, const Pose& initial, const Point& goal,
-                         const MissionOptions& options, const std::function<void(const Leg&)>& on_leg) {
+                         const MissionOptions& options, const std::function<void(const Leg&)>& on_leg, MapStore* maps) {
   estimation::OdometryOptions odo_options = options.odometry;
   odo_options.track_m = rover.trackWidth();
   estimation::Odometry odometry(initial, rover.read(), odo_options);
-  InMemoryMapStore maps;
-  return runMission(rover, odometry, maps, global_map, goal, options, on_leg);
+  if (maps) return runMission(rover, odometry, *maps, global_map, goal, options, on_leg);
+  atlas::Atlas atlas = atlas::Atlas::inMemory();
+  AtlasMapStore in_memory(atlas, {});
+  return runMission(rover, odometry, in_memory, global_map, goal, options, on_leg);
 }
 
 }  // namespace itmnav::navigation

@@ -8,6 +8,8 @@
 #pragma once
 
 #include <optional>
+#include <string>
+#include <unordered_map>
 #include <vector>
 
 #include "itmnav/core/se3.h"
@@ -21,6 +23,30 @@ namespace itmnav::atlas {
 /// taken as the identity (exact when the estimates agree, first-order otherwise). Every
 /// covariance must be positive definite (InvalidArgument otherwise); one estimate is returned as is.
 PoseWithCovariance fuseRelations(const std::vector<PoseWithCovariance>& estimates);
+
+/// One stored relation between a pair, oriented the way the caller asked, with what a policy
+/// selects by.
+struct Candidate {
+  PoseWithCovariance relative;
+  std::string source;
+  double time = 0;
+  long long id = 0;  ///< breaks ties in time: the later-added wins
+};
+
+/// How the relation between two maps is made from the active relations stored between them.
+/// `prefer`: sources in order of trust; the relations of the first one present are used alone,
+/// all of them when none is present (e.g. {"operator"}: an operator's word overrides scan
+/// matching and odometry). Then `newest` takes the newest of those (by time, then id) instead
+/// of fusing them (fuseRelations). The default fuses every active relation.
+struct RelationPolicy {
+  std::vector<std::string> prefer;
+  bool newest = false;
+  /// "fuse", "newest", "prefer=operator,icp;fuse": names the policy in reports and caches.
+  std::string name() const;
+};
+
+/// The relation a policy makes of a pair's candidates (none: InvalidArgument).
+PoseWithCovariance selectRelation(const std::vector<Candidate>& candidates, const RelationPolicy& policy);
 
 /// One edge of the relation graph: the (fused or selected) relation from `from` to `to`.
 struct GraphEdge {
@@ -46,6 +72,9 @@ double edgeCost(const Matrix6& covariance, double rotation_weight_m2 = 1.0);
 class RelationGraph {
  public:
   explicit RelationGraph(std::vector<GraphEdge> edges, double rotation_weight_m2 = 1.0);
+  /// Adds the edge between e.from and e.to, or replaces the one there (whichever way it was
+  /// stored): a new or improved relation, without rebuilding the graph.
+  void setEdge(const GraphEdge& e);
   /// Dijkstra over the edges (each usable both ways: backwards as the inverse relation) from map
   /// `from` to map `to`. Empty when they are not linked. Deterministic for a given edge order.
   std::optional<Chain> chain(long long from, long long to) const;
@@ -59,10 +88,13 @@ class RelationGraph {
     double cost;
   };
   std::vector<GraphEdge> edges_;
+  double rotation_weight_m2_;
   std::vector<long long> map_of_node_;
   std::vector<std::vector<Step>> adjacent_;
-  std::vector<std::pair<long long, int>> node_of_map_;  ///< sorted by map id
+  std::unordered_map<long long, int> node_of_map_;
+  std::unordered_map<long long, std::unordered_map<long long, int>> edge_of_pair_;  ///< smaller id -> larger -> edge
   int node(long long map) const;
+  int addNode(long long map);
 };
 
 /// One search on a graph built for it (RelationGraph for many).

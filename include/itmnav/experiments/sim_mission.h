@@ -34,10 +34,12 @@ struct SimMissionResult {
   nlohmann::json summary;
 };
 
-/// Start heading: towards the goal. `on_leg` gets each leg and the rover's true pose.
+/// Start heading: towards the goal. `on_leg` gets each leg and the rover's true pose; the maps
+/// go into `maps` when given (navigation::runMission).
 SimMissionResult runSimulatedMission(const sim::World& world, const spatial::RayCaster& caster, const Point& from, const Point& to,
                                      const SimMissionOptions& options = {},
-                                     const std::function<void(const navigation::Leg&, const Pose& truth)>& on_leg = {});
+                                     const std::function<void(const navigation::Leg&, const Pose& truth)>& on_leg = {},
+                                     navigation::MapStore* maps = nullptr);
 
 /// mission.json's content (without the per-leg meshes): the summary, the global path, per-leg
 /// way-point, local path and plan time, the true and odometry tracks.

@@ -1,14 +1,17 @@
 // The executive's maps: each ITM kept in its own (sensor) frame with an id and the pose that
-// places it in the world, so that a later, better pose (scan matching, a loop closure)
-// re-places the map without touching its geometry. World coordinates are derived on demand.
-// MapStore is the interface; InMemoryMapStore keeps one mission's maps; the Atlas (issue 17)
-// implements it on disk.
+// places it in the world, so that a better pose (scan matching, a loop closure) re-places the map
+// without touching its geometry. World coordinates are derived on demand.
+// MapStore is the interface; AtlasMapStore keeps the maps in an Atlas (paper §8): in a file with
+// `itmnav mission --atlas DB`, in memory otherwise. There a map's pose is not stored but derived
+// through the chain of relations from the site, so a new relation re-places every map after it.
 #pragma once
 
 #include <memory>
 #include <optional>
+#include <string>
 #include <vector>
 
+#include "itmnav/atlas/atlas.h"
 #include "itmnav/core/types.h"
 #include "itmnav/planning/cell_locator.h"
 #include "itmnav/terrain/itm.h"
@@ -26,12 +29,13 @@ struct LocalMap {
 class MapStore {
  public:
   virtual ~MapStore() = default;
-  /// Stores a map (sensor-frame mesh and the pose that places it); returns its id.
-  virtual int add(TriangleMesh sensor_frame_mesh, const Pose& pose) = 0;
+  /// Stores one leg's map: its sensor-frame mesh, the sensor's pose estimate (with its
+  /// covariance) when it scanned, and the scan itself (kept when the store keeps scans).
+  /// Returns the map's id (0, 1, ... in the order added).
+  virtual int add(TriangleMesh sensor_frame_mesh, const PoseWithCovariance& sensor_estimate, const PolarScan* scan = nullptr) = 0;
   virtual std::size_t size() const = 0;
+  /// The map with the pose that places it now.
   virtual const LocalMap& map(int id) const = 0;
-  /// Re-places map `id`; its world ITM follows.
-  virtual void setPose(int id, const Pose& pose) = 0;
   /// The map as the planner reads it, in the world frame.
   virtual const terrain::Itm& worldItm(int id) const = 0;
   /// Ids of the maps with terrain under (x, y), or a cell centroid within `radius` of it in
@@ -39,14 +43,35 @@ class MapStore {
   virtual std::vector<int> mapsCovering(double x, double y, double radius = 0) const = 0;
 };
 
-class InMemoryMapStore : public MapStore {
+struct AtlasMapStoreOptions {
+  std::string mission = "mission";  ///< labels the maps (their metadata)
+  bool keep_scans = false;          ///< store each leg's scan beside its ITM
+  double time = 0;                  ///< acquisition time written on the maps (seconds)
+};
+
+/// The maps of one mission in an Atlas. A `site` map (the world frame) is the Atlas's anchor,
+/// made when absent and shared by the missions of one Atlas. Per leg, in one transaction: the
+/// ITM (kind `itm`, PLY bytes, sensor frame, bounds and footprint in the site), the scan when kept
+/// (kind `scan`), a `derived` relation scan -> ITM, and the `odometry` relation from the previous
+/// leg's map (from the site for the first leg) whose covariance is what odometry added between
+/// the two scans. Meshes are also kept decoded in memory for the planner.
+class AtlasMapStore : public MapStore {
  public:
-  int add(TriangleMesh sensor_frame_mesh, const Pose& pose) override;
-  std::size_t size() const override { return maps_.size(); }
+  /// `atlas` must outlive the store.
+  AtlasMapStore(atlas::Atlas& atlas, AtlasMapStoreOptions options);
+  int add(TriangleMesh sensor_frame_mesh, const PoseWithCovariance& sensor_estimate, const PolarScan* scan = nullptr) override;
+  std::size_t size() const override { return entries_.size(); }
   const LocalMap& map(int id) const override;
-  void setPose(int id, const Pose& pose) override;
   const terrain::Itm& worldItm(int id) const override;
   std::vector<int> mapsCovering(double x, double y, double radius = 0) const override;
+
+  /// Adds a relation between two of the store's maps (where `to`'s sensor frame lies in
+  /// `from`'s): a scan match, an operator's word. Every pose derived through it follows.
+  long long relate(int from, int to, const PoseWithCovariance& relative, const std::string& source);
+  /// The map's id in the Atlas (its ITM), and its scan's when kept.
+  long long atlasId(int id) const;
+  std::optional<long long> atlasScanId(int id) const;
+  const atlas::Atlas& atlas() const { return atlas_; }
 
  private:
   struct World {  // derived from a map and its pose
@@ -54,9 +79,20 @@ class InMemoryMapStore : public MapStore {
     std::unique_ptr<planning::CellLocator> locator;
     Bounds bounds;
   };
-  const World& world(int id) const;
-  std::vector<LocalMap> maps_;
-  mutable std::vector<std::unique_ptr<World>> world_;  // built on first use, dropped by setPose
+  struct Entry {
+    LocalMap map;
+    long long itm = 0;
+    std::optional<long long> scan;
+    long long pose_stamp = -1;  ///< relations_ when map.pose was derived
+    std::unique_ptr<World> world;
+  };
+  const Entry& entry(int id) const;  ///< with its pose derived from the relations as they are now
+  atlas::Atlas& atlas_;
+  AtlasMapStoreOptions options_;
+  long long site_ = 0;
+  std::optional<PoseWithCovariance> previous_estimate_;
+  long long relations_ = 0;  ///< relations added through the store: when it changes, poses are derived again
+  mutable std::vector<Entry> entries_;
 };
 
 }  // namespace itmnav::navigation

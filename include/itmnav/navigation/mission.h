@@ -95,9 +95,11 @@ struct MissionResult {
 planning::PlannerOptions globalPlannerOptions(const MissionOptions& options);
 
 /// Runs a mission from `initial` (the rover's known start pose) to `goal` over `global_map`,
-/// on odometry. `on_leg` (optional) is called after each leg.
+/// on odometry. `on_leg` (optional) is called after each leg. The maps go into `maps` when
+/// given (an AtlasMapStore on an Atlas file), into an Atlas in memory otherwise.
 MissionResult runMission(RoverInterface& rover, const Dem& global_map, const Pose& initial, const Point& goal,
-                         const MissionOptions& options = {}, const std::function<void(const Leg&)>& on_leg = {});
+                         const MissionOptions& options = {}, const std::function<void(const Leg&)>& on_leg = {},
+                         MapStore* maps = nullptr);
 
 /// The same with the pose taken from `pose` (already started at the rover's pose) and the
 /// maps kept in `maps` (which may hold earlier maps: those covering the rover are fall-backs).

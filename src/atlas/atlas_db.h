@@ -1,0 +1,114 @@
+// Inside the Atlas: the SQLite connection, prepared statements, transactions and the rows'
+// encodings, shared by atlas_open.cpp (schema), atlas_maps.cpp and atlas_relations.cpp.
+#pragma once
+
+#include <sqlite3.h>
+
+#include <memory>
+#include <optional>
+#include <string>
+#include <unordered_map>
+#include <vector>
+
+#include "itmnav/atlas/atlas.h"
+#include "itmnav/core/errors.h"
+
+namespace itmnav::atlas {
+
+struct Atlas::Impl {
+  std::string path;
+  sqlite3* db = nullptr;
+
+  ~Impl() {
+    if (db) sqlite3_close_v2(db);
+  }
+
+  [[noreturn]] void fail(const std::string& what) const;
+  void exec(const char* sql, const std::string& what) const;
+
+  /// A prepared statement, finalised on destruction.
+  class Statement {
+   public:
+    Statement(const Impl& atlas, const char* sql);
+    Statement(const Statement&) = delete;
+    Statement& operator=(const Statement&) = delete;
+    ~Statement() { sqlite3_finalize(st_); }
+    Statement& bind(int i, long long v) { return check(sqlite3_bind_int64(st_, i, v)); }
+    Statement& bind(int i, double v) { return check(sqlite3_bind_double(st_, i, v)); }
+    Statement& bind(int i, const std::string& v) {
+      return check(sqlite3_bind_text(st_, i, v.data(), static_cast<int>(v.size()), SQLITE_TRANSIENT));
+    }
+    Statement& bindBlob(int i, const std::string& v) {
+      return check(sqlite3_bind_blob(st_, i, v.data(), static_cast<int>(v.size()), SQLITE_TRANSIENT));
+    }
+    Statement& bindNull(int i) { return check(sqlite3_bind_null(st_, i)); }
+    template <class T>
+    Statement& bind(int i, const std::optional<T>& v) {
+      return v ? bind(i, *v) : bindNull(i);
+    }
+    /// true while there is a row.
+    bool step();
+    void run();
+    long long integer(int c) const { return sqlite3_column_int64(st_, c); }
+    double real(int c) const { return sqlite3_column_double(st_, c); }
+    bool isNull(int c) const { return sqlite3_column_type(st_, c) == SQLITE_NULL; }
+    std::string text(int c) const;
+    std::string blob(int c) const;
+    /// The column's bytes in place (valid until the next step).
+    std::pair<const char*, std::size_t> blobView(int c) const;
+
+   private:
+    Statement& check(int rc);
+    const Impl& atlas_;
+    sqlite3_stmt* st_ = nullptr;
+  };
+
+  /// BEGIN IMMEDIATE ... COMMIT, rolled back when an exception leaves the scope.
+  class Transaction {
+   public:
+    explicit Transaction(const Impl& atlas);
+    ~Transaction();
+    void commit();
+
+   private:
+    const Impl& atlas_;
+    bool done_ = false;
+  };
+
+  int pragmaInt(const char* sql) const;
+  void configure(bool read_only);
+  void migrate();
+  bool mapExists(long long id) const;
+
+  // Rows.
+  static constexpr const char* kMapColumns =
+      "id, kind, sensor, time, frame, metadata, payload_path, payload_sha256, min_x, max_x, min_y, max_y, footprint";
+  MapRecord mapFrom(const Statement& s) const;  ///< the kMapColumns of a row, without the payload
+  Relation relationFrom(const Statement& s) const;
+  std::vector<Relation> selectRelations(const std::string& where, const std::vector<long long>& args) const;
+  long long insertMap(MapRecord map) const;
+  long long insertRelation(const Relation& relation) const;
+  void checkPayload(const MapRecord& map) const;
+
+  /// The relation graph under one policy, kept up to date as relations are added (incrementally
+  /// when only new relations arrived since, rebuilt when a status changed or another connection
+  /// wrote).
+  const RelationGraph& graph(const RelationPolicy& policy) const;
+  struct CachedGraph {
+    std::unique_ptr<RelationGraph> graph;
+    long long last_relation = 0;     ///< the largest relation id it has read
+    long long status_revision = -1;  ///< settings' relation_status_revision when it was built
+    long long data_version = -1;     ///< PRAGMA data_version when it was built (others' commits)
+  };
+  mutable std::unordered_map<std::string, CachedGraph> graphs;
+  long long statusRevision() const;
+  void bumpStatusRevision() const;  ///< inside the caller's transaction
+};
+
+/// Bytes of a pose (12 doubles, row-major 3x4) and a covariance (36 doubles), and back.
+std::string poseBlob(const Pose& pose);
+std::string covarianceBlob(const Matrix6& m);
+void poseFromBlob(const char* bytes, Pose& pose);
+void covarianceFromBlob(const char* bytes, Matrix6& m);
+
+}  // namespace itmnav::atlas

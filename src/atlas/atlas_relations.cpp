@@ -1,0 +1,265 @@
+// The Atlas's relations: every estimate kept (superseded or disabled, never overwritten), the
+// best relation of a pair under a policy, the relation graph kept up to date between queries,
+// chains and the poses derived through them.
+#include <Eigen/Eigenvalues>
+
+#include <cmath>
+#include <cstring>
+#include <set>
+
+#include "atlas_db.h"
+
+namespace itmnav::atlas {
+
+const char* statusName(RelationStatus status) {
+  switch (status) {
+    case RelationStatus::active: return "active";
+    case RelationStatus::superseded: return "superseded";
+    default: return "disabled";
+  }
+}
+
+std::string poseBlob(const Pose& pose) {
+  double v[12];
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 4; ++c) v[r * 4 + c] = pose.matrix()(r, c);
+  return std::string(reinterpret_cast<const char*>(v), sizeof v);
+}
+
+std::string covarianceBlob(const Matrix6& m) {
+  double v[36];
+  for (int r = 0; r < 6; ++r)
+    for (int c = 0; c < 6; ++c) v[r * 6 + c] = m(r, c);
+  return std::string(reinterpret_cast<const char*>(v), sizeof v);
+}
+
+void poseFromBlob(const char* bytes, Pose& pose) {
+  double v[12];
+  std::memcpy(v, bytes, sizeof v);
+  pose = Pose::Identity();
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 4; ++c) pose.matrix()(r, c) = v[r * 4 + c];
+}
+
+void covarianceFromBlob(const char* bytes, Matrix6& m) {
+  double v[36];
+  std::memcpy(v, bytes, sizeof v);
+  for (int r = 0; r < 6; ++r)
+    for (int c = 0; c < 6; ++c) m(r, c) = v[r * 6 + c];
+}
+
+namespace {
+
+constexpr const char* kRelationColumns = "id, from_map, to_map, pose, covariance, source, time, fitness, inlier_rmse, status, superseded_by";
+
+/// The pose and covariance of a row (columns 3 and 4), their sizes checked.
+void readRelative(const Atlas::Impl& atlas, const Atlas::Impl::Statement& s, long long id, PoseWithCovariance& out) {
+  const auto [pose, pose_size] = s.blobView(3);
+  const auto [cov, cov_size] = s.blobView(4);
+  if (pose_size != 12 * sizeof(double) || cov_size != 36 * sizeof(double)) {
+    throw ParseError({atlas.path, std::nullopt, std::nullopt}, "relation " + std::to_string(id), "a pose of 12 and a covariance of 36 doubles",
+                     std::to_string(pose_size) + " and " + std::to_string(cov_size) + " bytes");
+  }
+  poseFromBlob(pose, out.pose);
+  covarianceFromBlob(cov, out.covariance);
+}
+
+/// The active relations of the rows `s` yields, each as a candidate from the smaller map id to
+/// the larger, grouped by pair in the order the pairs first appear.
+std::vector<std::pair<std::pair<long long, long long>, std::vector<Candidate>>> candidatesByPair(const Atlas::Impl& atlas,
+                                                                                                  Atlas::Impl::Statement& s,
+                                                                                                  long long* last_id) {
+  std::vector<std::pair<std::pair<long long, long long>, std::vector<Candidate>>> pairs;
+  std::unordered_map<long long, std::unordered_map<long long, std::size_t>> index;
+  while (s.step()) {
+    Candidate c;
+    c.id = s.integer(0);
+    const long long from = s.integer(1), to = s.integer(2);
+    readRelative(atlas, s, c.id, c.relative);
+    c.source = s.text(5);
+    c.time = s.real(6);
+    if (last_id) *last_id = std::max(*last_id, c.id);
+    if (from > to) c.relative = inverse(c.relative);
+    const auto key = std::minmax(from, to);
+    const auto [it, added] = index[key.first].emplace(key.second, pairs.size());
+    if (added) pairs.push_back({{key.first, key.second}, {}});
+    pairs[it->second].second.push_back(std::move(c));
+  }
+  return pairs;
+}
+
+}  // namespace
+
+Relation Atlas::Impl::relationFrom(const Statement& s) const {
+  Relation r;
+  r.id = s.integer(0);
+  r.from = s.integer(1);
+  r.to = s.integer(2);
+  readRelative(*this, s, r.id, r.relative);
+  r.source = s.text(5);
+  r.time = s.real(6);
+  if (!s.isNull(7)) r.fitness = s.real(7);
+  if (!s.isNull(8)) r.inlier_rmse_m = s.real(8);
+  const std::string status = s.text(9);
+  r.status = status == "active" ? RelationStatus::active : status == "superseded" ? RelationStatus::superseded : RelationStatus::disabled;
+  if (!s.isNull(10)) r.superseded_by = s.integer(10);
+  return r;
+}
+
+std::vector<Relation> Atlas::Impl::selectRelations(const std::string& where, const std::vector<long long>& args) const {
+  const std::string sql = std::string("SELECT ") + kRelationColumns + " FROM relations " + where + " ORDER BY id";
+  Statement s(*this, sql.c_str());
+  for (std::size_t i = 0; i < args.size(); ++i) s.bind(static_cast<int>(i + 1), args[i]);
+  std::vector<Relation> out;
+  while (s.step()) out.push_back(relationFrom(s));
+  return out;
+}
+
+long long Atlas::Impl::insertRelation(const Relation& r) const {
+  if (r.from == r.to) throw InvalidArgument("atlas: a relation links two different maps");
+  if (!mapExists(r.from) || !mapExists(r.to)) throw InvalidArgument(path + ": no map " + std::to_string(mapExists(r.from) ? r.to : r.from));
+  if (!r.relative.pose.matrix().allFinite() || !r.relative.covariance.allFinite()) {
+    throw InvalidArgument("atlas: a relation's pose and covariance must be finite");
+  }
+  const Eigen::SelfAdjointEigenSolver<Matrix6> eig(0.5 * (r.relative.covariance + r.relative.covariance.transpose()));
+  if (!(eig.eigenvalues().minCoeff() > 0)) throw InvalidArgument("atlas: a relation's covariance must be positive definite");
+  if (r.source.empty()) throw InvalidArgument("atlas: a relation needs a source (odometry, icp, operator, gps, ...)");
+  if (!std::isfinite(r.time)) throw InvalidArgument("atlas: a relation's time must be finite");
+  Statement s(*this,
+              "INSERT INTO relations(from_map, to_map, pose, covariance, source, time, fitness, inlier_rmse, status)"
+              " VALUES (?, ?, ?, ?, ?, ?, ?, ?, 'active')");
+  s.bind(1, r.from).bind(2, r.to).bindBlob(3, poseBlob(r.relative.pose)).bindBlob(4, covarianceBlob(r.relative.covariance));
+  s.bind(5, r.source).bind(6, r.time).bind(7, r.fitness).bind(8, r.inlier_rmse_m);
+  s.run();
+  return sqlite3_last_insert_rowid(db);
+}
+
+long long Atlas::Impl::statusRevision() const {
+  Statement s(*this, "SELECT value FROM settings WHERE key = 'relation_status_revision'");
+  return s.step() ? std::stoll(s.text(0)) : 0;
+}
+
+void Atlas::Impl::bumpStatusRevision() const {
+  exec("INSERT INTO settings(key, value) VALUES ('relation_status_revision', '1') ON CONFLICT(key) DO UPDATE SET value = CAST(value AS "
+       "INTEGER) + 1",
+       "cannot record a relation's change of status");
+}
+
+const RelationGraph& Atlas::Impl::graph(const RelationPolicy& policy) const {
+  CachedGraph& g = graphs[policy.name()];
+  const long long revision = statusRevision();
+  if (!g.graph || revision != g.status_revision) {  // built from every active relation
+    const std::string sql = std::string("SELECT ") + kRelationColumns + " FROM relations WHERE status = 'active' ORDER BY id";
+    Statement s(*this, sql.c_str());
+    g.last_relation = 0;
+    std::vector<GraphEdge> edges;
+    for (const auto& [pair, candidates] : candidatesByPair(*this, s, &g.last_relation))
+      edges.push_back({pair.first, pair.second, selectRelation(candidates, policy)});
+    g.graph = std::make_unique<RelationGraph>(std::move(edges));
+    g.status_revision = revision;
+    return *g.graph;
+  }
+  // Relations are never deleted and every change of status bumps the revision: what is new is
+  // what has a larger id. Each pair it touches gets its edge remade from all its relations.
+  Statement fresh(*this, "SELECT DISTINCT min(from_map, to_map), max(from_map, to_map) FROM relations WHERE id > ? AND status = 'active'");
+  fresh.bind(1, g.last_relation);
+  std::vector<std::pair<long long, long long>> touched;
+  while (fresh.step()) touched.emplace_back(fresh.integer(0), fresh.integer(1));
+  for (const auto& [a, b] : touched) {
+    const std::string sql = std::string("SELECT ") + kRelationColumns +
+                            " FROM relations WHERE status = 'active' AND ((from_map = ?1 AND to_map = ?2) OR (from_map = ?2 AND to_map = ?1)) ORDER BY id";
+    Statement s(*this, sql.c_str());
+    s.bind(1, a).bind(2, b);
+    for (const auto& [pair, candidates] : candidatesByPair(*this, s, &g.last_relation))
+      g.graph->setEdge({pair.first, pair.second, selectRelation(candidates, policy)});
+  }
+  return *g.graph;
+}
+
+long long Atlas::addRelation(Relation r) {
+  Impl::Transaction t(*impl_);
+  const long long id = impl_->insertRelation(r);
+  t.commit();
+  return id;
+}
+
+std::vector<Relation> Atlas::relations(long long a, long long b) const {
+  return impl_->selectRelations("WHERE (from_map = ?1 AND to_map = ?2) OR (from_map = ?2 AND to_map = ?1)", {a, b});
+}
+
+std::vector<Relation> Atlas::allRelations() const { return impl_->selectRelations("", {}); }
+
+std::vector<Relation> Atlas::activeRelations() const { return impl_->selectRelations("WHERE status = 'active'", {}); }
+
+void Atlas::disableRelation(long long id) {
+  Impl::Transaction t(*impl_);
+  Impl::Statement s(*impl_, "UPDATE relations SET status = 'disabled' WHERE id = ? AND status = 'active'");
+  s.bind(1, id);
+  s.run();
+  if (sqlite3_changes(impl_->db) != 1) throw InvalidArgument(impl_->path + ": no active relation " + std::to_string(id));
+  impl_->bumpStatusRevision();
+  t.commit();
+}
+
+long long Atlas::supersedeRelation(long long old_id, Relation replacement) {
+  Impl::Transaction t(*impl_);  // both or neither
+  if (impl_->selectRelations("WHERE id = ?1 AND status = 'active'", {old_id}).empty()) {
+    throw InvalidArgument(impl_->path + ": no active relation " + std::to_string(old_id));
+  }
+  const long long id = impl_->insertRelation(replacement);
+  Impl::Statement s(*impl_, "UPDATE relations SET status = 'superseded', superseded_by = ? WHERE id = ?");
+  s.bind(1, id).bind(2, old_id);
+  s.run();
+  impl_->bumpStatusRevision();
+  t.commit();
+  return id;
+}
+
+std::optional<PoseWithCovariance> Atlas::bestRelation(long long a, long long b, const RelationPolicy& policy) const {
+  std::vector<Candidate> candidates;
+  for (const Relation& r : relations(a, b)) {
+    if (r.status != RelationStatus::active) continue;
+    candidates.push_back({r.from == a ? r.relative : inverse(r.relative), r.source, r.time, r.id});
+  }
+  if (candidates.empty()) return std::nullopt;
+  return selectRelation(candidates, policy);
+}
+
+std::optional<Chain> Atlas::chain(long long a, long long b, const RelationPolicy& policy) const { return impl_->graph(policy).chain(a, b); }
+
+long long Atlas::anchor() const {
+  {
+    Impl::Statement s(*impl_, "SELECT value FROM settings WHERE key = 'anchor'");
+    if (s.step()) return std::stoll(s.text(0));
+  }
+  Impl::Statement s(*impl_, "SELECT MIN(id) FROM maps");
+  if (!s.step() || s.isNull(0)) throw InvalidArgument(impl_->path + ": the Atlas holds no map, so no anchor");
+  return s.integer(0);
+}
+
+void Atlas::setAnchor(long long map) {
+  if (!impl_->mapExists(map)) throw InvalidArgument(impl_->path + ": no map " + std::to_string(map));
+  Impl::Transaction t(*impl_);
+  Impl::Statement s(*impl_, "INSERT INTO settings(key, value) VALUES ('anchor', ?) ON CONFLICT(key) DO UPDATE SET value = excluded.value");
+  s.bind(1, std::to_string(map));
+  s.run();
+  t.commit();
+}
+
+std::optional<DerivedPose> Atlas::pose(long long map, const RelationPolicy& policy) const {
+  if (!impl_->mapExists(map)) throw InvalidArgument(impl_->path + ": no map " + std::to_string(map));
+  const long long a = anchor();
+  auto c = chain(a, map, policy);
+  if (!c) return std::nullopt;
+  return DerivedPose{map, a, std::move(*c)};
+}
+
+std::vector<long long> Atlas::neighbours(long long map) const {
+  std::set<long long> out;
+  for (const Relation& r : impl_->selectRelations("WHERE status = 'active' AND (from_map = ?1 OR to_map = ?1)", {map})) {
+    out.insert(r.from == map ? r.to : r.from);
+  }
+  return {out.begin(), out.end()};
+}
+
+}  // namespace itmnav::atlas
