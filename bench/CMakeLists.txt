@@ -10,6 +10,7 @@ itmnav_target_defaults(bench_planning)
 
 add_executable(bench_atlas bench_atlas.cpp)
 target_link_libraries(bench_atlas PRIVATE itmnav::itmnav)
+target_compile_definitions(bench_atlas PRIVATE ITMNAV_CLI="$<TARGET_FILE:itmnav>")
 itmnav_target_defaults(bench_atlas)
 
 # Scenario benchmark against the peers (GPL CGAL is linked into this executable only).

@@ -1,6 +1,10 @@
 // Atlas queries at site scale (issue 17): "maps covering a point" and "the chain between two
 // maps" on 10,000 maps and 30,000 relations. Goals: <= 1 ms and <= 10 ms. One thread (SQLite
-// and the search are single-threaded). Prints medians over the runs.
+// and the search are single-threaded). Prints medians over the runs: the queries in a process
+// that keeps the Atlas open (warm), the first chain on a fresh connection (which reads every
+// relation), the chain right after a new relation (the graph is updated in place), and the wall
+// time of the commands a user types (`itmnav atlas chain`, `itmnav atlas query --covering`),
+// beside `itmnav --version` (the process start they all pay).
 //
 // Usage: bench_atlas [--maps N] [--relations M] [--queries Q]
 #include <algorithm>
@@ -76,9 +80,14 @@ int main(int argc, char** argv) {
     found += db.mapsCovering(x, y).size();
     covering_ms.push_back(msSince(t));
   }
-  const auto t_cold = Clock::now();
+  std::vector<double> cold_ms;
+  for (int k = 0; k < 5; ++k) {
+    const auto t_cold = Clock::now();
+    const atlas::Atlas fresh = atlas::Atlas::open(path, true);
+    fresh.chain(ids.front(), ids.back());
+    cold_ms.push_back(msSince(t_cold));
+  }
   db.chain(ids.front(), ids.back());
-  const double cold_ms = msSince(t_cold);
   for (int q = 0; q < n_queries; ++q) {
     const long long a = ids[pick(rng)], b = ids[pick(rng)];
     const auto t = Clock::now();
@@ -86,11 +95,43 @@ int main(int argc, char** argv) {
     chain_ms.push_back(msSince(t));
     if (!c) std::printf("unlinked %lld %lld\n", a, b);
   }
+  std::vector<double> after_write_ms;
+  for (int q = 0; q < 50; ++q) {
+    const int a = pick(rng), b = std::min(n_maps - 1, a + hop(rng));
+    if (a == b) continue;
+    atlas::Relation rel;
+    rel.from = ids[a];
+    rel.to = ids[b];
+    rel.relative = withDiagonalCovariance(makePose(Point(2.0 * (b / 2 - a / 2), 0, 0), 0.0), Tangent6::Constant(0.005));
+    rel.source = "icp";
+    db.addRelation(rel);
+    const auto t = Clock::now();
+    db.chain(ids[pick(rng)], ids[pick(rng)]);
+    after_write_ms.push_back(msSince(t));
+  }
   std::printf("maps covering a point: median %.3f ms (goal 1 ms), %.1f maps per answer, %d queries\n", median(covering_ms),
               double(found) / n_queries, n_queries);
-  std::printf("chain between two maps: median %.3f ms (goal 10 ms) over %d random pairs; the first after a write %.1f ms "
-              "(loads and fuses every relation)\n",
-              median(chain_ms), n_queries, cold_ms);
+  std::printf("chain between two maps: median %.3f ms (goal 10 ms) over %d random pairs, Atlas kept open\n", median(chain_ms), n_queries);
+  std::printf("chain right after a new relation: median %.3f ms over %zu writes (the graph updated in place)\n", median(after_write_ms),
+              after_write_ms.size());
+  std::printf("first chain on a fresh connection (open + read every relation + search): median %.1f ms of 5\n", median(cold_ms));
+#ifdef ITMNAV_CLI
+  auto wall = [](const std::string& command) {
+    std::vector<double> ms;
+    for (int k = 0; k < 7; ++k) {
+      const auto t = Clock::now();
+      if (std::system((command + " > /dev/null").c_str()) != 0) std::printf("failed: %s\n", command.c_str());
+      ms.push_back(msSince(t));
+    }
+    return median(ms);
+  };
+  const std::string cli = ITMNAV_CLI;
+  const double version = wall(cli + " --version");
+  const double chain_cli = wall(cli + " atlas chain " + path + " " + std::to_string(ids[n_maps / 4]) + " " + std::to_string(ids[3 * n_maps / 4]));
+  const double covering_cli = wall(cli + " atlas query " + path + " --covering 1000,0");
+  std::printf("commands (wall, median of 7): itmnav atlas chain %.0f ms, itmnav atlas query --covering %.0f ms; itmnav --version %.0f ms\n",
+              chain_cli, covering_cli, version);
+#endif
   if (!std::getenv("ITMNAV_BENCH_KEEP")) std::filesystem::remove_all(dir); else std::printf("kept %s\n", path.c_str());
   return 0;
 }

@@ -28,6 +28,7 @@ add_executable(itmnav_tests
   hostile_input_test.cpp
   io_staged_output_test.cpp
   atlas_test.cpp
+  atlas_more_test.cpp
   atlas_cli_test.cpp
   atlas_reliability_test.cpp
   estimation_odometry_test.cpp
@@ -35,6 +36,7 @@ add_executable(itmnav_tests
 target_link_libraries(itmnav_tests PRIVATE itmnav::itmnav GTest::gtest TBB::tbb SQLite::SQLite3)
 target_compile_definitions(itmnav_tests PRIVATE
   ITMNAV_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data"
+  ITMNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   ITMNAV_CLI="$<TARGET_FILE:itmnav>")
 add_dependencies(itmnav_tests itmnav)
 itmnav_target_defaults(itmnav_tests)

@@ -51,6 +51,24 @@ TEST(AtlasCli, EveryVerbAnswersInJson) {
   EXPECT_EQ(test::readText(dir.file("back.csv")), test::readText(dir.file("s.csv")));
   ASSERT_EQ(runCli("atlas show " + db, &out), 0) << out;
   EXPECT_EQ(lastJson(out)["relations"].size(), 2u);
+  EXPECT_GT(lastJson(out)["relations"][0]["time"].get<double>(), 1.7e9);  // now, unless --time says otherwise
+  // Filters, alone or with a place; policies; the full check.
+  ASSERT_EQ(runCli("atlas query " + db + " --sensor sick360", &out), 0) << out;
+  EXPECT_EQ(lastJson(out)["maps"].size(), 1u);
+  ASSERT_EQ(runCli("atlas query " + db + " --covering 11.85,20.05 --sensor other", &out), 0) << out;
+  EXPECT_EQ(lastJson(out)["maps"].size(), 0u);
+  ASSERT_EQ(runCli("atlas query " + db + " --time-max 0", &out), 0) << out;
+  EXPECT_EQ(lastJson(out)["maps"].size(), 2u);
+  ASSERT_EQ(runCli("atlas relate " + db + " 1 2 --pose 3,0,0,0,0,90 --cov 1 --source operator", &out), 0) << out;
+  ASSERT_EQ(runCli("atlas pose " + db + " 2 --prefer operator", &out), 0) << out;
+  EXPECT_NEAR(lastJson(out)["pose"]["xyz"][0].get<double>(), 3, 1e-9);
+  EXPECT_EQ(lastJson(out)["policy"], "prefer=operator;fuse");
+  ASSERT_EQ(runCli("atlas chain " + db + " 1 2 --select newest", &out), 0) << out;
+  EXPECT_NEAR(lastJson(out)["relation"]["xyz"][0].get<double>(), 3, 1e-9);
+  ASSERT_EQ(runCli("atlas check " + db, &out), 0) << out;
+  EXPECT_EQ(lastJson(out)["integrity"], "ok");
+  EXPECT_EQ(runCli("atlas query " + db, &out), 2) << out;  // no criterion
+  EXPECT_EQ(runCli("atlas chain " + db + " 1 2 --select best", &out), 2) << out;
   // Bad input: a map that is not there, a covariance that is no covariance, a changed payload.
   EXPECT_EQ(runCli("atlas relate " + db + " 1 7 --pose 0,0,0,0,0,0 --cov 1 --source operator", &out), 1) << out;
   EXPECT_EQ(runCli("atlas relate " + db + " 1 2 --pose 0,0,0,0,0,0 --cov -1 --source operator", &out), 2) << out;
@@ -81,17 +99,31 @@ TEST(AtlasCli, AMissionRecordsEveryScanItsItmAndTheOdometryBetweenThem) {
   ASSERT_GE(legs.size(), 2u);
   ASSERT_EQ(test::runCli("atlas show " + db, &out), 0) << out;
   const auto shown = nlohmann::json::parse(out.substr(out.find('{')));
-  EXPECT_EQ(shown["maps"].size(), 1 + 2 * legs.size());       // the site, then a scan and an ITM per leg
+  EXPECT_EQ(shown["maps"].size(), 1 + 2 * legs.size());       // the site, then an ITM and its scan per leg
   EXPECT_EQ(shown["relations"].size(), 2 * legs.size());      // scan->ITM per leg, site->first, odometry between
   for (std::size_t k = 0; k < legs.size(); ++k) {
-    const long long scan_id = 2 + 2 * static_cast<long long>(k);
-    ASSERT_EQ(test::runCli("atlas pose " + db + " " + std::to_string(scan_id), &out), 0) << out;
+    const long long itm_id = 2 + 2 * static_cast<long long>(k);
+    EXPECT_EQ(shown["maps"][itm_id - 1]["kind"], "itm");
+    EXPECT_EQ(shown["maps"][itm_id]["kind"], "scan");
+    EXPECT_EQ(shown["maps"][itm_id - 1]["metadata"]["leg"], k);
+    EXPECT_GT(shown["maps"][itm_id - 1]["footprint"]["vertices"].get<int>(), 3) << "leg " << k;
+    ASSERT_EQ(test::runCli("atlas pose " + db + " " + std::to_string(itm_id), &out), 0) << out;
     const auto pose = nlohmann::json::parse(out.substr(out.find('{')))["pose"]["xyz"];
     const auto& est = legs[k]["start_estimate"];
     // The sensor sits on a mast a few centimetres off the body's origin.
     EXPECT_NEAR(pose[0].get<double>(), est[0].get<double>(), 0.3) << "leg " << k;
     EXPECT_NEAR(pose[1].get<double>(), est[1].get<double>(), 0.3) << "leg " << k;
   }
+  // Where the rover stood at the second scan, the Atlas has its ITM (footprint test included).
+  const auto& est = legs[1]["start_estimate"];
+  ASSERT_EQ(test::runCli("atlas query " + db + " --kind itm --covering " + std::to_string(est[0].get<double>() + 3) + "," +
+                             std::to_string(est[1].get<double>()), &out), 0) << out;
+  EXPECT_GE(nlohmann::json::parse(out.substr(out.find('{')))["maps"].size(), 1u) << out;
+  // A second mission into the same Atlas: the same site, more maps.
+  ASSERT_TRUE(test::runCli("mission --world " + dir.file("w") + " --from 5,8 --to 12,9 --out " + dir.file("m2") + " --atlas " + db, &out) <= 4) << out;
+  ASSERT_EQ(test::runCli("atlas query " + db + " --kind site", &out), 0) << out;
+  EXPECT_EQ(nlohmann::json::parse(out.substr(out.find('{')))["maps"].size(), 1u);
+  ASSERT_EQ(test::runCli("atlas check " + db, &out), 0) << out;
 }
 
 }  // namespace

@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <cstring>
+#include <algorithm>
 #include <set>
 
 #include "atlas_db.h"
@@ -64,29 +65,23 @@ void readRelative(const Atlas::Impl& atlas, const Atlas::Impl::Statement& s, lon
   covarianceFromBlob(cov, out.covariance);
 }
 
-/// The active relations of the rows `s` yields, each as a candidate from the smaller map id to
-/// the larger, grouped by pair in the order the pairs first appear.
-std::vector<std::pair<std::pair<long long, long long>, std::vector<Candidate>>> candidatesByPair(const Atlas::Impl& atlas,
-                                                                                                  Atlas::Impl::Statement& s,
-                                                                                                  long long* last_id) {
-  std::vector<std::pair<std::pair<long long, long long>, std::vector<Candidate>>> pairs;
-  std::unordered_map<long long, std::unordered_map<long long, std::size_t>> index;
-  while (s.step()) {
-    Candidate c;
-    c.id = s.integer(0);
-    const long long from = s.integer(1), to = s.integer(2);
-    readRelative(atlas, s, c.id, c.relative);
-    c.source = s.text(5);
-    c.time = s.real(6);
-    if (last_id) *last_id = std::max(*last_id, c.id);
-    if (from > to) c.relative = inverse(c.relative);
-    const auto key = std::minmax(from, to);
-    const auto [it, added] = index[key.first].emplace(key.second, pairs.size());
-    if (added) pairs.push_back({{key.first, key.second}, {}});
-    pairs[it->second].second.push_back(std::move(c));
-  }
-  return pairs;
+/// One row of `s` (kRelationColumns) as a candidate oriented from the smaller map id to the larger.
+Candidate candidateFrom(const Atlas::Impl& atlas, const Atlas::Impl::Statement& s, std::pair<long long, long long>& pair) {
+  Candidate c;
+  c.id = s.integer(0);
+  const long long from = s.integer(1), to = s.integer(2);
+  readRelative(atlas, s, c.id, c.relative);
+  c.source = s.text(5);
+  c.time = s.real(6);
+  if (from > to) c.relative = inverse(c.relative);
+  pair = {std::min(from, to), std::max(from, to)};
+  return c;
 }
+
+using PairKey = std::pair<long long, long long>;
+struct PairHash {
+  std::size_t operator()(const PairKey& p) const { return std::hash<long long>()(p.first * 1000003 ^ p.second); }
+};
 
 }  // namespace
 
@@ -148,30 +143,55 @@ void Atlas::Impl::bumpStatusRevision() const {
 const RelationGraph& Atlas::Impl::graph(const RelationPolicy& policy) const {
   CachedGraph& g = graphs[policy.name()];
   const long long revision = statusRevision();
+  const std::string select = std::string("SELECT ") + kRelationColumns + " FROM relations WHERE status = 'active'";
   if (!g.graph || revision != g.status_revision) {  // built from every active relation
-    const std::string sql = std::string("SELECT ") + kRelationColumns + " FROM relations WHERE status = 'active' ORDER BY id";
-    Statement s(*this, sql.c_str());
+    // First the pairs with more than one relation (ids only); then one pass over the rows: a
+    // pair's only relation becomes its edge at once, the others wait for their pair's fusion.
+    // Only the graph and those pairs' relations are ever in memory at once.
+    std::unordered_map<PairKey, int, PairHash> count;
+    {
+      Statement ids(*this, "SELECT min(from_map, to_map), max(from_map, to_map) FROM relations WHERE status = 'active'");
+      while (ids.step()) ++count[{ids.integer(0), ids.integer(1)}];
+    }
+    std::unordered_map<PairKey, std::vector<Candidate>, PairHash> several;
+    std::vector<PairKey> several_order;
     g.last_relation = 0;
-    std::vector<GraphEdge> edges;
-    for (const auto& [pair, candidates] : candidatesByPair(*this, s, &g.last_relation))
-      edges.push_back({pair.first, pair.second, selectRelation(candidates, policy)});
-    g.graph = std::make_unique<RelationGraph>(std::move(edges));
+    g.graph = std::make_unique<RelationGraph>(std::vector<GraphEdge>{});
+    Statement s(*this, (select + " ORDER BY id").c_str());
+    while (s.step()) {
+      PairKey pair;
+      Candidate c = candidateFrom(*this, s, pair);
+      g.last_relation = std::max(g.last_relation, c.id);
+      if (count[pair] == 1) {
+        g.graph->setEdge({pair.first, pair.second, selectRelation({c}, policy)});
+        continue;
+      }
+      auto& list = several[pair];
+      if (list.empty()) several_order.push_back(pair);
+      list.push_back(std::move(c));
+    }
+    for (const PairKey& pair : several_order) g.graph->setEdge({pair.first, pair.second, selectRelation(several[pair], policy)});
     g.status_revision = revision;
     return *g.graph;
   }
   // Relations are never deleted and every change of status bumps the revision: what is new is
   // what has a larger id. Each pair it touches gets its edge remade from all its relations.
-  Statement fresh(*this, "SELECT DISTINCT min(from_map, to_map), max(from_map, to_map) FROM relations WHERE id > ? AND status = 'active'");
+  Statement fresh(*this, "SELECT min(from_map, to_map), max(from_map, to_map) FROM relations WHERE id > ? AND status = 'active'");
   fresh.bind(1, g.last_relation);
-  std::vector<std::pair<long long, long long>> touched;
+  std::vector<PairKey> touched;
   while (fresh.step()) touched.emplace_back(fresh.integer(0), fresh.integer(1));
+  std::sort(touched.begin(), touched.end());
+  touched.erase(std::unique(touched.begin(), touched.end()), touched.end());
   for (const auto& [a, b] : touched) {
-    const std::string sql = std::string("SELECT ") + kRelationColumns +
-                            " FROM relations WHERE status = 'active' AND ((from_map = ?1 AND to_map = ?2) OR (from_map = ?2 AND to_map = ?1)) ORDER BY id";
-    Statement s(*this, sql.c_str());
+    Statement s(*this, (select + " AND ((from_map = ?1 AND to_map = ?2) OR (from_map = ?2 AND to_map = ?1)) ORDER BY id").c_str());
     s.bind(1, a).bind(2, b);
-    for (const auto& [pair, candidates] : candidatesByPair(*this, s, &g.last_relation))
-      g.graph->setEdge({pair.first, pair.second, selectRelation(candidates, policy)});
+    std::vector<Candidate> candidates;
+    PairKey pair;
+    while (s.step()) {
+      candidates.push_back(candidateFrom(*this, s, pair));
+      g.last_relation = std::max(g.last_relation, candidates.back().id);
+    }
+    if (!candidates.empty()) g.graph->setEdge({a, b, selectRelation(candidates, policy)});
   }
   return *g.graph;
 }
