@@ -20,15 +20,6 @@ PoseWithCovariance relation(double x, double variance) {
   return withDiagonalCovariance(makePose(Point(x, 0, 0), 0.0), Tangent6::Constant(variance));
 }
 
-Relation link(long long from, long long to, const PoseWithCovariance& relative, const char* source, double time = 0) {
-  Relation r;
-  r.from = from;
-  r.to = to;
-  r.relative = relative;
-  r.source = source;
-  r.time = time;
-  return r;
-}
 
 MapRecord box(double x0, double y0, double size = 10) {
   MapRecord m;
@@ -40,9 +31,9 @@ MapRecord box(double x0, double y0, double size = 10) {
 TEST(AtlasPolicy, PreferredSourcesAloneThenNewestOrFused) {
   Atlas atlas = Atlas::inMemory();
   const long long a = atlas.addMap(box(0, 0)), b = atlas.addMap(box(5, 0));
-  atlas.addRelation(link(a, b, relation(1, 1), "odometry", 10));
-  atlas.addRelation(link(a, b, relation(3, 3), "icp", 20));
-  atlas.addRelation(link(b, a, relation(-2, 1), "icp", 30));  // stored the other way round, newest
+  atlas.addRelation(makeRelation(a, b, relation(1, 1), "odometry", 10));
+  atlas.addRelation(makeRelation(a, b, relation(3, 3), "icp", 20));
+  atlas.addRelation(makeRelation(b, a, relation(-2, 1), "icp", 30));  // stored the other way round, newest
   EXPECT_NEAR(atlas.bestRelation(a, b)->pose.translation().x(), (1 + 1 + 2) / (1 + 1 / 3.0 + 1), 1e-9);  // all fused
   RelationPolicy newest;
   newest.newest = true;
@@ -51,7 +42,7 @@ TEST(AtlasPolicy, PreferredSourcesAloneThenNewestOrFused) {
   EXPECT_NEAR(atlas.bestRelation(a, b, icp_fused)->pose.translation().x(), (1 + 2) / (1 / 3.0 + 1), 1e-9);
   RelationPolicy operator_first{{"operator", "odometry"}, false};  // no operator: odometry alone
   EXPECT_NEAR(atlas.bestRelation(a, b, operator_first)->pose.translation().x(), 1, 1e-12);
-  atlas.addRelation(link(a, b, relation(7, 100), "operator", 5));
+  atlas.addRelation(makeRelation(a, b, relation(7, 100), "operator", 5));
   EXPECT_NEAR(atlas.bestRelation(a, b, operator_first)->pose.translation().x(), 7, 1e-12);  // the operator's word, however uncertain
   // Chains and poses follow the policy they are asked under; each policy keeps its own graph.
   EXPECT_NEAR(atlas.pose(b, operator_first)->chain.relation.pose.translation().x(), 7, 1e-12);
@@ -77,7 +68,7 @@ TEST(AtlasPolicy, TheGraphKeptUpToDateAgreesWithOneBuiltAfresh) {
       atlas.disableRelation(active[k]);
       active.erase(active.begin() + static_cast<long>(k));
     } else if (a != b) {
-      active.push_back(atlas.addRelation(link(ids[a], ids[b], relation(b - a + variance(rng) - 0.5, variance(rng)), sources[step % 3], step)));
+      active.push_back(atlas.addRelation(makeRelation(ids[a], ids[b], relation(b - a + variance(rng) - 0.5, variance(rng)), sources[step % 3], step)));
     }
     for (const RelationPolicy& policy : {RelationPolicy{}, RelationPolicy{{"operator"}, true}}) {
       const long long from = ids[pick(rng)], to = ids[pick(rng)];

@@ -23,14 +23,6 @@ PoseWithCovariance relation(double x, double y, double yaw_rad, double variance)
   return withDiagonalCovariance(makePose(Point(x, y, 0), yaw_rad), Tangent6::Constant(variance));
 }
 
-Relation link(long long from, long long to, const PoseWithCovariance& relative, const char* source) {
-  Relation r;
-  r.from = from;
-  r.to = to;
-  r.relative = relative;
-  r.source = source;
-  return r;
-}
 
 MapRecord scanMap(double x0, double y0, double size = 10) {
   MapRecord m;
@@ -122,8 +114,8 @@ TEST(AtlasStore, EveryRelationIsKeptAndTheBestFusesTheActiveOnes) {
   test::TempDir dir;
   Atlas atlas = Atlas::create(dir.file("a.db"));
   const long long a = atlas.addMap(scanMap(0, 0)), b = atlas.addMap(scanMap(5, 0));
-  const Relation odo = link(a, b, relation(1, 0, 0, 1), "odometry");
-  const Relation icp = link(b, a, relation(-3, 0, 0, 3), "icp");  // stored the other way round
+  const Relation odo = makeRelation(a, b, relation(1, 0, 0, 1), "odometry");
+  const Relation icp = makeRelation(b, a, relation(-3, 0, 0, 3), "icp");  // stored the other way round
   const long long r1 = atlas.addRelation(odo);
   atlas.addRelation(icp);
   auto best = atlas.bestRelation(a, b);
@@ -142,13 +134,13 @@ TEST(AtlasStore, ImprovingARelationDeepInAChainMovesTheDerivedPose) {
   std::vector<long long> ids;
   for (int k = 0; k < 5; ++k) ids.push_back(atlas.addMap(scanMap(4.0 * k, 0)));
   std::vector<long long> rel;
-  for (int k = 0; k + 1 < 5; ++k) rel.push_back(atlas.addRelation(link(ids[k], ids[k + 1], relation(4, 0, 0, 0.01), "odometry")));
+  for (int k = 0; k + 1 < 5; ++k) rel.push_back(atlas.addRelation(makeRelation(ids[k], ids[k + 1], relation(4, 0, 0, 0.01), "odometry")));
   const auto before = atlas.pose(ids[4]);
   ASSERT_TRUE(before);
   EXPECT_EQ(before->anchor, ids[0]);
   EXPECT_NEAR(before->chain.relation.pose.translation().x(), 16, 1e-9);
   EXPECT_NEAR(before->chain.relation.covariance(0, 0), 0.04, 1e-9);  // four relations of 0.01
-  const Relation better = link(ids[1], ids[2], relation(4.5, 0, 0, 0.0001), "icp");
+  const Relation better = makeRelation(ids[1], ids[2], relation(4.5, 0, 0, 0.0001), "icp");
   atlas.supersedeRelation(rel[1], better);
   const auto after = atlas.pose(ids[4]);
   EXPECT_NEAR(after->chain.relation.pose.translation().x(), 16.5, 1e-9);

@@ -20,6 +20,16 @@ const char* statusName(RelationStatus status) {
   }
 }
 
+Relation makeRelation(long long from, long long to, const PoseWithCovariance& relative, std::string source, double time) {
+  Relation r;
+  r.from = from;
+  r.to = to;
+  r.relative = relative;
+  r.source = std::move(source);
+  r.time = time;
+  return r;
+}
+
 std::string poseBlob(const Pose& pose) {
   double v[12];
   for (int r = 0; r < 3; ++r)

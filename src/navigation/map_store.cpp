@@ -55,15 +55,6 @@ std::string jsonString(const std::string& text) {
   return out + "\"";
 }
 
-atlas::Relation relation(long long from, long long to, const PoseWithCovariance& relative, const std::string& source, double time) {
-  atlas::Relation r;
-  r.from = from;
-  r.to = to;
-  r.relative = relative;
-  r.source = source;
-  r.time = time;
-  return r;
-}
 
 }  // namespace
 
@@ -112,8 +103,8 @@ int AtlasMapStore::add(TriangleMesh sensor_frame_mesh, const PoseWithCovariance&
                          : PoseWithCovariance{sensor_estimate.pose, positiveDefinite(sensor_estimate.covariance)};
   const double time = options_.time;
   const auto ids = atlas_.addMaps(std::move(records), [&](const std::vector<long long>& ids) {
-    std::vector<atlas::Relation> relations{relation(from, ids[0], placed, "odometry", time)};
-    if (ids.size() > 1) relations.push_back(relation(ids[1], ids[0], {Pose::Identity(), Matrix6::Identity() * kCovarianceFloor}, "derived", time));
+    std::vector<atlas::Relation> relations{atlas::makeRelation(from, ids[0], placed, "odometry", time)};
+    if (ids.size() > 1) relations.push_back(atlas::makeRelation(ids[1], ids[0], {Pose::Identity(), Matrix6::Identity() * kCovarianceFloor}, "derived", time));
     return relations;
   });
   Entry e;
@@ -172,7 +163,7 @@ std::vector<int> AtlasMapStore::mapsCovering(double x, double y, double radius) 
 }
 
 long long AtlasMapStore::relate(int from, int to, const PoseWithCovariance& relative, const std::string& source) {
-  const long long id = atlas_.addRelation(relation(atlasId(from), atlasId(to), relative, source, options_.time));
+  const long long id = atlas_.addRelation(atlas::makeRelation(atlasId(from), atlasId(to), relative, source, options_.time));
   ++relations_;
   return id;
 }

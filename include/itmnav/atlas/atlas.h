@@ -66,6 +66,9 @@ struct Relation {
   std::optional<long long> superseded_by;
 };
 
+/// A new relation from `from` to `to` (to be added: no id, active).
+Relation makeRelation(long long from, long long to, const PoseWithCovariance& relative, std::string source, double time = 0);
+
 /// A map's pose in the site frame (the anchor's frame), derived through the chain.
 struct DerivedPose {
   long long map = 0, anchor = 0;
