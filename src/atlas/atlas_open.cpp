@@ -47,9 +47,19 @@ unsigned bigEndian(const unsigned char* p, int n) {
   return v;
 }
 
-/// Refuses a file that is no SQLite database, or one shorter than its header says (truncated),
-/// before SQLite touches it. A database with a non-empty write-ahead log beside it is not
-/// length-checked: after a crash mid-checkpoint the log, not the file, holds the tail.
+void refuseForeignOrNewer(const std::string& path, long long app, long long version) {
+  if (app != kApplicationId) throw FileError(path, "an SQLite database, but not an itmnav Atlas: refusing to touch it");
+  if (version > Atlas::kSchemaVersion) {
+    throw FileError(path, "an Atlas of schema version " + std::to_string(version) + ", newer than this itmnav's (" +
+                              std::to_string(Atlas::kSchemaVersion) + "): upgrade itmnav to open it");
+  }
+}
+
+/// Refuses a file that is no SQLite database, one shorter than its header says (truncated), a
+/// foreign SQLite database and one of a newer schema, from the header's bytes, before SQLite
+/// opens it (opening a WAL database creates files beside it). With a non-empty write-ahead log
+/// beside it the header may be stale (after a crash the log holds the tail): then SQLite reads
+/// it and the id and version are checked from there.
 void requireAtlasFile(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw FileError(path, "cannot open the Atlas (missing or unreadable; `itmnav atlas init` makes one)");
@@ -61,6 +71,7 @@ void requireAtlasFile(const std::string& path) {
   std::error_code ec;
   const auto wal = fs::file_size(path + "-wal", ec);
   if (!ec && wal > 0) return;
+  refuseForeignOrNewer(path, static_cast<long long>(bigEndian(head + 68, 4)), static_cast<long long>(bigEndian(head + 60, 4)));
   unsigned page_size = bigEndian(head + 16, 2);
   if (page_size == 1) page_size = 65536;
   const unsigned pages = bigEndian(head + 28, 4);
@@ -214,11 +225,7 @@ Atlas Atlas::open(const std::string& path, bool read_only) {
   } catch (const FileError&) {
     throw FileError(path, "not a readable itmnav Atlas (truncated or corrupt database)");
   }
-  if (app != kApplicationId) throw FileError(path, "an SQLite database, but not an itmnav Atlas: refusing to touch it");
-  if (version > kSchemaVersion) {
-    throw FileError(path, "an Atlas of schema version " + std::to_string(version) + ", newer than this itmnav's (" +
-                              std::to_string(kSchemaVersion) + "): upgrade itmnav to open it");
-  }
+  refuseForeignOrNewer(path, app, version);
   impl->configure(read_only);
   if (version < kSchemaVersion) {
     if (read_only) throw FileError(path, "an Atlas of an older schema (version " + std::to_string(version) + "): open it once for writing (e.g. `itmnav atlas check`) to upgrade it");

@@ -6,6 +6,7 @@ success, 130 interrupted.
 import base64
 import math
 import os
+import sqlite3
 import subprocess
 from dataclasses import dataclass, field
 from typing import Callable, List, Optional
@@ -239,6 +240,32 @@ def build_cases(root, itmnav):
     many_bands = base64.b64decode("SUkqAAgAAAAQAAABAwABAAAAPC0AAAEBAwABAAAAHgAAAAIBAwABAAAAIAAAAAMBAwABAAAACAAAAAYBAwABAAAAAQAAABEBBAABAAAAhgEAABUBAwABAAAAbmtub3duIGZpZWxkHgAAABcBBAABAAAAPRpJSSoACAAAABAAAAEDAAEAAAA8AAAAAQEDAAEAAAAeAAAAAgEDAAEAAAAgAAAAAwEDAAEAAAAIAAAABgEDAAEAAAABAAAAEQEEAAEAAACGAQAAFQEDAAEAAAABAAAAFgEDAAEAAAAeAAAAFwEEAAEAAAA9GgAAHAEDAAEAAAABAAAAPQEDAAEAAAABAAAAUwEDAAEAAAADAAAADoMMAAMAAAAmAQAAgoQMAAYAAAA+AQAAgKQCAFcAAADOAAAAgaQCABgAAABuAQAAAAAAADxHREFMTWV0YWRhdGE+CiAgPEl0ZW0gbmFtZT0iSVRNTkFWX1dPAAAcAQMAAQAAAAEAAAA9AQMAAQAAAAEAAABTAQMAAQAAAAMAAAAOgwwAA/7//9kBcHwZ4EwtcHg8FGz7VzCDkZHM9E83m+jylvUYxLLWGTtZxv0ETk5hPUXPKSA4f4ZcLK5SL7tLc1uKqMXgMV0+M0iw+qYoLDccLpzYNljojGik/gaPKWTTWfK8NJvKtvbFacp1fvsajl+s9zT9tGO4/lN7a+5+5EKuO66dVNi+edls1WRlOKezDLxyDgdcUkxEX0lEIj4zZjSHZMU3NmMyNjlm")
     case("fuzz: a GeoTIFF of 27,502 bands", ["info", "@bands.tif"], 1, ["bands.tif", "bands"], {"bands.tif": many_bands})
     case("fuzz: a GeoTIFF of 27,502 bands as a DEM", ["terrain", "--dem", "@bands.tif", "--out", "@w_bands"], 1, ["bands.tif", "bands"])
+    # ---- Atlas files that are not what they claim: refused, named, untouched
+    fixture("atlas", "init", p("A.db"))
+    fixture("atlas", "add", p("A.db"), p("good.csv"), "--kind", "scan")
+    fixture("atlas", "add", p("A.db"), p("good.ply"), "--kind", "itm")
+    with open(p("A.db"), "rb") as f:
+        atlas_bytes = f.read()
+    foreign, newer = p("foreign.db"), p("newer.db")
+    con = sqlite3.connect(foreign)
+    con.execute("CREATE TABLE notes(text)")
+    con.commit()
+    con.close()
+    hf.write(newer, atlas_bytes)
+    con = sqlite3.connect(newer)
+    con.execute("PRAGMA user_version = 99")
+    con.commit()
+    con.close()
+    for verb in (["show"], ["pose", "2"], ["add", "@good.csv", "--kind", "scan"]):
+        case(f"atlas {verb[0]}: a truncated database", ["atlas", verb[0], "@cut.db"] + verb[1:], 1, ["cut.db", "truncated"],
+             {"cut.db": atlas_bytes[:len(atlas_bytes) // 2]})
+        case(f"atlas {verb[0]}: a foreign SQLite file", ["atlas", verb[0], "@foreign.db"] + verb[1:], 1, ["foreign.db", "not an itmnav Atlas"])
+        case(f"atlas {verb[0]}: a newer schema", ["atlas", verb[0], "@newer.db"] + verb[1:], 1, ["newer.db", "schema version 99"])
+    case("mission --atlas: a foreign SQLite file", ["mission", "--world", "@W", "--from", "5,5", "--to", "8,5", "--out", "@m_foreign",
+                                                   "--atlas", "@foreign.db"], 1, ["foreign.db", "not an itmnav Atlas"],
+         may_change=["m_foreign"])
+    case("atlas relate: a covariance of NaN", ["atlas", "relate", "@A.db", "1", "2", "--pose", "0,0,0,0,0,0", "--cov", "nan",
+                                              "--source", "icp"], 2, ["--cov"])
     # ---- a good run still works, and a re-run replaces the whole folder
     case("mesh: the good scan", ["mesh", "@good.csv", "--out", "@ok.ply"], 0, [], may_change=["ok.ply"])
 

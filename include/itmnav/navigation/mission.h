@@ -43,7 +43,7 @@ struct MissionOptions {
   double drift_margin_m = 0.1;
   /// Polled before each leg; when it returns true the mission ends as `interrupted`.
   std::function<bool()> stop_requested;
-  /// Keep each leg's scan in its Leg until `on_leg` has seen it (an Atlas recorder), then drop it.
+  /// Keep each leg's scan in its Leg until `on_leg` has seen it, then drop it (the map store keeps its own).
   bool keep_scans = false;
   bool keep_itms = true;                    ///< keep each leg's map (sensor frame + pose) in the result
 
