@@ -2,8 +2,8 @@
 // maps" on 10,000 maps and 30,000 relations. Goals: <= 1 ms and <= 10 ms. One thread (SQLite
 // and the search are single-threaded). Prints medians over the runs: the queries in a process
 // that keeps the Atlas open (warm), the first chain on a fresh connection (which reads every
-// relation), the chain right after a new relation (the graph is updated in place), and the wall
-// time of the commands a user types (`itmnav atlas chain`, `itmnav atlas query --covering`),
+// pair's cost from the pair_edges index, then only the chain's own relations), the chain right
+// after a new relation (the graph is updated in place), and the wall time of the commands a user types (`itmnav atlas chain`, `itmnav atlas query --covering`),
 // beside `itmnav --version` (the process start they all pay).
 //
 // Usage: bench_atlas [--maps N] [--relations M] [--queries Q]
@@ -80,12 +80,17 @@ int main(int argc, char** argv) {
     found += db.mapsCovering(x, y).size();
     covering_ms.push_back(msSince(t));
   }
-  std::vector<double> cold_ms;
-  for (int k = 0; k < 5; ++k) {
-    const auto t_cold = Clock::now();
+  std::vector<double> cold_ms, cold_longest_ms;
+  for (int k = 0; k < 7; ++k) {
+    const long long a = ids[pick(rng)], b = ids[pick(rng)];
+    auto t_cold = Clock::now();
     const atlas::Atlas fresh = atlas::Atlas::open(path, true);
-    fresh.chain(ids.front(), ids.back());
+    fresh.chain(a, b);
     cold_ms.push_back(msSince(t_cold));
+    t_cold = Clock::now();
+    const atlas::Atlas again = atlas::Atlas::open(path, true);
+    again.chain(ids.front(), ids.back());
+    cold_longest_ms.push_back(msSince(t_cold));
   }
   db.chain(ids.front(), ids.back());
   for (int q = 0; q < n_queries; ++q) {
@@ -114,7 +119,9 @@ int main(int argc, char** argv) {
   std::printf("chain between two maps: median %.3f ms (goal 10 ms) over %d random pairs, Atlas kept open\n", median(chain_ms), n_queries);
   std::printf("chain right after a new relation: median %.3f ms over %zu writes (the graph updated in place)\n", median(after_write_ms),
               after_write_ms.size());
-  std::printf("first chain on a fresh connection (open + read every relation + search): median %.1f ms of 5\n", median(cold_ms));
+  std::printf("first chain on a fresh connection (open + load the graph + search + read the chain's relations): median %.1f ms "
+              "(random pairs), %.1f ms (the first map to the last), 7 each\n",
+              median(cold_ms), median(cold_longest_ms));
 #ifdef ITMNAV_CLI
   auto wall = [](const std::string& command) {
     std::vector<double> ms;

@@ -56,6 +56,11 @@ struct Atlas::Impl {
     std::string blob(int c) const;
     /// The column's bytes in place (valid until the next step).
     std::pair<const char*, std::size_t> blobView(int c) const;
+    /// Ready to run again with new bindings.
+    void reset() {
+      sqlite3_reset(st_);
+      sqlite3_clear_bindings(st_);
+    }
 
    private:
     Statement& check(int rc);
@@ -78,6 +83,10 @@ struct Atlas::Impl {
   int pragmaInt(const char* sql) const;
   void configure(bool read_only);
   void migrate();
+  void fillRelationCosts() const;  ///< schema 1 -> 2
+  /// Remakes pair_edges' row of a < b from the pair's active relations (inside the caller's
+  /// transaction): fused, or gone when none is active.
+  void refreshPairEdge(long long a, long long b) const;
   bool mapExists(long long id) const;
 
   // Rows.
@@ -101,6 +110,17 @@ struct Atlas::Impl {
     long long data_version = -1;     ///< PRAGMA data_version when it was built (others' commits)
   };
   mutable std::unordered_map<std::string, CachedGraph> graphs;
+  /// The default policy's graph, from pair_edges.
+  const RelationGraph& fusedGraph(CachedGraph& g, long long revision) const;
+  /// A relation's pose and covariance, as stored (from_map -> to_map).
+  PoseWithCovariance storedRelation(long long id) const;
+  mutable std::unique_ptr<Statement> relation_by_id;  ///< prepared once
+  /// Relations read for chains, by id (a stored pose and covariance never change).
+  mutable std::unordered_map<long long, PoseWithCovariance> relation_cache;
+  /// A pair edge's relation (a -> b), by pair_edges id; entries of changed pairs are dropped.
+  PoseWithCovariance storedPairEdge(long long id) const;
+  mutable std::unique_ptr<Statement> pair_edge_by_id;
+  mutable std::unordered_map<long long, PoseWithCovariance> pair_edge_cache;
   long long statusRevision() const;
   void bumpStatusRevision() const;  ///< inside the caller's transaction
 };

@@ -37,7 +37,18 @@ const char* const kMigrations[] = {
     "ALTER TABLE maps ADD COLUMN footprint BLOB;"
     "CREATE INDEX maps_kind_time ON maps(kind, time);"
     "CREATE INDEX maps_sensor_time ON maps(sensor, time);"
-    "INSERT OR IGNORE INTO settings(key, value) VALUES ('relation_status_revision', '0');",
+    "INSERT OR IGNORE INTO settings(key, value) VALUES ('relation_status_revision', '0');"
+    // Each relation's cost in the chain search (edgeCost of its covariance, filled in below for
+    // older rows), and an index that holds all the search needs: a graph loads without reading
+    // a single pose.
+    "ALTER TABLE relations ADD COLUMN cost REAL;"
+    "CREATE INDEX relations_graph ON relations(status, from_map, to_map, cost, id);"
+    // The default policy's edge of every linked pair (a < b): its active relations fused, kept
+    // up to date in the transaction that changes them, so that a graph of the whole site loads
+    // from this index alone and a chain reads only its own edges.
+    "CREATE TABLE pair_edges(id INTEGER PRIMARY KEY, a INTEGER NOT NULL REFERENCES maps(id), b INTEGER NOT NULL REFERENCES maps(id),"
+    " pose BLOB NOT NULL, covariance BLOB NOT NULL, cost REAL NOT NULL, relations INTEGER NOT NULL, UNIQUE(a, b), CHECK(a < b));"
+    "CREATE INDEX pair_edges_graph ON pair_edges(a, b, cost, id);",
 };
 static_assert(sizeof(kMigrations) / sizeof(kMigrations[0]) == Atlas::kSchemaVersion);
 
@@ -164,8 +175,34 @@ void Atlas::Impl::migrate() {
   for (int v = version; v < kSchemaVersion; ++v) {
     Transaction t(*this);
     exec(kMigrations[v], "cannot upgrade the schema from version " + std::to_string(v));
+    if (v == 1) {
+      fillRelationCosts();
+      Statement pairs(*this, "SELECT DISTINCT min(from_map, to_map), max(from_map, to_map) FROM relations WHERE status = 'active'");
+      std::vector<std::pair<long long, long long>> linked;
+      while (pairs.step()) linked.emplace_back(pairs.integer(0), pairs.integer(1));
+      for (const auto& [a, b] : linked) refreshPairEdge(a, b);
+    }
     exec(("PRAGMA user_version = " + std::to_string(v + 1)).c_str(), "cannot record the schema version");
     t.commit();
+  }
+}
+
+void Atlas::Impl::fillRelationCosts() const {
+  std::vector<std::pair<long long, double>> costs;
+  {
+    Statement s(*this, "SELECT id, covariance FROM relations WHERE cost IS NULL");
+    while (s.step()) {
+      const auto [bytes, size] = s.blobView(1);
+      if (size != 36 * sizeof(double)) throw FileError(path, "relation " + std::to_string(s.integer(0)) + ": a covariance of " + std::to_string(size) + " bytes, not 36 doubles");
+      Matrix6 c;
+      covarianceFromBlob(bytes, c);
+      costs.emplace_back(s.integer(0), edgeCost(c));
+    }
+  }
+  for (const auto& [id, cost] : costs) {
+    Statement u(*this, "UPDATE relations SET cost = ? WHERE id = ?");
+    u.bind(1, cost).bind(2, id);
+    u.run();
   }
 }
 

@@ -131,12 +131,14 @@ long long Atlas::Impl::insertRelation(const Relation& r) const {
   if (r.source.empty()) throw InvalidArgument("atlas: a relation needs a source (odometry, icp, operator, gps, ...)");
   if (!std::isfinite(r.time)) throw InvalidArgument("atlas: a relation's time must be finite");
   Statement s(*this,
-              "INSERT INTO relations(from_map, to_map, pose, covariance, source, time, fitness, inlier_rmse, status)"
-              " VALUES (?, ?, ?, ?, ?, ?, ?, ?, 'active')");
+              "INSERT INTO relations(from_map, to_map, pose, covariance, source, time, fitness, inlier_rmse, status, cost)"
+              " VALUES (?, ?, ?, ?, ?, ?, ?, ?, 'active', ?)");
   s.bind(1, r.from).bind(2, r.to).bindBlob(3, poseBlob(r.relative.pose)).bindBlob(4, covarianceBlob(r.relative.covariance));
-  s.bind(5, r.source).bind(6, r.time).bind(7, r.fitness).bind(8, r.inlier_rmse_m);
+  s.bind(5, r.source).bind(6, r.time).bind(7, r.fitness).bind(8, r.inlier_rmse_m).bind(9, edgeCost(r.relative.covariance));
   s.run();
-  return sqlite3_last_insert_rowid(db);
+  const long long id = sqlite3_last_insert_rowid(db);
+  refreshPairEdge(std::min(r.from, r.to), std::max(r.from, r.to));
+  return id;
 }
 
 long long Atlas::Impl::statusRevision() const {
@@ -150,37 +152,94 @@ void Atlas::Impl::bumpStatusRevision() const {
        "cannot record a relation's change of status");
 }
 
+void Atlas::Impl::refreshPairEdge(long long a, long long b) const {
+  std::vector<Candidate> candidates;
+  // The pair's relations through relations_from / relations_to (a status term in the WHERE
+  // would send SQLite to relations_graph and a scan of every active relation).
+  for (const Relation& r : selectRelations("WHERE (from_map = ?1 AND to_map = ?2) OR (from_map = ?2 AND to_map = ?1)", {a, b}))
+    if (r.status == RelationStatus::active) candidates.push_back({r.from == a ? r.relative : inverse(r.relative), r.source, r.time, r.id});
+  if (candidates.empty()) {
+    Statement d(*this, "DELETE FROM pair_edges WHERE a = ? AND b = ?");
+    d.bind(1, a).bind(2, b);
+    d.run();
+    return;
+  }
+  const PoseWithCovariance edge = selectRelation(candidates, RelationPolicy{});
+  Statement u(*this,
+              "INSERT INTO pair_edges(a, b, pose, covariance, cost, relations) VALUES (?, ?, ?, ?, ?, ?) ON CONFLICT(a, b) DO UPDATE SET "
+              "pose = excluded.pose, covariance = excluded.covariance, cost = excluded.cost, relations = excluded.relations");
+  u.bind(1, a).bind(2, b).bindBlob(3, poseBlob(edge.pose)).bindBlob(4, covarianceBlob(edge.covariance));
+  u.bind(5, edgeCost(edge.covariance)).bind(6, static_cast<long long>(candidates.size()));
+  u.run();
+}
+
+PoseWithCovariance Atlas::Impl::storedPairEdge(long long id) const {
+  const auto cached = pair_edge_cache.find(id);
+  if (cached != pair_edge_cache.end()) return cached->second;
+  if (!pair_edge_by_id) pair_edge_by_id = std::make_unique<Statement>(*this, "SELECT id, a, b, pose, covariance FROM pair_edges WHERE id = ?");
+  Statement& s = *pair_edge_by_id;
+  s.reset();
+  s.bind(1, id);
+  if (!s.step()) throw FileError(path, "a pair edge (" + std::to_string(id) + ") vanished while a chain was read");
+  PoseWithCovariance r;
+  readRelative(*this, s, id, r);
+  s.reset();
+  pair_edge_cache.emplace(id, r);
+  return r;
+}
+
 const RelationGraph& Atlas::Impl::graph(const RelationPolicy& policy) const {
   CachedGraph& g = graphs[policy.name()];
   const long long revision = statusRevision();
+  if (policy.prefer.empty() && !policy.newest) return fusedGraph(g, revision);
   const std::string select = std::string("SELECT ") + kRelationColumns + " FROM relations WHERE status = 'active'";
-  if (!g.graph || revision != g.status_revision) {  // built from every active relation
-    // First the pairs with more than one relation (ids only); then one pass over the rows: a
-    // pair's only relation becomes its edge at once, the others wait for their pair's fusion.
-    // Only the graph and those pairs' relations are ever in memory at once.
-    std::unordered_map<PairKey, int, PairHash> count;
-    {
-      Statement ids(*this, "SELECT min(from_map, to_map), max(from_map, to_map) FROM relations WHERE status = 'active'");
-      while (ids.step()) ++count[{ids.integer(0), ids.integer(1)}];
-    }
-    std::unordered_map<PairKey, std::vector<Candidate>, PairHash> several;
-    std::vector<PairKey> several_order;
-    g.last_relation = 0;
-    g.graph = std::make_unique<RelationGraph>(std::vector<GraphEdge>{});
-    Statement s(*this, (select + " ORDER BY id").c_str());
+  // A pair's relations: one is its edge by key (whatever the policy, its relation is the one);
+  // several are selected or fused by the policy and the edge holds the result.
+  auto remake = [&](long long a, long long b) {
+    // Two index lookups (relations_graph), not a scan: an OR of the two orientations would not use it.
+    Statement s(*this, (select + " AND from_map = ?1 AND to_map = ?2 UNION ALL " + select + " AND from_map = ?2 AND to_map = ?1 ORDER BY id").c_str());
+    s.bind(1, a).bind(2, b);
+    std::vector<Candidate> candidates;
+    PairKey pair, stored;  // the relation's own orientation and cost: the key fetches it as stored
+    double stored_cost = 0;
     while (s.step()) {
-      PairKey pair;
-      Candidate c = candidateFrom(*this, s, pair);
-      g.last_relation = std::max(g.last_relation, c.id);
-      if (count[pair] == 1) {
-        g.graph->setEdge({pair.first, pair.second, selectRelation({c}, policy)});
-        continue;
-      }
-      auto& list = several[pair];
-      if (list.empty()) several_order.push_back(pair);
-      list.push_back(std::move(c));
+      stored = {s.integer(1), s.integer(2)};
+      PoseWithCovariance raw;
+      readRelative(*this, s, s.integer(0), raw);
+      stored_cost = edgeCost(raw.covariance);  // as the cost column holds it
+      candidates.push_back(candidateFrom(*this, s, pair));
+      g.last_relation = std::max(g.last_relation, candidates.back().id);
     }
-    for (const PairKey& pair : several_order) g.graph->setEdge({pair.first, pair.second, selectRelation(several[pair], policy)});
+    if (candidates.size() == 1)
+      g.graph->setEdgeByKey(stored.first, stored.second, stored_cost, candidates[0].id);
+    else if (!candidates.empty())
+      g.graph->setEdge({a, b, selectRelation(candidates, policy)});
+  };
+  if (!g.graph || revision != g.status_revision) {  // built from every active relation
+    // From the relations_graph index alone (no pose is read): pairs of one relation become edges
+    // by key at once; pairs of several are remade from their relations.
+    g.last_relation = 0;
+    g.graph = std::make_unique<RelationGraph>();
+    Statement ids(*this, "SELECT from_map, to_map, cost, id FROM relations INDEXED BY relations_graph WHERE status = 'active'");
+    struct Row {
+      long long from, to;
+      double cost;
+      long long id;
+    };
+    std::vector<Row> rows;
+    std::unordered_map<PairKey, int, PairHash> count;
+    while (ids.step()) {
+      rows.push_back({ids.integer(0), ids.integer(1), ids.real(2), ids.integer(3)});
+      ++count[{std::min(rows.back().from, rows.back().to), std::max(rows.back().from, rows.back().to)}];
+    }
+    std::sort(rows.begin(), rows.end(), [](const Row& x, const Row& y) { return x.id < y.id; });  // a deterministic edge order
+    for (const Row& r : rows) {
+      g.last_relation = std::max(g.last_relation, r.id);
+      const PairKey pair{std::min(r.from, r.to), std::max(r.from, r.to)};
+      int& n = count[pair];
+      if (n == 1) g.graph->setEdgeByKey(r.from, r.to, r.cost, r.id);
+      else if (n > 1) remake(pair.first, pair.second), n = 0;  // once per pair
+    }
     g.status_revision = revision;
     return *g.graph;
   }
@@ -192,18 +251,48 @@ const RelationGraph& Atlas::Impl::graph(const RelationPolicy& policy) const {
   while (fresh.step()) touched.emplace_back(fresh.integer(0), fresh.integer(1));
   std::sort(touched.begin(), touched.end());
   touched.erase(std::unique(touched.begin(), touched.end()), touched.end());
-  for (const auto& [a, b] : touched) {
-    Statement s(*this, (select + " AND ((from_map = ?1 AND to_map = ?2) OR (from_map = ?2 AND to_map = ?1)) ORDER BY id").c_str());
-    s.bind(1, a).bind(2, b);
-    std::vector<Candidate> candidates;
-    PairKey pair;
-    while (s.step()) {
-      candidates.push_back(candidateFrom(*this, s, pair));
-      g.last_relation = std::max(g.last_relation, candidates.back().id);
-    }
-    if (!candidates.empty()) g.graph->setEdge({a, b, selectRelation(candidates, policy)});
-  }
+  for (const auto& [a, b] : touched) remake(a, b);
   return *g.graph;
+}
+
+const RelationGraph& Atlas::Impl::fusedGraph(CachedGraph& g, long long revision) const {
+  auto edgeOf = [&](Statement& s) { g.graph->setEdgeByKey(s.integer(0), s.integer(1), s.real(2), s.integer(3)); };
+  Statement newest(*this, "SELECT max(id) FROM relations");
+  newest.step();
+  const long long last = newest.isNull(0) ? 0 : newest.integer(0);
+  if (!g.graph || revision != g.status_revision) {  // the whole site, from the pair_edges_graph index alone
+    g.graph = std::make_unique<RelationGraph>();
+    pair_edge_cache.clear();
+    Statement s(*this, "SELECT a, b, cost, id FROM pair_edges INDEXED BY pair_edges_graph");
+    while (s.step()) edgeOf(s);
+    g.status_revision = revision;
+  } else if (last != g.last_relation) {  // the pairs that new relations touched
+    Statement fresh(*this,
+                    "SELECT a, b, cost, id FROM pair_edges WHERE (a, b) IN (SELECT min(from_map, to_map), max(from_map, to_map) FROM "
+                    "relations WHERE id > ?)");
+    fresh.bind(1, g.last_relation);
+    while (fresh.step()) {
+      pair_edge_cache.erase(fresh.integer(3));
+      edgeOf(fresh);
+    }
+  }
+  g.last_relation = last;
+  return *g.graph;
+}
+
+PoseWithCovariance Atlas::Impl::storedRelation(long long id) const {
+  const auto cached = relation_cache.find(id);
+  if (cached != relation_cache.end()) return cached->second;
+  if (!relation_by_id) relation_by_id = std::make_unique<Statement>(*this, "SELECT id, from_map, to_map, pose, covariance FROM relations WHERE id = ?");
+  Statement& s = *relation_by_id;
+  s.reset();
+  s.bind(1, id);
+  if (!s.step()) throw FileError(path, "relation " + std::to_string(id) + " vanished while a chain was read");
+  PoseWithCovariance r;
+  readRelative(*this, s, id, r);
+  s.reset();
+  relation_cache.emplace(id, r);
+  return r;
 }
 
 long long Atlas::addRelation(Relation r) {
@@ -227,6 +316,8 @@ void Atlas::disableRelation(long long id) {
   s.bind(1, id);
   s.run();
   if (sqlite3_changes(impl_->db) != 1) throw InvalidArgument(impl_->path + ": no active relation " + std::to_string(id));
+  const Relation r = impl_->selectRelations("WHERE id = ?1", {id}).front();
+  impl_->refreshPairEdge(std::min(r.from, r.to), std::max(r.from, r.to));
   impl_->bumpStatusRevision();
   t.commit();
 }
@@ -240,6 +331,8 @@ long long Atlas::supersedeRelation(long long old_id, Relation replacement) {
   Impl::Statement s(*impl_, "UPDATE relations SET status = 'superseded', superseded_by = ? WHERE id = ?");
   s.bind(1, id).bind(2, old_id);
   s.run();
+  const Relation old = impl_->selectRelations("WHERE id = ?1", {old_id}).front();
+  impl_->refreshPairEdge(std::min(old.from, old.to), std::max(old.from, old.to));
   impl_->bumpStatusRevision();
   t.commit();
   return id;
@@ -255,7 +348,11 @@ std::optional<PoseWithCovariance> Atlas::bestRelation(long long a, long long b, 
   return selectRelation(candidates, policy);
 }
 
-std::optional<Chain> Atlas::chain(long long a, long long b, const RelationPolicy& policy) const { return impl_->graph(policy).chain(a, b); }
+std::optional<Chain> Atlas::chain(long long a, long long b, const RelationPolicy& policy) const {
+  const RelationGraph& graph = impl_->graph(policy);
+  if (policy.prefer.empty() && !policy.newest) return graph.chain(a, b, [this](long long id) { return impl_->storedPairEdge(id); });
+  return graph.chain(a, b, [this](long long id) { return impl_->storedRelation(id); });
+}
 
 long long Atlas::anchor() const {
   {

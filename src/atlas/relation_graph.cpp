@@ -96,26 +96,50 @@ int RelationGraph::addNode(long long map) {
 }
 
 void RelationGraph::setEdge(const GraphEdge& e) {
-  if (e.from == e.to) throw InvalidArgument("relation graph: an edge links two different maps");
-  const GraphEdge oriented = e.from < e.to ? e : GraphEdge{e.to, e.from, inverse(e.relation)};
-  const double cost = edgeCost(oriented.relation.covariance, rotation_weight_m2_);
-  const int a = addNode(oriented.from), b = addNode(oriented.to);
-  auto& row = edge_of_pair_[oriented.from];
-  const auto found = row.find(oriented.to);
-  if (found != row.end()) {  // replaced: both directions' steps carry the new cost
-    edges_[found->second] = oriented;
-    for (Step& s : adjacent_[a]) if (s.edge == found->second) s.cost = cost;
-    for (Step& s : adjacent_[b]) if (s.edge == found->second) s.cost = cost;
+  const auto found = edge_of_pair_.find(std::min(e.from, e.to));
+  if (found != edge_of_pair_.end()) {
+    const auto it = found->second.find(std::max(e.from, e.to));
+    if (it != found->second.end() && edges_[it->second].key < 0) {  // its storage is reused
+      stored_[static_cast<std::size_t>(-1 - edges_[it->second].key)] = e.relation;
+      put(e.from, e.to, edgeCost(e.relation.covariance, rotation_weight_m2_), edges_[it->second].key);
+      return;
+    }
+  }
+  stored_.push_back(e.relation);
+  put(e.from, e.to, edgeCost(e.relation.covariance, rotation_weight_m2_), -static_cast<long long>(stored_.size()));
+}
+
+void RelationGraph::setEdgeByKey(long long from, long long to, double cost, long long key) {
+  if (key < 0) throw InvalidArgument("relation graph: an edge's key is >= 0");
+  put(from, to, cost, key);
+}
+
+void RelationGraph::put(long long from, long long to, double cost, long long key) {
+  if (from == to) throw InvalidArgument("relation graph: an edge links two different maps");
+  const int a = addNode(from), b = addNode(to);
+  auto& row = edge_of_pair_[std::min(from, to)];
+  const auto found = row.find(std::max(from, to));
+  if (found != row.end()) {  // replaced: both directions' steps carry the new cost and orientation
+    const int k = found->second;
+    const int old_a = node(edges_[static_cast<std::size_t>(k)].from);
+    edges_[static_cast<std::size_t>(k)] = {from, to, key};
+    for (int n : {a, b})
+      for (Step& s : adjacent_[static_cast<std::size_t>(n)])
+        if (s.edge == k) {
+          s.cost = cost;
+          if (old_a != a) s.forward = !s.forward;
+        }
     return;
   }
   const int k = static_cast<int>(edges_.size());
-  edges_.push_back(oriented);
-  row.emplace(oriented.to, k);
-  adjacent_[a].push_back({b, k, true, cost});
-  adjacent_[b].push_back({a, k, false, cost});
+  edges_.push_back({from, to, key});
+  row.emplace(std::max(from, to), k);
+  adjacent_[static_cast<std::size_t>(a)].push_back({b, k, true, cost});
+  adjacent_[static_cast<std::size_t>(b)].push_back({a, k, false, cost});
 }
 
-std::optional<Chain> RelationGraph::chain(long long from, long long to) const {
+std::optional<Chain> RelationGraph::chain(long long from, long long to,
+                                          const std::function<PoseWithCovariance(long long key)>& relation_of) const {
   if (from == to) return Chain{{from}, {Pose::Identity(), Matrix6::Zero()}, 0};
   const int source = node(from), target = node(to);
   if (source < 0 || target < 0) return std::nullopt;
@@ -150,8 +174,10 @@ std::optional<Chain> RelationGraph::chain(long long from, long long to) const {
   chain.maps.push_back(from);
   chain.relation = {Pose::Identity(), Matrix6::Zero()};
   for (auto it = steps.rbegin(); it != steps.rend(); ++it) {
-    const GraphEdge& e = edges_[(*it)->edge];
-    chain.relation = compose(chain.relation, (*it)->forward ? e.relation : inverse(e.relation));
+    const Edge& e = edges_[static_cast<std::size_t>((*it)->edge)];
+    if (e.key >= 0 && !relation_of) throw InvalidArgument("relation graph: an edge set by key needs relation_of");
+    const PoseWithCovariance relation = e.key < 0 ? stored_[static_cast<std::size_t>(-1 - e.key)] : relation_of(e.key);
+    chain.relation = compose(chain.relation, (*it)->forward ? relation : inverse(relation));
     chain.maps.push_back(map_of_node_[(*it)->next]);
   }
   return chain;

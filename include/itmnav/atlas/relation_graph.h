@@ -7,6 +7,7 @@
 // rotation: T = T_AB exp(e), e ~ N(0, C)).
 #pragma once
 
+#include <functional>
 #include <optional>
 #include <string>
 #include <unordered_map>
@@ -68,16 +69,24 @@ struct Chain {
 /// least-uncertain chain a shortest path.
 double edgeCost(const Matrix6& covariance, double rotation_weight_m2 = 1.0);
 
-/// The relation graph, indexed once for repeated chain searches.
+/// The relation graph, indexed once for repeated chain searches. An edge either holds its
+/// relation (setEdge) or only its cost and a key by which the caller fetches the relation when a
+/// chain passes through it (setEdgeByKey): a graph of a site's every relation then fits in a few
+/// bytes per edge, and only a chain's own relations are ever read.
 class RelationGraph {
  public:
-  explicit RelationGraph(std::vector<GraphEdge> edges, double rotation_weight_m2 = 1.0);
+  explicit RelationGraph(std::vector<GraphEdge> edges = {}, double rotation_weight_m2 = 1.0);
   /// Adds the edge between e.from and e.to, or replaces the one there (whichever way it was
   /// stored): a new or improved relation, without rebuilding the graph.
   void setEdge(const GraphEdge& e);
+  /// The same for an edge known by its cost (edgeCost of its covariance) and a key >= 0; the
+  /// relation from `from` to `to` is asked of `relation_of(key)` when a chain uses it.
+  void setEdgeByKey(long long from, long long to, double cost, long long key);
   /// Dijkstra over the edges (each usable both ways: backwards as the inverse relation) from map
   /// `from` to map `to`. Empty when they are not linked. Deterministic for a given edge order.
-  std::optional<Chain> chain(long long from, long long to) const;
+  /// `relation_of` fetches the relations of edges set by key (needed only when there are any).
+  std::optional<Chain> chain(long long from, long long to,
+                             const std::function<PoseWithCovariance(long long key)>& relation_of = {}) const;
   std::size_t edgeCount() const { return edges_.size(); }
 
  private:
@@ -87,7 +96,12 @@ class RelationGraph {
     bool forward;
     double cost;
   };
-  std::vector<GraphEdge> edges_;
+  struct Edge {
+    long long from, to;  ///< as its relation is oriented
+    long long key;       ///< the caller's key, or -1 - (index into stored_)
+  };
+  std::vector<Edge> edges_;
+  std::vector<PoseWithCovariance> stored_;
   double rotation_weight_m2_;
   std::vector<long long> map_of_node_;
   std::vector<std::vector<Step>> adjacent_;
@@ -95,6 +109,7 @@ class RelationGraph {
   std::unordered_map<long long, std::unordered_map<long long, int>> edge_of_pair_;  ///< smaller id -> larger -> edge
   int node(long long map) const;
   int addNode(long long map);
+  void put(long long from, long long to, double cost, long long key);
 };
 
 /// One search on a graph built for it (RelationGraph for many).
