@@ -60,6 +60,12 @@ TEST(AtlasCli, EveryVerbAnswersInJson) {
   ASSERT_EQ(runCli("atlas query " + db + " --time-max 0", &out), 0) << out;
   EXPECT_EQ(lastJson(out)["maps"].size(), 2u);
   ASSERT_EQ(runCli("atlas relate " + db + " 1 2 --pose 3,0,0,0,0,90 --cov 1 --source operator", &out), 0) << out;
+  ASSERT_EQ(runCli("atlas relate " + db + " 2 1 --pose 0,3,0,0,0,-90 --cov 1 --source icp --fitness 0.9 --inlier-rmse 0.02 --time 5", &out), 0) << out;
+  EXPECT_EQ(lastJson(out)["fitness"], 0.9);
+  EXPECT_EQ(lastJson(out)["time"], 5.0);
+  ASSERT_EQ(runCli("atlas query " + db + " --linked-to 1", &out), 0) << out;
+  EXPECT_EQ(lastJson(out)["maps"].size(), 1u);
+  EXPECT_EQ(lastJson(out)["maps"][0]["id"], 2);
   ASSERT_EQ(runCli("atlas pose " + db + " 2 --prefer operator", &out), 0) << out;
   EXPECT_NEAR(lastJson(out)["pose"]["xyz"][0].get<double>(), 3, 1e-9);
   EXPECT_EQ(lastJson(out)["policy"], "prefer=operator;fuse");

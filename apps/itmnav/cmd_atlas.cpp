@@ -163,7 +163,8 @@ void addAtlasCommand(CLI::App& app, const GlobalOptions&) {
   struct Args {
     std::string db, file, kind, sensor, pose, cov, source, path_json, covering, out, metadata = "{}", prefer, select = "fuse";
     long long a = 0, b = 0;
-    double time = 0, within = 0, time_min = -1e300, time_max = 1e300;
+    double time = 0, within = 0, time_min = -1e300, time_max = 1e300, fitness = 0, inlier_rmse = 0;
+    long long linked_to = 0;
     bool by_reference = false;
   };
   auto a = std::make_shared<Args>();
@@ -215,7 +216,9 @@ void addAtlasCommand(CLI::App& app, const GlobalOptions&) {
   relate->add_option("--cov", a->cov, "One variance for all six axes, six (diagonal) or 36 numbers; m^2 and rad^2")->required();
   relate->add_option("--source", a->source, "odometry, icp, operator, gps or another word")->required();
   auto* relate_time = relate->add_option("--time", a->time, "Time of the estimate, seconds (default: now, Unix time)")->check(finiteIn(-1e12, 1e12));
-  relate->callback([a, relate_time] {
+  auto* fitness = relate->add_option("--fitness", a->fitness, "Scan matching's share of points with a correspondence, 0..1")->check(finiteIn(0, 1));
+  auto* rmse = relate->add_option("--inlier-rmse", a->inlier_rmse, "Scan matching's inlier RMSE, metres")->check(finiteIn(0, 1e6));
+  relate->callback([a, relate_time, fitness, rmse] {
     atlas::Atlas db = atlas::Atlas::open(a->db);
     atlas::Relation r;
     r.from = a->a;
@@ -223,6 +226,8 @@ void addAtlasCommand(CLI::App& app, const GlobalOptions&) {
     r.relative = {parseSixDof(a->pose, "--pose"), parseCovariance(a->cov)};
     r.source = a->source;
     r.time = relate_time->count() ? a->time : static_cast<double>(std::time(nullptr));
+    if (fitness->count()) r.fitness = a->fitness;
+    if (rmse->count()) r.inlier_rmse_m = a->inlier_rmse;
     const long long id = db.addRelation(r);
     for (const auto& stored : db.relations(a->a, a->b))
       if (stored.id == id) print(relationJson(stored));
@@ -237,10 +242,12 @@ void addAtlasCommand(CLI::App& app, const GlobalOptions&) {
   auto* sensor = query->add_option("--sensor", a->sensor, "Maps from this sensor");
   auto* t0 = query->add_option("--time-min", a->time_min, "Maps acquired at or after this time, seconds")->check(finiteIn(-1e12, 1e12));
   auto* t1 = query->add_option("--time-max", a->time_max, "Maps acquired at or before this time, seconds")->check(finiteIn(-1e12, 1e12));
+  auto* linked = query->add_option("--linked-to", a->linked_to, "Maps linked to this map by an active relation (its neighbourhood)");
   covering->excludes(near);
-  query->callback([a, covering, near, kind, sensor, t0, t1] {
-    if (!covering->count() && !near->count() && !kind->count() && !sensor->count() && !t0->count() && !t1->count()) {
-      throw CLI::ValidationError("query", "expected --covering X,Y or --near-path PATH.json [--within M], and/or --kind K, --sensor S, --time-min T, --time-max T");
+  linked->excludes(covering)->excludes(near);
+  query->callback([a, covering, near, kind, sensor, t0, t1, linked] {
+    if (!covering->count() && !near->count() && !linked->count() && !kind->count() && !sensor->count() && !t0->count() && !t1->count()) {
+      throw CLI::ValidationError("query", "expected --covering X,Y, --near-path PATH.json [--within M] or --linked-to A, and/or --kind K, --sensor S, --time-min T, --time-max T");
     }
     const atlas::Atlas db = atlas::Atlas::open(a->db, true);
     std::vector<atlas::MapRecord> found;
@@ -249,9 +256,12 @@ void addAtlasCommand(CLI::App& app, const GlobalOptions&) {
       return (kind_filter.empty() || m.kind == kind_filter) && (sensor_filter.empty() || m.sensor == sensor_filter) &&
              m.time >= a->time_min && m.time <= a->time_max;
     };
-    if (covering->count() || near->count()) {
+    if (covering->count() || near->count() || linked->count()) {
       std::vector<long long> ids;
-      if (covering->count()) {
+      if (linked->count()) {
+        db.map(a->linked_to, false);  // it exists
+        ids = db.neighbours(a->linked_to);
+      } else if (covering->count()) {
         const auto xy = parseNumberList(a->covering, "--covering", 2, 2);
         ids = db.mapsCovering(xy[0], xy[1]);
       } else {
