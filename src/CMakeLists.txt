@@ -65,6 +65,12 @@ itmnav_module(atlas
   PUBLIC itmnav::core
   PRIVATE SQLite::SQLite3)
 
+# Scan matching: point-to-plane ICP over a nanoflann kd-tree.
+itmnav_module(registration
+  SOURCES registration/icp.cpp
+  PUBLIC itmnav::core
+  PRIVATE TBB::tbb)
+
 itmnav_module(navigation
   SOURCES navigation/path_follower.cpp navigation/segmentation.cpp navigation/map_store.cpp navigation/mission.cpp
   PUBLIC itmnav::core itmnav::terrain itmnav::planning itmnav::estimation itmnav::atlas
@@ -93,4 +99,4 @@ itmnav_module(experiments
 add_library(itmnav_all INTERFACE)
 add_library(itmnav::itmnav ALIAS itmnav_all)
 set_target_properties(itmnav_all PROPERTIES EXPORT_NAME itmnav)
-target_link_libraries(itmnav_all INTERFACE itmnav::experiments itmnav::atlas)
+target_link_libraries(itmnav_all INTERFACE itmnav::experiments itmnav::atlas itmnav::registration)

@@ -31,6 +31,7 @@ add_executable(itmnav_tests
   atlas_more_test.cpp
   atlas_cli_test.cpp
   atlas_reliability_test.cpp
+  registration_test.cpp
   estimation_odometry_test.cpp
 )
 target_link_libraries(itmnav_tests PRIVATE itmnav::itmnav GTest::gtest TBB::tbb SQLite::SQLite3)

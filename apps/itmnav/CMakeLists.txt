@@ -12,9 +12,10 @@ add_executable(itmnav
   cmd_plan.cpp
   cmd_mission.cpp
   cmd_atlas.cpp
+  cmd_register.cpp
   mission_output.cpp
   cmd_experiment_planning.cpp
   cmd_experiment_navigation.cpp
 )
-target_link_libraries(itmnav PRIVATE itmnav::itmnav CLI11::CLI11 yaml-cpp fmt::fmt)
+target_link_libraries(itmnav PRIVATE itmnav::itmnav CLI11::CLI11 yaml-cpp fmt::fmt TBB::tbb)
 itmnav_target_defaults(itmnav)

@@ -1,5 +1,7 @@
 #include "cli_util.h"
 
+#include "itmnav/core/geometry.h"
+
 #include "itmnav/core/errors.h"
 #include "itmnav/io/atomic_file.h"
 
@@ -43,6 +45,11 @@ std::vector<double> parseNumberList(const std::string& text, const std::string& 
                                          " comma-separated numbers, got '" + text + "'");
   }
   return values;
+}
+
+Pose parseSixDof(const std::string& text, const std::string& flag) {
+  const std::vector<double> v = parseNumberList(text, flag, 6, 6);
+  return makePose(Point(v[0], v[1], v[2]), v[5] * kDegree, v[4] * kDegree, v[3] * kDegree);
 }
 
 CLI::Validator finiteIn(double lo, double hi, bool open_lo, bool open_hi) {

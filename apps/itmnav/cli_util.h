@@ -9,6 +9,8 @@
 #include <string>
 #include <vector>
 
+#include "itmnav/core/types.h"
+
 namespace itmnav::cli {
 
 /// Options every subcommand sees.
@@ -22,6 +24,8 @@ std::vector<double> parseNumberList(const std::string& text, const std::string& 
 
 /// "X,Y[,Z]" as a point; a missing Z is NaN (the surface under X, Y).
 Eigen::Vector3d parsePoint(const std::string& text, const std::string& flag);
+/// "x,y,z,roll,pitch,yaw" in metres and degrees (yaw about z, then pitch, then roll).
+Pose parseSixDof(const std::string& text, const std::string& flag);
 
 /// A CLI11 check: a finite number in [lo, hi] (an open end when `open_lo` / `open_hi`).
 CLI::Validator finiteIn(double lo, double hi, bool open_lo = false, bool open_hi = false);

@@ -26,11 +26,6 @@ namespace {
 
 using nlohmann::json;
 
-/// "x,y,z,roll,pitch,yaw" in metres and degrees.
-Pose parseSixDof(const std::string& text, const std::string& flag) {
-  const std::vector<double> v = parseNumberList(text, flag, 6, 6);
-  return makePose(Point(v[0], v[1], v[2]), v[5] * kDegree, v[4] * kDegree, v[3] * kDegree);
-}
 
 /// One variance for all six axes, six for a diagonal, or all 36 (row-major, symmetric,
 /// positive definite): translation in m^2, rotation in rad^2.

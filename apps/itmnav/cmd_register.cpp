@@ -1,0 +1,135 @@
+// itmnav register SOURCE TARGET [--init x,y,z,roll,pitch,yaw] [--max-distance M] --out T.json:
+// point-to-plane ICP of SOURCE's points onto TARGET (paper §8 Kd-ICP). Each is a scan (in its
+// sensor's frame), a point cloud (PLY x, y, z) or an ITM (PLY with faces: its vertex normals).
+#include <fmt/core.h>
+#include <tbb/info.h>
+
+#include <chrono>
+#include <filesystem>
+
+#include "commands.h"
+#include "interrupts.h"
+#include "itmnav/core/errors.h"
+#include "itmnav/core/geometry.h"
+#include "itmnav/io/atomic_file.h"
+#include "itmnav/io/ply.h"
+#include "itmnav/io/scan_io.h"
+#include "itmnav/registration/icp.h"
+
+namespace itmnav::cli {
+namespace {
+
+struct Cloud {
+  std::vector<Point> points;
+  std::optional<registration::OrientedCloud> mesh;  ///< an ITM: its own normals
+  std::string kind;
+};
+
+Cloud readCloud(const std::string& file) {
+  Cloud c;
+  std::string ext = std::filesystem::path(file).extension().string();
+  for (auto& ch : ext) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
+  if (ext == ".ply") {
+    TriangleMesh m = io::readPly(file);
+    if (m.vertex_attributes.count("azimuth") || m.vertex_attributes.count("azimuth_rad")) {
+      // a scan stored as PLY: read as a scan below
+    } else {
+      c.points = m.vertices;
+      c.kind = m.triangles.empty() ? "cloud" : "itm";
+      if (!m.triangles.empty()) c.mesh = registration::meshCloud(m);
+      if (c.points.empty()) throw FileError(file, "no points to register");
+      return c;
+    }
+  }
+  const PolarScan scan = io::readScan(file);
+  c.kind = "scan";
+  c.points.reserve(scan.samples.size());
+  for (const auto& s : scan.samples) c.points.push_back(polarToCartesian(s));
+  if (c.points.empty()) throw FileError(file, "no points to register");
+  return c;
+}
+
+nlohmann::json matrixJson(const Eigen::MatrixXd& m) {
+  nlohmann::json rows = nlohmann::json::array();
+  for (Eigen::Index r = 0; r < m.rows(); ++r) {
+    nlohmann::json row = nlohmann::json::array();
+    for (Eigen::Index c = 0; c < m.cols(); ++c) row.push_back(m(r, c));
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+}  // namespace
+
+void addRegisterCommand(CLI::App& app, const GlobalOptions&) {
+  struct Args {
+    std::string source, target, init, out;
+    double max_distance = 0.5, voxel = 0.1, max_condition = 1e3;
+    int max_iterations = 30, neighbours = 12;
+  };
+  auto a = std::make_shared<Args>();
+  auto* cmd = app.add_subcommand("register", "Point-to-plane ICP: where SOURCE's frame lies in TARGET's, with a covariance and a degeneracy check");
+  cmd->add_option("SOURCE", a->source, "Scan, point cloud (PLY) or ITM (PLY with faces), in its own frame")->required()->check(CLI::ExistingFile);
+  cmd->add_option("TARGET", a->target, "Scan, point cloud or ITM, in its own frame")->required()->check(CLI::ExistingFile);
+  cmd->add_option("--init", a->init, "Initial guess of SOURCE's frame in TARGET's: x,y,z,roll,pitch,yaw (m, degrees); default identity");
+  cmd->add_option("--max-distance", a->max_distance, "Correspondences farther apart are never used (m, default 0.5)")->check(finiteIn(0, 1e3, true));
+  cmd->add_option("--max-iterations", a->max_iterations, "Iteration cap (default 30)")->check(wholeIn(1, 10000));
+  cmd->add_option("--voxel", a->voxel, "Source thinned to one point per voxel of this size (m, default 0.1; 0 keeps all)")->check(finiteIn(0, 100));
+  cmd->add_option("--neighbours", a->neighbours, "Points per normal estimate on a point target (default 12)")->check(wholeIn(3, 200));
+  cmd->add_option("--max-condition", a->max_condition, "Degenerate above this condition number of the Hessian (default 1000)")->check(finiteIn(1, 1e15));
+  cmd->add_option("--out", a->out, "T.json")->required();
+  cmd->callback([a] {
+    refuseOverwritingInputs({{"--out", a->out}}, {a->source, a->target});
+    io::requireWritableFile(a->out, "--out");
+    const Pose init = a->init.empty() ? Pose::Identity() : parseSixDof(a->init, "--init");
+    const auto t0 = std::chrono::steady_clock::now();
+    const Cloud source = readCloud(a->source);
+    Cloud target = readCloud(a->target);
+    const registration::OrientedCloud oriented =
+        target.mesh ? *target.mesh : registration::withNormals(std::move(target.points), Point::Zero(), a->neighbours);
+    registration::IcpOptions o;
+    o.max_distance_m = a->max_distance;
+    o.max_iterations = a->max_iterations;
+    o.max_condition = a->max_condition;
+    const std::vector<Point> thinned = registration::voxelDownsample(source.points, a->voxel);
+    const registration::IcpResult r = registration::pointToPlaneIcp(thinned, oriented, init, o);
+    const double time_ms = elapsedMs(t0);
+    nlohmann::json dirs = nlohmann::json::array();
+    for (const auto& d : r.degenerate_directions) dirs.push_back({d(0), d(1), d(2), d(3), d(4), d(5)});
+    const Vector rpy = rollPitchYaw(r.transform.linear());
+    const nlohmann::json j = {{"source", a->source},
+                              {"target", a->target},
+                              {"source_kind", source.kind},
+                              {"target_kind", target.mesh ? "itm" : target.kind},
+                              {"transform", matrixJson(r.transform.matrix())},
+                              {"xyz", {r.transform.translation().x(), r.transform.translation().y(), r.transform.translation().z()}},
+                              {"roll_pitch_yaw_deg", {rpy.x() / kDegree, rpy.y() / kDegree, rpy.z() / kDegree}},
+                              {"covariance", matrixJson(r.covariance)},
+                              {"covariance_convention", "right perturbation of transform; translation (m) then rotation (rad)"},
+                              {"fitness", r.fitness},
+                              {"inlier_rmse_m", r.inlier_rmse_m},
+                              {"iterations", r.iterations},
+                              {"converged", r.converged},
+                              {"correspondences", r.correspondences},
+                              {"source_points", source.points.size()},
+                              {"source_points_used", thinned.size()},
+                              {"target_points", oriented.points.size()},
+                              {"degenerate", r.degenerate},
+                              {"degenerate_directions", dirs},
+                              {"min_eigenvalue", r.min_eigenvalue},
+                              {"condition_number", std::isfinite(r.condition_number) ? nlohmann::json(r.condition_number) : nlohmann::json(nullptr)},
+                              {"max_distance_m", a->max_distance},
+                              {"threads", tbb::info::default_concurrency()},
+                              {"time_ms", time_ms}};
+    io::AtomicFile f(a->out, false);
+    f.stream() << j.dump(2) << "\n";
+    f.commit();
+    std::printf("%s", fmt::format("{}: ({:.3f}, {:.3f}, {:.3f}) m, yaw {:.2f} deg; fitness {:.3f}, inlier RMSE {:.4f} m, {} iterations{}; {:.0f} ms -> {}\n",
+                                  r.degenerate ? "DEGENERATE" : "registered", r.transform.translation().x(), r.transform.translation().y(),
+                                  r.transform.translation().z(), rpy.z() / kDegree, r.fitness, r.inlier_rmse_m, r.iterations,
+                                  r.degenerate ? fmt::format(" (condition {:.3g})", r.condition_number) : "", time_ms, a->out).c_str());
+    if (r.degenerate) throw CLI::RuntimeError(kExitNotSucceeded);  // T.json says why
+  });
+}
+
+}  // namespace itmnav::cli

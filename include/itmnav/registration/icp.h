@@ -1,0 +1,66 @@
+// Scan matching (paper §8, Kd-ICP): point-to-plane ICP of a source cloud onto a target cloud
+// with normals, over a nanoflann kd-tree, with a robust (Huber) kernel and a correspondence gate
+// that follows the residuals. Reports what a caller needs to trust or reject the answer: the
+// transform, a covariance, fitness, inlier RMSE, and whether the geometry constrains all six
+// degrees of freedom (degeneracy: a plane or a corridor is flagged in the directions it leaves
+// free, never silently accepted).
+#pragma once
+
+#include <vector>
+
+#include "itmnav/core/se3.h"
+#include "itmnav/core/types.h"
+
+namespace itmnav::registration {
+
+/// A target: points with unit normals (zero normals are skipped).
+struct OrientedCloud {
+  std::vector<Point> points;
+  std::vector<Vector> normals;
+};
+
+/// Normals from the `neighbours` nearest points (PCA: the direction of least spread), oriented
+/// towards `viewpoint` (the sensor); zero where the neighbourhood is no plane (its least spread
+/// above a tenth of the next: an edge, a corner). TBB-parallel, deterministic.
+OrientedCloud withNormals(std::vector<Point> points, const Point& viewpoint, int neighbours = 12);
+
+/// Vertex normals of a mesh (area-weighted face normals), its vertices as the points.
+OrientedCloud meshCloud(const TriangleMesh& mesh);
+
+/// One point per occupied voxel of `size` metres (the centroid of its points); 0 keeps them all.
+std::vector<Point> voxelDownsample(const std::vector<Point>& points, double size);
+
+struct IcpOptions {
+  double max_distance_m = 0.5;       ///< correspondences farther than this are never used
+  double min_gate_m = 0.05;          ///< the adaptive gate never closes below this
+  int max_iterations = 30;
+  double convergence_m = 1e-5;       ///< stop when a step moves points less than this
+  /// Degenerate when the Hessian's condition number (rotation scaled by the cloud's radius, so
+  /// that both blocks are in metres) exceeds this.
+  double max_condition = 1e3;
+  /// The covariance is this times the residual variance times the inverse Hessian: neighbouring
+  /// points' errors are correlated, so the plain inverse Hessian is over-confident.
+  double covariance_inflation = 10;
+};
+
+struct IcpResult {
+  Pose transform = Pose::Identity();  ///< source frame -> target frame
+  Matrix6 covariance = Matrix6::Zero();  ///< core's convention: right perturbation of `transform`
+  double fitness = 0;                 ///< share of source points with a correspondence at the end
+  double inlier_rmse_m = 0;           ///< point-to-plane RMSE of those correspondences
+  int iterations = 0;
+  int correspondences = 0;
+  bool converged = false;
+  bool degenerate = false;
+  double min_eigenvalue = 0;          ///< of the normalised, scaled Hessian
+  double condition_number = 0;
+  /// Unit tangent directions (translation, rotation) the geometry does not constrain.
+  std::vector<Tangent6> degenerate_directions;
+};
+
+/// Registers `source` (points in its own frame) onto `target`, starting from `initial` (source
+/// frame -> target frame). Deterministic for a given input.
+IcpResult pointToPlaneIcp(const std::vector<Point>& source, const OrientedCloud& target, const Pose& initial = Pose::Identity(),
+                          const IcpOptions& options = {});
+
+}  // namespace itmnav::registration

@@ -1,0 +1,245 @@
+#include "itmnav/registration/icp.h"
+
+#include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
+#include <nanoflann.hpp>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <map>
+#include <memory>
+#include <tuple>
+
+#include "itmnav/core/errors.h"
+
+namespace itmnav::registration {
+
+namespace {
+
+struct CloudAdaptor {
+  const std::vector<Point>& points;
+  std::size_t kdtree_get_point_count() const { return points.size(); }
+  double kdtree_get_pt(std::size_t i, std::size_t d) const { return points[i][static_cast<Eigen::Index>(d)]; }
+  template <class Box>
+  bool kdtree_get_bbox(Box&) const { return false; }
+};
+using KdTree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<double, CloudAdaptor>, CloudAdaptor, 3>;
+
+std::unique_ptr<KdTree> buildTree(const CloudAdaptor& cloud) {
+  auto tree = std::make_unique<KdTree>(3, cloud, nanoflann::KDTreeSingleIndexAdaptorParams(16));
+  tree->buildIndex();
+  return tree;
+}
+
+/// A neighbourhood is a plane when its least spread is below this share of the next.
+constexpr double kMaxPlaneSpread = 0.1;
+
+double medianOf(std::vector<double> v) {
+  if (v.empty()) return 0;
+  const auto mid = v.begin() + static_cast<long>(v.size() / 2);
+  std::nth_element(v.begin(), mid, v.end());
+  return *mid;
+}
+
+struct Match {
+  bool valid = false;
+  double residual = 0, distance = 0;
+  Tangent6 jacobian = Tangent6::Zero();
+};
+
+}  // namespace
+
+OrientedCloud withNormals(std::vector<Point> points, const Point& viewpoint, int neighbours) {
+  OrientedCloud out;
+  out.points = std::move(points);
+  out.normals.assign(out.points.size(), Vector::Zero());
+  if (out.points.size() < 3) return out;
+  const CloudAdaptor cloud{out.points};
+  const auto tree = buildTree(cloud);
+  const std::size_t k = std::min<std::size_t>(static_cast<std::size_t>(std::max(3, neighbours)), out.points.size());
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, out.points.size(), 1024), [&](const tbb::blocked_range<std::size_t>& range) {
+    std::vector<unsigned> index(k);
+    std::vector<double> d2(k);
+    for (std::size_t i = range.begin(); i != range.end(); ++i) {
+      const std::size_t found = tree->knnSearch(out.points[i].data(), k, index.data(), d2.data());
+      if (found < 3) continue;
+      Point mean = Point::Zero();
+      for (std::size_t j = 0; j < found; ++j) mean += out.points[index[j]];
+      mean /= static_cast<double>(found);
+      Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+      for (std::size_t j = 0; j < found; ++j) {
+        const Vector d = out.points[index[j]] - mean;
+        cov += d * d.transpose();
+      }
+      const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(cov);
+      // A line, a point, or no plane at all (an edge or a corner mixing two faces): no normal,
+      // so that a corner's blend of two faces never constrains a direction the faces do not.
+      if (!(eig.eigenvalues()(1) > 0) || eig.eigenvalues()(0) > kMaxPlaneSpread * eig.eigenvalues()(1)) continue;
+      Vector n = eig.eigenvectors().col(0);
+      if (n.dot(viewpoint - out.points[i]) < 0) n = -n;
+      out.normals[i] = n;
+    }
+  });
+  return out;
+}
+
+OrientedCloud meshCloud(const TriangleMesh& mesh) {
+  OrientedCloud out;
+  out.points = mesh.vertices;
+  out.normals.assign(mesh.vertices.size(), Vector::Zero());
+  for (const Triangle& t : mesh.triangles) {
+    const Vector n = (mesh.vertices[t[1]] - mesh.vertices[t[0]]).cross(mesh.vertices[t[2]] - mesh.vertices[t[0]]);  // twice the area
+    for (int k = 0; k < 3; ++k) out.normals[static_cast<std::size_t>(t[k])] += n;
+  }
+  for (auto& n : out.normals) {
+    const double norm = n.norm();
+    n = norm > 0 ? Vector(n / norm) : Vector::Zero();
+  }
+  return out;
+}
+
+std::vector<Point> voxelDownsample(const std::vector<Point>& points, double size) {
+  if (!(size > 0)) return points;
+  std::map<std::tuple<long long, long long, long long>, std::pair<Point, int>> cells;  // ordered: deterministic output
+  for (const Point& p : points) {
+    auto [it, added] = cells.try_emplace({static_cast<long long>(std::floor(p.x() / size)), static_cast<long long>(std::floor(p.y() / size)),
+                                          static_cast<long long>(std::floor(p.z() / size))},
+                                         Point::Zero(), 0);  // Eigen leaves a default Point uninitialised
+    auto& cell = it->second;
+    cell.first += p;
+    ++cell.second;
+  }
+  std::vector<Point> out;
+  out.reserve(cells.size());
+  for (const auto& [key, cell] : cells) out.push_back(cell.first / cell.second);
+  return out;
+}
+
+IcpResult pointToPlaneIcp(const std::vector<Point>& source, const OrientedCloud& target, const Pose& initial, const IcpOptions& o) {
+  if (target.points.size() != target.normals.size()) throw InvalidArgument("icp: the target needs one normal per point");
+  if (!(o.max_distance_m > 0) || !(o.min_gate_m > 0) || o.max_iterations < 1) throw InvalidArgument("icp: bad options");
+  IcpResult r;
+  r.transform = initial;
+  if (source.size() < 6 || target.points.size() < 6) {
+    r.degenerate = true;
+    return r;
+  }
+  const CloudAdaptor cloud{target.points};
+  const auto tree = buildTree(cloud);
+  // The source's radius about its centroid: rotation in the Hessian scaled by it is in metres.
+  Point centroid = Point::Zero();
+  for (const Point& p : source) centroid += p;
+  centroid /= static_cast<double>(source.size());
+  double radius2 = 0;
+  for (const Point& p : source) radius2 += (p - centroid).squaredNorm();
+  const double radius = std::max(1e-3, std::sqrt(radius2 / static_cast<double>(source.size())));
+
+  std::vector<Match> matches(source.size());
+  double gate = o.max_distance_m;
+  auto match = [&](const Pose& t) {
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, source.size(), 2048), [&](const tbb::blocked_range<std::size_t>& range) {
+      for (std::size_t i = range.begin(); i != range.end(); ++i) {
+        Match& m = matches[i];
+        m.valid = false;
+        const Point p = t * source[i];
+        unsigned j = 0;
+        double d2 = 0;
+        if (tree->knnSearch(p.data(), 1, &j, &d2) != 1 || d2 > gate * gate) continue;
+        const Vector& n = target.normals[j];
+        if (n.squaredNorm() < 0.5) continue;
+        m.valid = true;
+        m.distance = std::sqrt(d2);
+        m.residual = n.dot(p - target.points[j]);
+        m.jacobian << n, p.cross(n);
+      }
+    });
+  };
+  // Normal equations with Huber weights (k = 1.345 robust sigmas of the residuals), summed in
+  // index order (deterministic).
+  struct System {
+    Matrix6 h = Matrix6::Zero();
+    Tangent6 g = Tangent6::Zero();
+    double weight = 0, weighted_r2 = 0, r2 = 0;
+    int count = 0;
+  };
+  auto system = [&]() {
+    std::vector<double> abs_r;
+    for (const Match& m : matches)
+      if (m.valid) abs_r.push_back(std::abs(m.residual));
+    System s;
+    const double k = std::max(1e-4, 1.345 * 1.4826 * medianOf(abs_r));
+    for (const Match& m : matches) {
+      if (!m.valid) continue;
+      const double a = std::abs(m.residual), w = a <= k ? 1.0 : k / a;
+      s.h += w * m.jacobian * m.jacobian.transpose();
+      s.g += w * m.jacobian * m.residual;
+      s.weight += w;
+      s.weighted_r2 += w * m.residual * m.residual;
+      s.r2 += m.residual * m.residual;
+      ++s.count;
+    }
+    return s;
+  };
+  for (r.iterations = 0; r.iterations < o.max_iterations;) {
+    match(r.transform);
+    const System s = system();
+    ++r.iterations;
+    if (s.count < 6) break;
+    const Eigen::LDLT<Matrix6> ldlt(s.h + Matrix6::Identity() * 1e-9 * s.h.trace());
+    const Tangent6 step = -ldlt.solve(s.g);
+    if (!step.allFinite()) break;
+    r.transform = se3Exp(step) * r.transform;  // a left perturbation: the Jacobian is in the target frame
+    // The gate follows the matches: three robust sigmas of their distances, within [min, max].
+    std::vector<double> d;
+    for (const Match& m : matches)
+      if (m.valid) d.push_back(m.distance);
+    gate = std::clamp(3 * 1.4826 * medianOf(d), o.min_gate_m, o.max_distance_m);
+    if (step.head<3>().norm() + step.tail<3>().norm() * radius < o.convergence_m) {
+      r.converged = true;
+      break;
+    }
+  }
+  // The answer's own correspondences: fitness, RMSE, Hessian.
+  match(r.transform);
+  const System s = system();
+  r.correspondences = s.count;
+  r.fitness = static_cast<double>(s.count) / static_cast<double>(source.size());
+  r.inlier_rmse_m = s.count ? std::sqrt(s.r2 / s.count) : 0;
+  if (s.count < 6) {
+    r.degenerate = true;
+    return r;
+  }
+  Tangent6 scale;
+  scale << 1, 1, 1, 1 / radius, 1 / radius, 1 / radius;
+  const Matrix6 scaled = scale.asDiagonal() * s.h * scale.asDiagonal() / s.weight;
+  const Eigen::SelfAdjointEigenSolver<Matrix6> eig(scaled);
+  const double lo = eig.eigenvalues()(0), hi = eig.eigenvalues()(5);
+  r.min_eigenvalue = lo;
+  r.condition_number = lo > 0 ? hi / lo : std::numeric_limits<double>::infinity();
+  r.degenerate = !(r.condition_number <= o.max_condition);
+  for (int k = 0; k < 6; ++k) {
+    if (!(eig.eigenvalues()(k) * o.max_condition < hi)) continue;
+    Tangent6 dir = scale.asDiagonal() * eig.eigenvectors().col(k);  // back to (m, rad)
+    r.degenerate_directions.push_back(dir.normalized());
+  }
+  // Covariance: inflation * sigma^2 * H^-1 on the left perturbation, where H is singular in a
+  // degenerate direction a variance of 1e6 stands for "unconstrained"; then moved to core's
+  // right perturbation: exp(xi) T = T exp(Ad(T^-1) xi).
+  const double sigma2 = s.weighted_r2 / std::max(1.0, s.weight - 6);
+  Tangent6 inverse_values;
+  for (int k = 0; k < 6; ++k) {
+    const double v = eig.eigenvalues()(k) * s.weight;
+    inverse_values(k) = v * o.max_condition * 1e3 > hi * s.weight ? 1 / v : 1e6;
+  }
+  const Matrix6 h_inverse_scaled = eig.eigenvectors() * inverse_values.asDiagonal() * eig.eigenvectors().transpose();
+  const Matrix6 left = o.covariance_inflation * sigma2 * (scale.asDiagonal() * h_inverse_scaled * scale.asDiagonal());
+  const Matrix6 ad = adjoint(r.transform.inverse());
+  r.covariance = ad * left * ad.transpose();
+  r.covariance = 0.5 * (r.covariance + r.covariance.transpose());
+  return r;
+}
+
+}  // namespace itmnav::registration

@@ -1,0 +1,118 @@
+// Scan matching (issue 18, first part): point-to-plane ICP recovers known motions, is
+// deterministic, flags what the geometry cannot constrain, and `itmnav register` on two scans
+// of an emulated Mars world.
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <random>
+
+#include "itmnav/core/geometry.h"
+#include "itmnav/registration/icp.h"
+#include "test_util.h"
+
+namespace itmnav::registration {
+namespace {
+
+std::vector<Point> surface(std::function<double(double, double)> z, int n = 20000, double half = 5, unsigned seed = 1) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(-half, half);
+  std::vector<Point> pts;
+  for (int i = 0; i < n; ++i) {
+    const double x = u(rng), y = u(rng);
+    pts.emplace_back(x, y, z(x, y));
+  }
+  return pts;
+}
+
+std::vector<Point> moved(const std::vector<Point>& pts, const Pose& t) {
+  std::vector<Point> out;
+  for (const Point& p : pts) out.push_back(t * p);
+  return out;
+}
+
+TEST(Icp, RecoversAKnownMotionOnRollingGroundAndIsDeterministic) {
+  const auto ground = surface([](double x, double y) { return 0.4 * std::sin(x) + 0.3 * std::cos(1.3 * y) + 0.05 * x * y; });
+  const OrientedCloud target = withNormals(ground, Point(0, 0, 5));
+  const Pose truth = makePose(Point(0.3, -0.2, 0.05), 4 * kDegree, 1 * kDegree);
+  const std::vector<Point> source = moved(ground, truth.inverse());  // the same ground seen from elsewhere
+  const IcpResult r = pointToPlaneIcp(source, target, Pose::Identity());
+  EXPECT_TRUE(r.converged);
+  EXPECT_FALSE(r.degenerate) << r.condition_number;
+  EXPECT_NEAR((r.transform.translation() - truth.translation()).norm(), 0, 1e-6);
+  EXPECT_NEAR(Eigen::AngleAxisd(r.transform.linear().transpose() * truth.linear()).angle(), 0, 1e-7);
+  EXPECT_GT(r.fitness, 0.95);
+  const IcpResult again = pointToPlaneIcp(source, target, Pose::Identity());
+  EXPECT_TRUE((again.transform.matrix().array() == r.transform.matrix().array()).all());
+  EXPECT_TRUE((again.covariance.array() == r.covariance.array()).all());
+}
+
+TEST(Icp, APlaneIsDegenerateInTheThreeDirectionsItLeavesFree) {
+  const auto plane = surface([](double, double) { return 0.0; });
+  const OrientedCloud target = withNormals(plane, Point(0, 0, 5));
+  const IcpResult r = pointToPlaneIcp(moved(plane, makePose(Point(0.2, 0.1, 0.05), 0.02)), target, Pose::Identity());
+  EXPECT_TRUE(r.degenerate);
+  ASSERT_EQ(r.degenerate_directions.size(), 3u);  // x, y and yaw
+  for (const Tangent6& d : r.degenerate_directions) EXPECT_NEAR(std::hypot(d(2), std::hypot(d(3), d(4))), 0, 1e-6) << d.transpose();
+  EXPECT_NEAR(r.transform.translation().z(), -0.05, 1e-6);  // what a plane does fix, it fixes
+}
+
+TEST(Icp, ACorridorIsDegenerateAlongItsAxis) {
+  // A floor and two walls along x: nothing fixes x.
+  std::vector<Point> corridor;
+  std::mt19937 rng(2);
+  std::uniform_real_distribution<double> along(-10, 10), across(-1, 1), up(0, 2);
+  for (int i = 0; i < 20000; ++i) {
+    const int face = i % 3;
+    if (face == 0) corridor.emplace_back(along(rng), across(rng), 0);
+    else corridor.emplace_back(along(rng), face == 1 ? -1.0 : 1.0, up(rng));
+  }
+  const OrientedCloud target = withNormals(corridor, Point(0, 0, 1));
+  const IcpResult r = pointToPlaneIcp(moved(corridor, makePose(Point(0.1, 0.05, 0.02), 0.01)), target, Pose::Identity());
+  EXPECT_TRUE(r.degenerate) << r.condition_number << " " << r.min_eigenvalue << " fit " << r.fitness;
+  ASSERT_EQ(r.degenerate_directions.size(), 1u);
+  EXPECT_NEAR(std::abs(r.degenerate_directions[0](0)), 1, 1e-3) << r.degenerate_directions[0].transpose();
+}
+
+TEST(Icp, VoxelsKeepTheCentroidOfTheirPoints) {
+  const std::vector<Point> pts = {Point(0.01, 0.01, 0.01), Point(0.03, 0.05, 0.07), Point(1.05, 0, 0)};
+  const auto out = voxelDownsample(pts, 0.1);
+  ASSERT_EQ(out.size(), 2u);
+  EXPECT_NEAR((out[0] - Point(0.02, 0.03, 0.04)).norm(), 0, 1e-12);
+  EXPECT_NEAR((out[1] - Point(1.05, 0, 0)).norm(), 0, 1e-12);
+}
+
+TEST(RegisterCli, TwoScansOfAMarsWorldThreeMetresApart) {
+  test::TempDir dir;
+  std::string out;
+  ASSERT_EQ(test::runCli("terrain --preset met --seed 1 --out " + dir.file("w"), &out), 0) << out;
+  ASSERT_EQ(test::runCli("scan --world " + dir.file("w") + " --at 20,20 --out " + dir.file("a.pscan"), &out), 0) << out;
+  ASSERT_EQ(test::runCli("scan --world " + dir.file("w") + " --at 23,21,10 --out " + dir.file("b.pscan"), &out), 0) << out;
+  // Truth from the scans' own sensor poses: b's frame in a's.
+  auto sensorPose = [&](const std::string& file) {
+    EXPECT_EQ(test::runCli("info " + file, &out), 0) << out;
+    const auto j = nlohmann::json::parse(out.substr(out.find('{')))["sensor_pose"];
+    const auto q = j["quaternion_wxyz"], t = j["translation"];
+    Pose p = Pose::Identity();
+    p.linear() = Eigen::Quaterniond(q[0], q[1], q[2], q[3]).toRotationMatrix();
+    p.translation() = Point(t[0], t[1], t[2]);
+    return p;
+  };
+  const Pose truth = sensorPose(dir.file("a.pscan")).inverse() * sensorPose(dir.file("b.pscan"));
+  // Started 0.4 m and 4 degrees off.
+  ASSERT_EQ(test::runCli("register " + dir.file("b.pscan") + " " + dir.file("a.pscan") + " --init 3.3,0.7,0,0,0,14 --out " + dir.file("t.json"), &out), 0) << out;
+  const auto j = nlohmann::json::parse(test::readText(dir.file("t.json")));
+  Pose got = Pose::Identity();
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 4; ++c) got.matrix()(r, c) = j["transform"][r][c].get<double>();
+  EXPECT_LT((got.translation() - truth.translation()).norm(), 0.02) << out;
+  EXPECT_LT(Eigen::AngleAxisd(got.linear().transpose() * truth.linear()).angle(), 0.1 * kDegree) << out;
+  for (const char* field : {"covariance", "fitness", "inlier_rmse_m", "iterations", "degenerate", "min_eigenvalue", "condition_number", "time_ms"})
+    EXPECT_TRUE(j.contains(field)) << field;
+  EXPECT_FALSE(j["degenerate"].get<bool>());
+  EXPECT_GT(j["fitness"].get<double>(), 0.5);
+}
+
+}  // namespace
+}  // namespace itmnav::registration
