@@ -12,7 +12,7 @@ core=(
   pybind11-dev python3-dev python3-numpy
   clang libclang-rt-14-dev
 )
-peers=(libvtk9-dev libcgal-dev libgmp-dev libmpfr-dev libopenmesh-dev libmeshoptimizer-dev)
+peers=(libvtk9-dev libcgal-dev libgmp-dev libmpfr-dev libopenmesh-dev libmeshoptimizer-dev libopen3d-dev)
 
 want=("${core[@]}")
 if [[ "${1:-}" != "--no-peers" ]]; then want+=("${peers[@]}"); fi

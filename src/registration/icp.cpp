@@ -74,7 +74,8 @@ OrientedCloud withNormals(std::vector<Point> points, const Point& viewpoint, int
         const Vector d = out.points[index[j]] - mean;
         cov += d * d.transpose();
       }
-      const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(cov);
+      Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig;
+      eig.computeDirect(cov);  // closed form for 3 x 3: several times faster than the iterative solver
       // A line, a point, or no plane at all (an edge or a corner mixing two faces): no normal,
       // so that a corner's blend of two faces never constrains a direction the faces do not.
       if (!(eig.eigenvalues()(1) > 0) || eig.eigenvalues()(0) > kMaxPlaneSpread * eig.eigenvalues()(1)) continue;
