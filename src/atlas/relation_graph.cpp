@@ -96,14 +96,12 @@ int RelationGraph::addNode(long long map) {
 }
 
 void RelationGraph::setEdge(const GraphEdge& e) {
-  const auto found = edge_of_pair_.find(std::min(e.from, e.to));
-  if (found != edge_of_pair_.end()) {
-    const auto it = found->second.find(std::max(e.from, e.to));
-    if (it != found->second.end() && edges_[it->second].key < 0) {  // its storage is reused
-      stored_[static_cast<std::size_t>(-1 - edges_[it->second].key)] = e.relation;
-      put(e.from, e.to, edgeCost(e.relation.covariance, rotation_weight_m2_), edges_[it->second].key);
-      return;
-    }
+  const auto it = edge_of_pair_.find({std::min(e.from, e.to), std::max(e.from, e.to)});
+  if (it != edge_of_pair_.end() && edges_[static_cast<std::size_t>(it->second)].key < 0) {  // its storage is reused
+    const long long key = edges_[static_cast<std::size_t>(it->second)].key;
+    stored_[static_cast<std::size_t>(-1 - key)] = e.relation;
+    put(e.from, e.to, edgeCost(e.relation.covariance, rotation_weight_m2_), key);
+    return;
   }
   stored_.push_back(e.relation);
   put(e.from, e.to, edgeCost(e.relation.covariance, rotation_weight_m2_), -static_cast<long long>(stored_.size()));
@@ -117,9 +115,8 @@ void RelationGraph::setEdgeByKey(long long from, long long to, double cost, long
 void RelationGraph::put(long long from, long long to, double cost, long long key) {
   if (from == to) throw InvalidArgument("relation graph: an edge links two different maps");
   const int a = addNode(from), b = addNode(to);
-  auto& row = edge_of_pair_[std::min(from, to)];
-  const auto found = row.find(std::max(from, to));
-  if (found != row.end()) {  // replaced: both directions' steps carry the new cost and orientation
+  const auto [found, added] = edge_of_pair_.try_emplace({std::min(from, to), std::max(from, to)}, static_cast<int>(edges_.size()));
+  if (!added) {  // replaced: both directions' steps carry the new cost and orientation
     const int k = found->second;
     const int old_a = node(edges_[static_cast<std::size_t>(k)].from);
     edges_[static_cast<std::size_t>(k)] = {from, to, key};
@@ -133,7 +130,6 @@ void RelationGraph::put(long long from, long long to, double cost, long long key
   }
   const int k = static_cast<int>(edges_.size());
   edges_.push_back({from, to, key});
-  row.emplace(std::max(from, to), k);
   adjacent_[static_cast<std::size_t>(a)].push_back({b, k, true, cost});
   adjacent_[static_cast<std::size_t>(b)].push_back({a, k, false, cost});
 }

@@ -106,7 +106,12 @@ class RelationGraph {
   std::vector<long long> map_of_node_;
   std::vector<std::vector<Step>> adjacent_;
   std::unordered_map<long long, int> node_of_map_;
-  std::unordered_map<long long, std::unordered_map<long long, int>> edge_of_pair_;  ///< smaller id -> larger -> edge
+  struct PairHash {
+    std::size_t operator()(const std::pair<long long, long long>& p) const {
+      return std::hash<long long>()(p.first * 0x9e3779b97f4a7c15LL ^ p.second);
+    }
+  };
+  std::unordered_map<std::pair<long long, long long>, int, PairHash> edge_of_pair_;  ///< (smaller id, larger) -> edge
   int node(long long map) const;
   int addNode(long long map);
   void put(long long from, long long to, double cost, long long key);
