@@ -72,8 +72,9 @@ itmnav_module(registration
   PRIVATE TBB::tbb)
 
 itmnav_module(navigation
-  SOURCES navigation/path_follower.cpp navigation/segmentation.cpp navigation/map_store.cpp navigation/mission.cpp
-  PUBLIC itmnav::core itmnav::terrain itmnav::planning itmnav::estimation itmnav::atlas
+  SOURCES navigation/path_follower.cpp navigation/segmentation.cpp navigation/map_store.cpp navigation/scan_localizer.cpp
+          navigation/mission.cpp
+  PUBLIC itmnav::core itmnav::terrain itmnav::planning itmnav::estimation itmnav::atlas itmnav::registration
   PRIVATE itmnav::io)
 
 itmnav_module(sim

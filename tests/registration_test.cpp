@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include <cmath>
+#include <fstream>
 #include <random>
 
 #include "itmnav/core/geometry.h"
@@ -116,3 +117,38 @@ TEST(RegisterCli, TwoScansOfAMarsWorldThreeMetresApart) {
 
 }  // namespace
 }  // namespace itmnav::registration
+
+namespace itmnav {
+namespace {
+
+TEST(ScanLocalization, AMissionRelocalizedByItsScansKnowsWhereItIsBetterThanOdometry) {
+  test::TempDir dir;
+  std::string out;
+  ASSERT_EQ(test::runCli("terrain --preset met --seed 2 --out " + dir.file("w"), &out), 0) << out;
+  const int rc = test::runCli("mission --world " + dir.file("w") + " --from 5,8 --to 30,10 --out " + dir.file("m") + " --localization scans", &out);
+  ASSERT_TRUE(rc == 0 || rc == 4) << out;
+  std::vector<nlohmann::json> legs;
+  {
+    std::ifstream in(dir.file("m/legs.jsonl"));
+    for (std::string line; std::getline(in, line);) legs.push_back(nlohmann::json::parse(line));
+  }
+  ASSERT_GE(legs.size(), 3u) << out;
+  // Leg k's scan was taken where leg k - 1 ended: the error of the estimate before and after the
+  // scan was registered.
+  auto xyError = [](const nlohmann::json& a, const nlohmann::json& b) {
+    return std::hypot(a[0].get<double>() - b[0].get<double>(), a[1].get<double>() - b[1].get<double>());
+  };
+  double before = 0, after = 0;
+  int accepted = 0;
+  for (std::size_t k = 1; k < legs.size(); ++k) {
+    ASSERT_FALSE(legs[k]["localization"].is_null()) << "leg " << k;
+    accepted += legs[k]["localization"]["accepted"].get<bool>();
+    before += xyError(legs[k]["start_estimate"], legs[k - 1]["true_position"]);
+    after += xyError(legs[k]["located_estimate"], legs[k - 1]["true_position"]);
+  }
+  EXPECT_GE(accepted, 1);
+  EXPECT_LT(after, before) << "mean error before " << before / (legs.size() - 1) << " m, after " << after / (legs.size() - 1) << " m";
+}
+
+}  // namespace
+}  // namespace itmnav

@@ -1,5 +1,5 @@
 // itmnav experiment odometry [--runs N] [--seed S] [--out FILE.json]
-// itmnav experiment missions [--count N] [--seed S] [--dem FILE] [--min-distance M] [--out FILE.json]
+// itmnav experiment missions [--count N] [--seed S] [--dem FILE] [--min-distance M] [--localization odometry|scans] [--out FILE.json]
 #include <fmt/core.h>
 
 #include "commands.h"
@@ -13,7 +13,7 @@ void addNavigationExperiments(CLI::App* cmd, const GlobalOptions& global) {
     int runs = 29, count = 20;
     std::uint64_t seed = 1;
     double min_distance = 40;
-    std::string dem, rover, out;
+    std::string dem, rover, out, localization = "odometry";
   };
   auto a = std::make_shared<Args>();
   auto* od = cmd->add_subcommand("odometry", "Closed-loop trajectories driven on odometry: error as % of distance (paper 2.19 % +- 2.25 %)");
@@ -42,6 +42,8 @@ void addNavigationExperiments(CLI::App* cmd, const GlobalOptions& global) {
   mi->add_option("--min-distance", a->min_distance, "Start and goal at least this far apart (default 40 m)")->check(finiteIn(0, 1e6));
   mi->add_option("--rover", a->rover, "Rover YAML (planning model)")->check(CLI::ExistingFile);
   mi->add_option("--out", a->out, "Write the results as JSON")->check(writableOutputFile());
+  mi->add_option("--localization", a->localization, "odometry (default; the paper's) or scans (each scan registered against the previous one)")
+      ->check(CLI::IsMember({"odometry", "scans"}));
   mi->callback([a, &global] {
     const PipelineConfig config = loadConfig(global.config_file);
     experiments::MissionsExperimentOptions o;
@@ -51,6 +53,7 @@ void addNavigationExperiments(CLI::App* cmd, const GlobalOptions& global) {
     o.min_distance_m = a->min_distance;
     o.terrain = config.terrain;
     o.mission = simMissionOptions(config, a->rover, a->seed);
+    o.mission.mission.localization = navigation::parseLocalization(a->localization);
     const auto start = std::chrono::steady_clock::now();
     const nlohmann::json r = experiments::runMissionsExperiment(o, [](int done, int total, const nlohmann::json& s) {
       progress(fmt::format("  {} / {}: ({:.0f}, {:.0f}) -> ({:.0f}, {:.0f}) {} - {}", done, total, s["from"][0].get<double>(),

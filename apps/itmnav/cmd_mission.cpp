@@ -62,7 +62,7 @@ int runMissionCommand(const sim::World& world, const Point& from, const Point& t
 
 void addMissionCommand(CLI::App& app, const GlobalOptions& global) {
   struct Args {
-    std::string world, from, to, out, rover, atlas;
+    std::string world, from, to, out, rover, atlas, localization = "odometry";
     std::uint64_t seed = 1;
     int max_legs = 60;
   };
@@ -76,10 +76,13 @@ void addMissionCommand(CLI::App& app, const GlobalOptions& global) {
   cmd->add_option("--rover", a->rover, "Rover YAML (planning model)")->check(CLI::ExistingFile);
   cmd->add_option("--atlas", a->atlas, "Record every scan, its ITM and the odometry relations into this Atlas (created when missing)");
   cmd->add_option("--max-legs", a->max_legs, "Give up after this many scans (default 60)")->check(wholeIn(1, 100000));
+  cmd->add_option("--localization", a->localization, "odometry (default; the paper's) or scans (each scan registered against the previous one)")
+      ->check(CLI::IsMember({"odometry", "scans"}));
   cmd->callback([a, cmd, &global] {
     const PipelineConfig config = loadConfig(global.config_file);
     experiments::SimMissionOptions o = simMissionOptions(config, a->rover, a->seed);
     if (cmd->count("--max-legs")) o.mission.max_legs = a->max_legs;
+    o.mission.localization = navigation::parseLocalization(a->localization);
     const sim::World world = sim::readWorld(a->world);
     const Point from = parsePoint(a->from, "--from"), to = parsePoint(a->to, "--to");
     const int rc = runMissionCommand(world, from, to, a->out, o, a->atlas);

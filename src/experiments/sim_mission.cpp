@@ -76,7 +76,18 @@ nlohmann::json legJson(const navigation::Leg& leg) {
           {"spline", report::pointsToJson(c.plan.spline)},
           {"outcome", leg.outcome},
           {"outcome_code", navigation::outcomeName(leg.status)},
-          {"map_id", leg.map_id}};
+          {"map_id", leg.map_id},
+          {"localization", leg.match.tried ? nlohmann::json{{"verdict", leg.match.verdict},
+                                                             {"accepted", leg.match.accepted},
+                                                             {"fitness", leg.match.icp.fitness},
+                                                             {"inlier_rmse_m", leg.match.icp.inlier_rmse_m},
+                                                             {"iterations", leg.match.icp.iterations},
+                                                             {"degenerate", leg.match.icp.degenerate},
+                                                             {"condition_number", std::isfinite(leg.match.icp.condition_number) ? leg.match.icp.condition_number : -1.0},
+                                                             {"disagreement", leg.match.disagreement},
+                                                             {"ms", leg.match.ms}}
+                                           : nlohmann::json(nullptr)},
+          {"located_estimate", {leg.located.pose.translation().x(), leg.located.pose.translation().y(), leg.located.pose.translation().z()}}};
 }
 
 nlohmann::json missionJson(const SimMissionResult& r) {

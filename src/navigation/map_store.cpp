@@ -26,16 +26,6 @@ Matrix6 positiveDefinite(const Matrix6& m) {
   return eig.eigenvectors() * values.asDiagonal() * eig.eigenvectors().transpose();
 }
 
-/// The relation from the previous scan's sensor frame to this one's, with the covariance
-/// odometry added between them: with cur = prev * delta, Cov(cur) = Ad(delta^-1) Cov(prev)
-/// Ad(delta^-1)^T + Cov(delta) (core/se3.h, compose), so Cov(delta) is the difference. Chained,
-/// the relations give back each scan's estimate and its covariance, not twice the drift.
-PoseWithCovariance odometryBetween(const PoseWithCovariance& previous, const PoseWithCovariance& current) {
-  const Pose delta = previous.pose.inverse() * current.pose;
-  const Matrix6 ad = adjoint(delta.inverse());
-  return {delta, positiveDefinite(current.covariance - ad * previous.covariance * ad.transpose())};
-}
-
 std::optional<atlas::SiteBounds> siteBoundsOf(const Bounds& b) {
   if (b.empty()) return std::nullopt;
   return atlas::SiteBounds{b.min.x(), b.max.x(), b.min.y(), b.max.y()};
@@ -99,7 +89,7 @@ int AtlasMapStore::add(TriangleMesh sensor_frame_mesh, const PoseWithCovariance&
   }
   const long long from = entries_.empty() ? site_ : entries_.back().itm;
   const PoseWithCovariance placed =
-      previous_estimate_ ? odometryBetween(*previous_estimate_, sensor_estimate)
+      previous_estimate_ ? incrementBetween(*previous_estimate_, sensor_estimate, kCovarianceFloor)
                          : PoseWithCovariance{sensor_estimate.pose, positiveDefinite(sensor_estimate.covariance)};
   const double time = options_.time;
   const auto ids = atlas_.addMaps(std::move(records), [&](const std::vector<long long>& ids) {
@@ -162,10 +152,15 @@ std::vector<int> AtlasMapStore::mapsCovering(double x, double y, double radius) 
   return ids;
 }
 
-long long AtlasMapStore::relate(int from, int to, const PoseWithCovariance& relative, const std::string& source) {
-  const long long id = atlas_.addRelation(atlas::makeRelation(atlasId(from), atlasId(to), relative, source, options_.time));
+void AtlasMapStore::relate(int from, int to, const PoseWithCovariance& relative, const std::string& source) {
+  atlas_.addRelation(atlas::makeRelation(atlasId(from), atlasId(to), relative, source, options_.time));
   ++relations_;
-  return id;
+}
+
+PoseWithCovariance AtlasMapStore::estimate(int id) const {
+  const auto derived = atlas_.pose(atlasId(id));
+  if (!derived) throw InvalidArgument("map store: map " + std::to_string(id) + " is not linked to the site");
+  return derived->chain.relation;
 }
 
 long long AtlasMapStore::atlasId(int id) const {

@@ -1,5 +1,8 @@
 #include "itmnav/navigation/mission.h"
 
+#include "itmnav/core/errors.h"
+#include "itmnav/core/geometry.h"
+
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -40,6 +43,14 @@ const char* outcomeName(MissionOutcome o) {
     case MissionOutcome::interrupted: return "interrupted";
   }
   return "?";
+}
+
+const char* localizationName(Localization l) { return l == Localization::scans ? "scans" : "odometry"; }
+
+Localization parseLocalization(const std::string& name) {
+  if (name == "odometry") return Localization::odometry;
+  if (name == "scans") return Localization::scans;
+  throw InvalidArgument("localization: expected odometry or scans, got '" + name + "'");
 }
 
 planning::PlannerOptions globalPlannerOptions(const MissionOptions& o) {
@@ -114,10 +125,11 @@ class MissionRun {
     leg.index = leg_index;
     rover_.rest(o_.rest_s);
     pose_.update(rover_.read());
-    const Pose est = pose_.pose();
+    Pose est = pose_.pose();
     leg.start_estimate = est.translation();
     if (checkArrival(est)) return;
     scanAndMesh(leg, est);
+    est = pose_.pose();  // re-localized by the scan, or as it was
     chooseLeg(leg, est);
     if (!leg.choice.found && xyDistance(est.translation(), goal_) <= o_.near_goal_radius_m) {
       return finish(MissionOutcome::arrived_as_close_as_safe, "arrived as close as is safe");  // nothing the rover may stand on lies closer
@@ -159,6 +171,7 @@ class MissionRun {
     scan.sensor_pose = est * rover_.sensorMount();
     leg.scan_returns = scan.samples.size();
     leg.scan_estimate = pose_.estimate();
+    leg.located = leg.scan_estimate;
     if (o_.keep_scans) leg.scan = scan;
     const auto t0 = std::chrono::steady_clock::now();
     const PoseWithCovariance sensor_estimate = compose(leg.scan_estimate, {rover_.sensorMount(), Matrix6::Zero()});
@@ -171,7 +184,26 @@ class MissionRun {
     leg.map_id = maps_.add(std::move(built.decimated.mesh), {built.decimated.sensor_pose, sensor_estimate.covariance}, &scan);
     leg.itm_triangles = maps_.worldItm(leg.map_id).cellCount();
     leg.itm_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    if (o_.localization == Localization::scans) relocalize(leg, scan, sensor_estimate);  // its own time: leg.match.ms
+    leg.located = pose_.estimate();
     if (o_.keep_itms) leg.map = maps_.map(leg.map_id);
+  }
+
+  /// The scan registered against the previous one; an accepted match becomes an `icp` relation
+  /// in the map store, and the pose the store derives through it corrects the pose source.
+  void relocalize(Leg& leg, const PolarScan& scan, const PoseWithCovariance& sensor_estimate) {
+    std::vector<Point> points;
+    points.reserve(scan.samples.size());
+    for (const auto& sample : scan.samples) points.push_back(polarToCartesian(sample));
+    leg.match = localizer_.match(points, sensor_estimate);
+    const int previous = previous_scan_map_;
+    previous_scan_map_ = leg.map_id;
+    if (!leg.match.accepted || previous < 0) return;
+    maps_.relate(previous, leg.map_id, leg.match.relative, "icp");
+    const PoseWithCovariance sensor = maps_.estimate(leg.map_id);
+    pose_.correct(compose(sensor, {rover_.sensorMount().inverse(), Matrix6::Zero()}));
+    maps_.correctedTo(sensor);
+    localizer_.corrected(sensor);
   }
 
   /// The way-point and the local plan. When this scan offers none (the goal or the way ahead
@@ -256,6 +288,8 @@ class MissionRun {
   std::size_t progress_ = 0;
   MissionResult m_;
   bool finished_ = false;
+  ScanLocalizer localizer_{o_.localizer};
+  int previous_scan_map_ = -1;  ///< the map of the scan the localizer holds as its target
 };
 
 }  // namespace

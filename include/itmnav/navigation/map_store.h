@@ -41,6 +41,14 @@ class MapStore {
   /// Ids of the maps with terrain under (x, y), or a cell centroid within `radius` of it in
   /// xy, newest first.
   virtual std::vector<int> mapsCovering(double x, double y, double radius = 0) const = 0;
+  /// The map's sensor pose as the store derives it now, with its covariance.
+  virtual PoseWithCovariance estimate(int id) const = 0;
+  /// Adds a relation between two maps (where `to`'s sensor frame lies in `from`'s): a scan
+  /// match, an operator's word. Every pose derived through it follows.
+  virtual void relate(int from, int to, const PoseWithCovariance& relative, const std::string& source) = 0;
+  /// The pose source was corrected to `sensor_estimate` at the newest map: the next map's
+  /// odometry relation starts from it.
+  virtual void correctedTo(const PoseWithCovariance& sensor_estimate) = 0;
 };
 
 struct AtlasMapStoreOptions {
@@ -64,10 +72,9 @@ class AtlasMapStore : public MapStore {
   const LocalMap& map(int id) const override;
   const terrain::Itm& worldItm(int id) const override;
   std::vector<int> mapsCovering(double x, double y, double radius = 0) const override;
-
-  /// Adds a relation between two of the store's maps (where `to`'s sensor frame lies in
-  /// `from`'s): a scan match, an operator's word. Every pose derived through it follows.
-  long long relate(int from, int to, const PoseWithCovariance& relative, const std::string& source);
+  PoseWithCovariance estimate(int id) const override;
+  void relate(int from, int to, const PoseWithCovariance& relative, const std::string& source) override;
+  void correctedTo(const PoseWithCovariance& sensor_estimate) override { previous_estimate_ = sensor_estimate; }
   /// The map's id in the Atlas (its ITM), and its scan's when kept.
   long long atlasId(int id) const;
   std::optional<long long> atlasScanId(int id) const;

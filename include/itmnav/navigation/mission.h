@@ -13,10 +13,18 @@
 #include "itmnav/estimation/pose_source.h"
 #include "itmnav/navigation/map_store.h"
 #include "itmnav/navigation/path_follower.h"
+#include "itmnav/navigation/scan_localizer.h"
 #include "itmnav/navigation/segmentation.h"
 #include "itmnav/terrain/scan_to_itm.h"
 
 namespace itmnav::navigation {
+
+/// Where the executive's pose comes from between legs: odometry alone (the paper's rover), or
+/// odometry corrected by registering each scan against the previous one (ScanLocalizer).
+enum class Localization { odometry, scans };
+const char* localizationName(Localization localization);
+/// "odometry" or "scans"; InvalidArgument otherwise.
+Localization parseLocalization(const std::string& name);
 
 struct MissionOptions {
   terrain::ItmPipelineOptions itm;          ///< scan -> ITM (verification off by default here)
@@ -46,6 +54,8 @@ struct MissionOptions {
   /// Keep each leg's scan in its Leg until `on_leg` has seen it, then drop it (the map store keeps its own).
   bool keep_scans = false;
   bool keep_itms = true;                    ///< keep each leg's map (sensor frame + pose) in the result
+  Localization localization = Localization::odometry;
+  ScanLocalizerOptions localizer;
 
   MissionOptions();
 };
@@ -73,6 +83,8 @@ struct Leg {
   LocalMap map;                        ///< a copy (sensor frame + pose), when kept
   PolarScan scan;                      ///< the scan (sensor frame, its pose the estimate), only while on_leg runs and keep_scans
   PoseWithCovariance scan_estimate;    ///< the body's estimate with its covariance when it scanned
+  ScanMatch match;                     ///< the scan registered against the previous one (Localization::scans)
+  PoseWithCovariance located;          ///< the body's estimate after the leg's re-localization (= scan_estimate without one)
   std::vector<Point> driven_estimate;  ///< odometry during the leg
   LegOutcome status = LegOutcome::timeout;
   std::string outcome;                 ///< "goal reached", "way-point reached", "timeout", "re-scan after N m", or the halt reason

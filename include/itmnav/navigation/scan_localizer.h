@@ -1,0 +1,52 @@
+// Re-localization from scans (issue 18): each new scan is registered (point-to-plane ICP) against
+// the previous one, odometry's relative pose as the initial guess and prior. A match that is
+// degenerate, covers too little, or disagrees with odometry beyond their joint covariance is
+// rejected (odometry stands); an accepted one becomes an `icp` relation in the map store, and the
+// pose the store then derives (odometry and ICP fused along the chain) corrects the pose source.
+#pragma once
+
+#include <optional>
+#include <string>
+
+#include "itmnav/core/se3.h"
+#include "itmnav/core/types.h"
+#include "itmnav/registration/icp.h"
+
+namespace itmnav::navigation {
+
+struct ScanLocalizerOptions {
+  registration::IcpOptions icp;
+  double voxel_m = 0.1;           ///< both clouds thinned to one point per voxel
+  double min_fitness = 0.3;       ///< share of the new scan's points matched
+  /// Squared Mahalanobis distance between ICP's and odometry's relative poses, under the sum of
+  /// their covariances, above which ICP is rejected (chi-square, 6 degrees of freedom, 0.999).
+  double max_disagreement = 22.46;
+  ScanLocalizerOptions();
+};
+
+/// What registering one scan gave.
+struct ScanMatch {
+  bool tried = false, accepted = false;
+  std::string verdict;            ///< "accepted", or why not
+  registration::IcpResult icp;
+  double disagreement = 0;        ///< the squared Mahalanobis distance to odometry
+  double ms = 0;                  ///< normals, trees and ICP
+  PoseWithCovariance relative;    ///< the previous scan's sensor frame -> this one's (ICP), when accepted
+};
+
+class ScanLocalizer {
+ public:
+  explicit ScanLocalizer(ScanLocalizerOptions options = {}) : o_(std::move(options)) {}
+  /// Registers `points` (sensor frame) taken at `sensor_estimate` (odometry's) against the
+  /// previous scan, then keeps them as the next scan's target. The first scan has none.
+  ScanMatch match(const std::vector<Point>& points, const PoseWithCovariance& sensor_estimate);
+  /// The previous scan's sensor estimate after a correction (the next guess starts from it).
+  void corrected(const PoseWithCovariance& sensor_estimate) { previous_estimate_ = sensor_estimate; }
+
+ private:
+  ScanLocalizerOptions o_;
+  std::optional<registration::OrientedCloud> previous_;
+  PoseWithCovariance previous_estimate_;
+};
+
+}  // namespace itmnav::navigation
