@@ -185,16 +185,16 @@ TEST(MapStore, MapsCoveringAPointNewestFirstAndRePlacedByTheirRelations) {
   EXPECT_EQ(store.mapsCovering(7, 2, 2.5), (std::vector<int>{b}));  // a centroid within 2.5 m
   EXPECT_NEAR(store.map(b).pose.translation().x(), 2.0, 1e-12);
   // The Atlas holds the site, per leg an ITM and its scan, and the relations that place them;
-  // the odometry relation a -> b carries only what odometry added between them.
+  // the odometry relation a -> b takes the two estimates as independent.
   EXPECT_EQ(db.maps("site").size(), 1u);
   EXPECT_EQ(db.maps("itm").size(), 2u);
   EXPECT_EQ(db.maps("scan").size(), 2u);
   const auto odometry = db.relations(store.atlasId(a), store.atlasId(b));
   ASSERT_EQ(odometry.size(), 1u);
-  EXPECT_NEAR(odometry[0].relative.covariance(0, 0), 1.0 - 1e-4, 1e-9);
+  EXPECT_NEAR(odometry[0].relative.covariance(0, 0), 1.0 + 1e-4, 1e-9);
   const auto derived = db.pose(store.atlasId(b));
   ASSERT_TRUE(derived);
-  EXPECT_NEAR(derived->chain.relation.covariance(0, 0), 1.0, 1e-9);  // the estimate's own, not twice the drift
+  EXPECT_NEAR(derived->chain.relation.covariance(0, 0), 1.0 + 2e-4, 1e-9);
   EXPECT_EQ(db.mapsCovering(5, 2), (std::vector<long long>{store.atlasId(b), *store.atlasScanId(b)}));
   // A scan match puts b 10 m from a: b and its world ITM move, its geometry does not.
   store.relate(a, b, placed(10, 1e-6), "icp");

@@ -1,7 +1,5 @@
 #include "itmnav/core/se3.h"
 
-#include <Eigen/Eigenvalues>
-
 #include <cmath>
 
 #include <Eigen/Geometry>
@@ -103,15 +101,6 @@ PoseWithCovariance inverse(const PoseWithCovariance& a) {
 
 PoseWithCovariance between(const PoseWithCovariance& a, const PoseWithCovariance& b) {
   return compose(inverse(a), b);
-}
-
-PoseWithCovariance incrementBetween(const PoseWithCovariance& previous, const PoseWithCovariance& current, double floor) {
-  const Pose delta = previous.pose.inverse() * current.pose;
-  const Matrix6 ad = adjoint(delta.inverse());
-  const Matrix6 added = current.covariance - ad * previous.covariance * ad.transpose();
-  const Eigen::SelfAdjointEigenSolver<Matrix6> eig(0.5 * (added + added.transpose()));
-  const Tangent6 values = eig.eigenvalues().cwiseMax(floor);
-  return {delta, eig.eigenvectors() * values.asDiagonal() * eig.eigenvectors().transpose()};
 }
 
 PoseWithCovariance withDiagonalCovariance(const Pose& pose, const Tangent6& variances) {

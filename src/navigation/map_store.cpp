@@ -89,7 +89,7 @@ int AtlasMapStore::add(TriangleMesh sensor_frame_mesh, const PoseWithCovariance&
   }
   const long long from = entries_.empty() ? site_ : entries_.back().itm;
   const PoseWithCovariance placed =
-      previous_estimate_ ? incrementBetween(*previous_estimate_, sensor_estimate, kCovarianceFloor)
+      previous_estimate_ ? between(*previous_estimate_, sensor_estimate)
                          : PoseWithCovariance{sensor_estimate.pose, positiveDefinite(sensor_estimate.covariance)};
   const double time = options_.time;
   const auto ids = atlas_.addMaps(std::move(records), [&](const std::vector<long long>& ids) {

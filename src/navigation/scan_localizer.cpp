@@ -9,6 +9,10 @@ namespace itmnav::navigation {
 ScanLocalizerOptions::ScanLocalizerOptions() {
   icp.max_distance_m = 0.5;
   icp.max_iterations = 30;
+  // Gently rolling ground leaves x, y and yaw weakly held (condition numbers of 1,000 - 5,000
+  // on MET between scans 5 m apart): accepted, their covariance says how weakly, and the fusion
+  // with odometry weighs them by it. Past 1e4 the match is refused.
+  icp.max_condition = 1e4;
 }
 
 ScanMatch ScanLocalizer::match(const std::vector<Point>& points, const PoseWithCovariance& sensor_estimate) {
@@ -17,10 +21,10 @@ ScanMatch ScanLocalizer::match(const std::vector<Point>& points, const PoseWithC
   std::vector<Point> thinned = registration::voxelDownsample(points, o_.voxel_m);
   if (previous_) {
     m.tried = true;
-    // Odometry's guess of this scan's frame in the previous one. Its uncertainty for the check
-    // counts both estimates' covariances whole: at rest odometry re-levels and re-reads the
-    // compass, so its heading's error is not a sum of increments, and the increment's own
-    // covariance (incrementBetween) would understate what it can be off by.
+    // Odometry's guess of this scan's frame in the previous one. Its uncertainty counts both
+    // estimates' covariances whole: at rest odometry re-levels and re-reads the compass, so its
+    // heading's error is not a sum of increments, and the increment's covariance would
+    // understate what it can be off by.
     const PoseWithCovariance odometry = between(previous_estimate_, sensor_estimate);
     m.icp = registration::pointToPlaneIcp(thinned, *previous_, odometry.pose, o_.icp);
     const Tangent6 e = se3Log(odometry.pose.inverse() * m.icp.transform);

@@ -46,12 +46,6 @@ PoseWithCovariance compose(const PoseWithCovariance& a, const PoseWithCovariance
 PoseWithCovariance inverse(const PoseWithCovariance& a);
 /// a^-1 * b (the pose of b in a's frame), a and b independent.
 PoseWithCovariance between(const PoseWithCovariance& a, const PoseWithCovariance& b);
-/// The motion from `previous` to `current`, two estimates of one dead-reckoning chain (current =
-/// previous * delta): delta with the covariance the chain added between them, Cov(current) -
-/// Ad(delta^-1) Cov(previous) Ad(delta^-1)^T, its eigenvalues raised to at least `floor`.
-/// Composed onto `previous` it gives back `current` with its own covariance (where `between`,
-/// taking the two as independent, would count the shared part twice).
-PoseWithCovariance incrementBetween(const PoseWithCovariance& previous, const PoseWithCovariance& current, double floor = 1e-9);
 
 /// A pose from metres and Z-Y-X yaw/pitch/roll in radians, with a diagonal covariance.
 PoseWithCovariance withDiagonalCovariance(const Pose& pose, const Tangent6& variances);

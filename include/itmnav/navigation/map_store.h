@@ -61,8 +61,10 @@ struct AtlasMapStoreOptions {
 /// made when absent and shared by the missions of one Atlas. Per leg, in one transaction: the
 /// ITM (kind `itm`, PLY bytes, sensor frame, bounds and footprint in the site), the scan when kept
 /// (kind `scan`), a `derived` relation scan -> ITM, and the `odometry` relation from the previous
-/// leg's map (from the site for the first leg) whose covariance is what odometry added between
-/// the two scans. Meshes are also kept decoded in memory for the planner.
+/// leg's map (from the site for the first leg): the two estimates' relative pose with their
+/// covariances taken as independent (conservative: at rest odometry re-reads its compass, so
+/// heading errors do not add up by increments; a scan match then weighs more). Meshes are also
+/// kept decoded in memory for the planner.
 class AtlasMapStore : public MapStore {
  public:
   /// `atlas` must outlive the store.
