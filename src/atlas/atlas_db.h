@@ -107,20 +107,22 @@ struct Atlas::Impl {
     std::unique_ptr<RelationGraph> graph;
     long long last_relation = 0;     ///< the largest relation id it has read
     long long status_revision = -1;  ///< settings' relation_status_revision when it was built
-    long long data_version = -1;     ///< PRAGMA data_version when it was built (others' commits)
   };
   mutable std::unordered_map<std::string, CachedGraph> graphs;
   /// The default policy's graph, from pair_edges.
   const RelationGraph& fusedGraph(CachedGraph& g, long long revision) const;
-  /// A relation's pose and covariance, as stored (from_map -> to_map).
-  PoseWithCovariance storedRelation(long long id) const;
-  mutable std::unique_ptr<Statement> relation_by_id;  ///< prepared once
-  /// Relations read for chains, by id (a stored pose and covariance never change).
-  mutable std::unordered_map<long long, PoseWithCovariance> relation_cache;
-  /// A pair edge's relation (a -> b), by pair_edges id; entries of changed pairs are dropped.
-  PoseWithCovariance storedPairEdge(long long id) const;
-  mutable std::unique_ptr<Statement> pair_edge_by_id;
-  mutable std::unordered_map<long long, PoseWithCovariance> pair_edge_cache;
+  /// Rows of one table read by id for chains (columns id, from, to, pose, covariance), kept.
+  struct RowCache {
+    const char* sql;                                   ///< SELECT id, from, to, pose, covariance ... WHERE id = ?
+    const char* what;                                  ///< names a row in errors
+    std::unique_ptr<Statement> by_id;                  ///< prepared once
+    std::unordered_map<long long, PoseWithCovariance> rows;
+  };
+  PoseWithCovariance cachedRow(RowCache& cache, long long id) const;
+  /// Relations as stored (from_map -> to_map); a stored pose and covariance never change.
+  mutable RowCache relation_rows{"SELECT id, from_map, to_map, pose, covariance FROM relations WHERE id = ?", "relation", {}, {}};
+  /// Pair edges (a -> b); entries of changed pairs are dropped.
+  mutable RowCache pair_edge_rows{"SELECT id, a, b, pose, covariance FROM pair_edges WHERE id = ?", "pair edge", {}, {}};
   long long statusRevision() const;
   void bumpStatusRevision() const;  ///< inside the caller's transaction
 };

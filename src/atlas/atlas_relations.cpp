@@ -173,18 +173,18 @@ void Atlas::Impl::refreshPairEdge(long long a, long long b) const {
   u.run();
 }
 
-PoseWithCovariance Atlas::Impl::storedPairEdge(long long id) const {
-  const auto cached = pair_edge_cache.find(id);
-  if (cached != pair_edge_cache.end()) return cached->second;
-  if (!pair_edge_by_id) pair_edge_by_id = std::make_unique<Statement>(*this, "SELECT id, a, b, pose, covariance FROM pair_edges WHERE id = ?");
-  Statement& s = *pair_edge_by_id;
+PoseWithCovariance Atlas::Impl::cachedRow(RowCache& cache, long long id) const {
+  const auto cached = cache.rows.find(id);
+  if (cached != cache.rows.end()) return cached->second;
+  if (!cache.by_id) cache.by_id = std::make_unique<Statement>(*this, cache.sql);
+  Statement& s = *cache.by_id;
   s.reset();
   s.bind(1, id);
-  if (!s.step()) throw FileError(path, "a pair edge (" + std::to_string(id) + ") vanished while a chain was read");
+  if (!s.step()) throw FileError(path, std::string(cache.what) + " " + std::to_string(id) + " vanished while a chain was read");
   PoseWithCovariance r;
   readRelative(*this, s, id, r);
   s.reset();
-  pair_edge_cache.emplace(id, r);
+  cache.rows.emplace(id, r);
   return r;
 }
 
@@ -262,7 +262,7 @@ const RelationGraph& Atlas::Impl::fusedGraph(CachedGraph& g, long long revision)
   const long long last = newest.isNull(0) ? 0 : newest.integer(0);
   if (!g.graph || revision != g.status_revision) {  // the whole site, from the pair_edges_graph index alone
     g.graph = std::make_unique<RelationGraph>();
-    pair_edge_cache.clear();
+    pair_edge_rows.rows.clear();
     Statement s(*this, "SELECT a, b, cost, id FROM pair_edges INDEXED BY pair_edges_graph");
     while (s.step()) edgeOf(s);
     g.status_revision = revision;
@@ -272,27 +272,12 @@ const RelationGraph& Atlas::Impl::fusedGraph(CachedGraph& g, long long revision)
                     "relations WHERE id > ?)");
     fresh.bind(1, g.last_relation);
     while (fresh.step()) {
-      pair_edge_cache.erase(fresh.integer(3));
+      pair_edge_rows.rows.erase(fresh.integer(3));
       edgeOf(fresh);
     }
   }
   g.last_relation = last;
   return *g.graph;
-}
-
-PoseWithCovariance Atlas::Impl::storedRelation(long long id) const {
-  const auto cached = relation_cache.find(id);
-  if (cached != relation_cache.end()) return cached->second;
-  if (!relation_by_id) relation_by_id = std::make_unique<Statement>(*this, "SELECT id, from_map, to_map, pose, covariance FROM relations WHERE id = ?");
-  Statement& s = *relation_by_id;
-  s.reset();
-  s.bind(1, id);
-  if (!s.step()) throw FileError(path, "relation " + std::to_string(id) + " vanished while a chain was read");
-  PoseWithCovariance r;
-  readRelative(*this, s, id, r);
-  s.reset();
-  relation_cache.emplace(id, r);
-  return r;
 }
 
 long long Atlas::addRelation(Relation r) {
@@ -350,8 +335,8 @@ std::optional<PoseWithCovariance> Atlas::bestRelation(long long a, long long b, 
 
 std::optional<Chain> Atlas::chain(long long a, long long b, const RelationPolicy& policy) const {
   const RelationGraph& graph = impl_->graph(policy);
-  if (policy.prefer.empty() && !policy.newest) return graph.chain(a, b, [this](long long id) { return impl_->storedPairEdge(id); });
-  return graph.chain(a, b, [this](long long id) { return impl_->storedRelation(id); });
+  if (policy.prefer.empty() && !policy.newest) return graph.chain(a, b, [this](long long id) { return impl_->cachedRow(impl_->pair_edge_rows, id); });
+  return graph.chain(a, b, [this](long long id) { return impl_->cachedRow(impl_->relation_rows, id); });
 }
 
 long long Atlas::anchor() const {
