@@ -16,6 +16,10 @@ add_executable(itmnav
   mission_output.cpp
   cmd_experiment_planning.cpp
   cmd_experiment_navigation.cpp
+  split_experiments.cpp
+  cmd_campaign.cpp
+  campaign.cpp
+  slurm_scripts.cpp
 )
 target_link_libraries(itmnav PRIVATE itmnav::itmnav CLI11::CLI11 yaml-cpp fmt::fmt TBB::tbb)
 itmnav_target_defaults(itmnav)

@@ -5,45 +5,23 @@
 #include "commands.h"
 #include "config.h"
 #include "itmnav/experiments/cost_functions.h"
-#include "itmnav/experiments/planning_table.h"
 #include "itmnav/io/dem_io.h"
+#include "split_experiments.h"
 
 namespace itmnav::cli {
 
 void addPlanningExperiments(CLI::App* cmd, const GlobalOptions& global) {
   struct Args {
-    int scans = 94;
     std::uint64_t seed = 1;
-    std::vector<std::string> real;
-    std::string cost = "footprint", rover, out, from, to, dem;
+    std::string rover, out, from, to, dem;
   };
   auto a = std::make_shared<Args>();
+  auto pargs = std::make_shared<SplitExperimentArgs>();
+  pargs->experiment = "planning";
   auto* pl = cmd->add_subcommand("planning", "Table 2: A* from each scan's origin to destinations at 5 m and 10 m; A* against Dijkstra");
-  pl->add_option("--scans", a->scans, "Simulated sick360 scans across the emulated terrain (default 94)")->check(wholeIn(0, 100000));
-  pl->add_option("--seed", a->seed, "World seed; positions, noise and destinations derive from it")->check(seedValue());
-  pl->add_option("--real", a->real, "Real captures to add (any scan format itmnav reads), planned in their sensor frame")
-      ->check(CLI::ExistingFile);
-  pl->add_option("--cost", a->cost, "distance | slope | footprint (default)")->check(CLI::IsMember({"distance", "slope", "footprint"}));
-  pl->add_option("--rover", a->rover, "Rover YAML")->check(CLI::ExistingFile);
+  addSplitExperimentOptions(pl, *pargs, "planning");
   pl->add_option("--out", a->out, "Write the results as JSON")->check(writableOutputFile());
-  pl->callback([a, pl, &global] {
-    const PipelineConfig config = loadConfig(global.config_file);
-    experiments::PlanningExperimentOptions o;
-    o.scans = a->scans;
-    o.seed = a->seed;
-    o.real_scans = a->real;
-    o.terrain = config.terrain;
-    o.pipeline = config.itm;
-    o.planner = config.mission.local;
-    o.planner.rover = loadRover(a->rover, config.rover);
-    if (pl->count("--cost")) o.planner.cost = planning::parseCostKind(a->cost);
-    std::printf("seed %llu\n", static_cast<unsigned long long>(o.seed));
-    const auto start = std::chrono::steady_clock::now();
-    const nlohmann::json r = experiments::runPlanningExperiment(o, [](int done, int total) {
-      if (done % 10 == 0 || done == total) progress(fmt::format("  {} / {} ITMs", done, total));
-    });
-    finishExperiment(experiments::formatPlanningTable(r), r, a->out, start);
-  });
+  pl->callback([a, pargs, &global] { runSplitExperimentCommand(*pargs, loadConfig(global.config_file), a->out); });
 
   auto* cf = cmd->add_subcommand("cost-functions", "Fig. 10: direct line and four cost functions on the global map");
   cf->add_option("--seed", a->seed, "World seed")->check(seedValue());

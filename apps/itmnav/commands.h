@@ -19,6 +19,7 @@ void addPlanCommand(CLI::App& app, const GlobalOptions& global);
 void addMissionCommand(CLI::App& app, const GlobalOptions& global);
 void addAtlasCommand(CLI::App& app, const GlobalOptions& global);
 void addRegisterCommand(CLI::App& app, const GlobalOptions& global);
+void addCampaignCommand(CLI::App& app, const GlobalOptions& global);
 /// `experiment planning` and `experiment cost-functions`, under the experiment subcommand.
 void addPlanningExperiments(CLI::App* experiment, const GlobalOptions& global);
 /// `experiment odometry` and `experiment missions`.

@@ -25,6 +25,7 @@ int main(int argc, char** argv) {
   addExperimentCommand(app, global);
   addAtlasCommand(app, global);
   addRegisterCommand(app, global);
+  addCampaignCommand(app, global);
   // Exit codes (README): 0 success, 1 bad input, 2 bad command line, 3 a bug (please report),
   // 4 a plan or mission that did not succeed, 130 interrupted (SIGINT or SIGTERM).
   startInterruptWatcher();

@@ -1,9 +1,7 @@
 #include "itmnav/experiments/decimation_table.h"
 
-#include <tbb/parallel_for.h>
-
-#include <atomic>
 #include <cmath>
+#include <memory>
 #include <mutex>
 #include <sstream>
 
@@ -40,72 +38,96 @@ const nlohmann::json kPaper = {
 
 }  // namespace
 
-nlohmann::json runDecimationExperiment(const DecimationExperimentOptions& o,
-                                       const std::function<void(int, int)>& progress) {
-  if (o.sick_scans < 0 || o.ilris_scans < 0 || o.targets.empty()) throw InvalidArgument("decimation experiment: need scans and targets");
-  const sim::World world = sim::makeMetWorld(o.seed, o.terrain);
-  const spatial::RayCaster caster(world.mesh);
-  struct Job {
-    std::string sensor;
-    std::uint64_t seed;
-  };
-  std::vector<Job> jobs;
-  for (int i = 0; i < o.sick_scans + o.ilris_scans; ++i) {
-    jobs.push_back({i < o.sick_scans ? "sick360" : "ilris3d", sim::hashCombine(o.seed, 0x7AB1E1 + static_cast<std::uint64_t>(i))});
+namespace {
+
+/// One scan per unit: sick360 scans first, then ilris3d; the world is built once per process.
+class DecimationExperiment final : public SplitExperiment {
+ public:
+  explicit DecimationExperiment(DecimationExperimentOptions o) : o_(std::move(o)) {
+    if (o_.sick_scans < 0 || o_.ilris_scans < 0 || o_.targets.empty()) throw InvalidArgument("decimation experiment: need scans and targets");
   }
-  std::vector<ScanResult> results(jobs.size());
-  std::atomic<int> done{0};
-  std::mutex progress_mutex;
-  tbb::parallel_for(std::size_t{0}, jobs.size(), [&](std::size_t i) {
-    const Job& j = jobs[i];
-    sim::LidarOptions lidar = sim::sensorPreset(j.sensor);
-    // A position and heading across the terrain; views that see (almost) nothing, such as an
-    // ilris3d facing off the terrain's edge, are drawn again, as an operator would aim anew.
-    sim::Rng rng(j.seed);
-    PolarScan scan;
-    for (int attempt = 0; attempt < 50 && scan.samples.size() < 2000; ++attempt) {
-      const double x = rng.uniform(2, world.width_m - 2), y = rng.uniform(2, world.depth_m - 2), yaw = rng.uniform(0, 2 * M_PI);
-      lidar.seed = rng.next();
-      scan = sim::simulateScan(caster, sim::sensorPoseAt(caster, x, y, yaw, lidar.mast_height_m), lidar);
-    }
-    if (scan.samples.empty()) return;
-    const terrain::PolarMesh full = terrain::triangulatePolar(scan, o.pipeline.triangulation);
-    const terrain::PolarMesh filtered = terrain::filterArtifacts(full, o.pipeline.filters);
-    ScanResult& r = results[i];
-    r.points_in = double(scan.samples.size());
-    r.triangles_in = double(filtered.triangleCount());
-    r.vertices_filtered = double(filtered.vertexCount());
-    for (double target : o.targets) {
-      terrain::DecimationOptions d = o.pipeline.decimation;
-      d.target_ratio = target;
-      const terrain::PolarMesh out = terrain::decimate(filtered, d);
-      r.points_out.push_back(double(out.vertexCount()));
-      r.triangles_out.push_back(double(out.triangleCount()));
-    }
-    const int n = ++done;
-    if (progress) {
-      std::lock_guard<std::mutex> lock(progress_mutex);
-      progress(n, static_cast<int>(jobs.size()));
-    }
-  });
-  nlohmann::json out = {{"seed", o.seed}, {"max_error_m", o.pipeline.decimation.max_error_m},
-                        {"bound", o.pipeline.decimation.along_line_of_sight ? "both" : "points"},
-                        {"targets", o.targets}, {"paper", kPaper}};
+  int unitCount() const override { return o_.sick_scans + o_.ilris_scans; }
+  nlohmann::json runUnit(int i) const override;
+  nlohmann::json merge(const std::vector<nlohmann::json>& units) const override;
+  std::string format(const nlohmann::json& result) const override { return formatDecimationTable(result); }
+
+ private:
+  struct Setup {
+    sim::World world;
+    std::unique_ptr<spatial::RayCaster> caster;
+  };
+  const Setup& setup() const {
+    std::call_once(once_, [this] {
+      auto s = std::make_unique<Setup>();
+      s->world = sim::makeMetWorld(o_.seed, o_.terrain);
+      s->caster = std::make_unique<spatial::RayCaster>(s->world.mesh);
+      setup_ = std::move(s);
+    });
+    return *setup_;
+  }
+  DecimationExperimentOptions o_;
+  mutable std::once_flag once_;
+  mutable std::unique_ptr<Setup> setup_;
+};
+
+nlohmann::json DecimationExperiment::runUnit(int i) const {
+  const sim::World& world = setup().world;
+  const spatial::RayCaster& caster = *setup().caster;
+  const std::string sensor = i < o_.sick_scans ? "sick360" : "ilris3d";
+  sim::LidarOptions lidar = sim::sensorPreset(sensor);
+  // A position and heading across the terrain; views that see (almost) nothing, such as an
+  // ilris3d facing off the terrain's edge, are drawn again, as an operator would aim anew.
+  sim::Rng rng(sim::hashCombine(o_.seed, 0x7AB1E1 + static_cast<std::uint64_t>(i)));
+  PolarScan scan;
+  for (int attempt = 0; attempt < 50 && scan.samples.size() < 2000; ++attempt) {
+    const double x = rng.uniform(2, world.width_m - 2), y = rng.uniform(2, world.depth_m - 2), yaw = rng.uniform(0, 2 * M_PI);
+    lidar.seed = rng.next();
+    scan = sim::simulateScan(caster, sim::sensorPoseAt(caster, x, y, yaw, lidar.mast_height_m), lidar);
+  }
+  nlohmann::json r = {{"sensor", sensor}, {"points_in", 0}};
+  if (scan.samples.empty()) return r;
+  const terrain::PolarMesh full = terrain::triangulatePolar(scan, o_.pipeline.triangulation);
+  const terrain::PolarMesh filtered = terrain::filterArtifacts(full, o_.pipeline.filters);
+  r["points_in"] = scan.samples.size();
+  r["triangles_in"] = filtered.triangleCount();
+  r["vertices_filtered"] = filtered.vertexCount();
+  r["points_out"] = nlohmann::json::array();
+  r["triangles_out"] = nlohmann::json::array();
+  for (double target : o_.targets) {
+    terrain::DecimationOptions d = o_.pipeline.decimation;
+    d.target_ratio = target;
+    const terrain::PolarMesh out = terrain::decimate(filtered, d);
+    r["points_out"].push_back(out.vertexCount());
+    r["triangles_out"].push_back(out.triangleCount());
+  }
+  return r;
+}
+
+nlohmann::json DecimationExperiment::merge(const std::vector<nlohmann::json>& units) const {
+  nlohmann::json out = {{"seed", o_.seed}, {"max_error_m", o_.pipeline.decimation.max_error_m},
+                        {"bound", o_.pipeline.decimation.along_line_of_sight ? "both" : "points"},
+                        {"targets", o_.targets}, {"paper", kPaper}};
   for (const std::string sensor : {"sick360", "ilris3d"}) {
     std::vector<double> pin, tin, vin;
     std::vector<ScanResult> mine;
-    for (std::size_t i = 0; i < jobs.size(); ++i) {
-      if (jobs[i].sensor != sensor || results[i].points_in == 0) continue;
-      mine.push_back(results[i]);
-      pin.push_back(results[i].points_in);
-      tin.push_back(results[i].triangles_in);
-      vin.push_back(results[i].vertices_filtered);
+    for (const nlohmann::json& u : units) {
+      if (u.at("sensor").get<std::string>() != sensor || u.at("points_in").get<double>() == 0) continue;
+      ScanResult r;
+      r.points_in = u.at("points_in").get<double>();
+      r.triangles_in = u.at("triangles_in").get<double>();
+      r.vertices_filtered = u.at("vertices_filtered").get<double>();
+      r.points_out = u.at("points_out").get<std::vector<double>>();
+      r.triangles_out = u.at("triangles_out").get<std::vector<double>>();
+      pin.push_back(r.points_in);
+      tin.push_back(r.triangles_in);
+      vin.push_back(r.vertices_filtered);
+      mine.push_back(std::move(r));
     }
     if (mine.empty()) continue;
     nlohmann::json s = {{"scans", mine.size()}, {"points_mean", stats(pin).mean}, {"points_std", stats(pin).std},
                         {"vertices_filtered_mean", stats(vin).mean}, {"pct_denominators", "the filtered mesh's vertices and triangles"},
                         {"triangles_mean", stats(tin).mean}, {"triangles_std", stats(tin).std}, {"targets", nlohmann::json::array()}};
-    for (std::size_t k = 0; k < o.targets.size(); ++k) {
+    for (std::size_t k = 0; k < o_.targets.size(); ++k) {
       std::vector<double> pk, ppct, tk, tpct;
       for (const auto& r : mine) {
         pk.push_back(r.points_out[k]);
@@ -113,13 +135,25 @@ nlohmann::json runDecimationExperiment(const DecimationExperimentOptions& o,
         tk.push_back(r.triangles_out[k]);
         tpct.push_back(100.0 * (1 - r.triangles_out[k] / std::max(1.0, r.triangles_in)));
       }
-      s["targets"].push_back({{"target", o.targets[k]}, {"points", stats(pk).mean}, {"points_pct", stats(ppct).mean},
+      s["targets"].push_back({{"target", o_.targets[k]}, {"points", stats(pk).mean}, {"points_pct", stats(ppct).mean},
                               {"points_pct_std", stats(ppct).std}, {"triangles", stats(tk).mean},
                               {"triangles_pct", stats(tpct).mean}, {"triangles_pct_std", stats(tpct).std}});
     }
     out[sensor] = s;
   }
   return out;
+}
+
+}  // namespace
+
+std::unique_ptr<SplitExperiment> decimationExperiment(const DecimationExperimentOptions& options) {
+  return std::make_unique<DecimationExperiment>(options);
+}
+
+nlohmann::json runDecimationExperiment(const DecimationExperimentOptions& o, const std::function<void(int, int)>& progress) {
+  return runSplitExperiment(*decimationExperiment(o), [&](int done, int total, const nlohmann::json&) {
+    if (progress) progress(done, total);
+  });
 }
 
 std::string formatDecimationTable(const nlohmann::json& r) {

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <memory>
 #include <mutex>
 #include <sstream>
 
@@ -126,53 +127,89 @@ std::string formatOdometryExperiment(const nlohmann::json& r) {
   return line;
 }
 
-nlohmann::json runMissionsExperiment(const MissionsExperimentOptions& o,
-                                     const std::function<void(int, int, const nlohmann::json&)>& progress) {
-  if (o.count < 1) throw InvalidArgument("missions experiment: need at least one mission");
-  const sim::World world = makeWorld(o.seed, o.dem_file, o.terrain);
-  const spatial::RayCaster caster(world.mesh);
+namespace {
+
+/// One mission per unit; the world, its ray caster and every start/goal pair are drawn once
+/// per process, from the options alone.
+class MissionsExperiment final : public SplitExperiment {
+ public:
+  explicit MissionsExperiment(MissionsExperimentOptions o) : o_(std::move(o)) {
+    if (o_.count < 1) throw InvalidArgument("missions experiment: need at least one mission");
+  }
+  int unitCount() const override { return o_.count; }
+  nlohmann::json runUnit(int i) const override;
+  nlohmann::json merge(const std::vector<nlohmann::json>& units) const override;
+  std::string format(const nlohmann::json& result) const override { return formatMissionsExperiment(result); }
+  std::string describeUnit(const nlohmann::json& s) const override {
+    char line[512];
+    std::snprintf(line, sizeof line, "(%.0f, %.0f) -> (%.0f, %.0f) %s - %s", s["from"][0].get<double>(), s["from"][1].get<double>(),
+                  s["to"][0].get<double>(), s["to"][1].get<double>(), s.value("reached", false) ? "reached" : "NOT reached",
+                  s.value("outcome", std::string()).c_str());
+    return line;
+  }
+
+ private:
+  struct Setup {
+    sim::World world;
+    std::unique_ptr<spatial::RayCaster> caster;
+    std::vector<std::array<double, 4>> pairs;
+  };
+  const Setup& setup() const {
+    std::call_once(once_, [this] { setup_ = drawPairs(); });
+    return *setup_;
+  }
+  std::unique_ptr<Setup> drawPairs() const;
+
+  MissionsExperimentOptions o_;
+  mutable std::once_flag once_;
+  mutable std::unique_ptr<Setup> setup_;
+};
+
+std::unique_ptr<MissionsExperiment::Setup> MissionsExperiment::drawPairs() const {
+  auto s = std::make_unique<Setup>();
+  s->world = makeWorld(o_.seed, o_.dem_file, o_.terrain);
+  const sim::World& world = s->world;
+  s->caster = std::make_unique<spatial::RayCaster>(world.mesh);
+  const spatial::RayCaster& caster = *s->caster;
   const double diagonal = std::hypot(world.width_m, world.depth_m);
-  if (diagonal < o.min_distance_m + 4) {
+  if (diagonal < o_.min_distance_m + 4) {
     throw InvalidArgument("missions experiment: the world (" + std::to_string(world.width_m) + " m x " + std::to_string(world.depth_m) +
-                          " m) has no pairs " + std::to_string(o.min_distance_m) + " m apart");
+                          " m) has no pairs " + std::to_string(o_.min_distance_m) + " m apart");
   }
   // Pairs an operator could command: both ends on drivable ground clear of tall rocks, and a
   // route between them on the global map within the rover's slope limit.
-  sim::Rng rng(sim::hashCombine(o.seed, 0x3155));
+  sim::Rng rng(sim::hashCombine(o_.seed, 0x3155));
   const terrain::Itm global_itm = terrain::buildItm(terrain::demToMesh(world.global_dem));
-  planning::PlanningContext global_context(global_itm, navigation::globalPlannerOptions(o.mission.mission));
-  std::vector<std::array<double, 4>> pairs;
-  for (int draws = 0; static_cast<int>(pairs.size()) < o.count; ++draws) {
+  planning::PlanningContext global_context(global_itm, navigation::globalPlannerOptions(o_.mission.mission));
+  for (int draws = 0; static_cast<int>(s->pairs.size()) < o_.count; ++draws) {
     if (draws > 100000) throw InvalidArgument("missions experiment: cannot draw enough start/goal pairs the global map links");
     const double x0 = rng.uniform(2, world.width_m - 2), y0 = rng.uniform(2, world.depth_m - 2);
     const double x1 = rng.uniform(2, world.width_m - 2), y1 = rng.uniform(2, world.depth_m - 2);
-    if (std::hypot(x1 - x0, y1 - y0) < o.min_distance_m) continue;
+    if (std::hypot(x1 - x0, y1 - y0) < o_.min_distance_m) continue;
     if (!goodSpot(world, caster, x0, y0, 0.8) || !goodSpot(world, caster, x1, y1, 0.8)) continue;
     if (planning::plan(global_context, Point(x0, y0, NAN), Point(x1, y1, NAN)).status != planning::PlanStatus::ok) continue;
-    pairs.push_back({x0, y0, x1, y1});
+    s->pairs.push_back({x0, y0, x1, y1});
   }
-  std::vector<nlohmann::json> results(pairs.size());
-  std::atomic<int> done{0};
-  std::mutex m;
-  tbb::parallel_for(std::size_t{0}, pairs.size(), [&](std::size_t i) {
-    SimMissionOptions mo = o.mission;
-    mo.rover.seed = sim::hashCombine(o.seed, 100 + i);
-    mo.mission.keep_itms = false;
-    const auto& p = pairs[i];
-    nlohmann::json s;
-    try {
-      s = runSimulatedMission(world, caster, Point(p[0], p[1], NAN), Point(p[2], p[3], NAN), mo).summary;
-      s["rover_seed"] = mo.rover.seed;  // itmnav mission --seed reproduces it
-    } catch (const Error& e) {
-      s = {{"reached", false}, {"outcome", std::string("error: ") + e.what()}, {"from", {p[0], p[1]}}, {"to", {p[2], p[3]}}};
-    }
-    results[i] = s;
-    const int n = ++done;
-    if (progress) {
-      std::lock_guard<std::mutex> lock(m);
-      progress(n, static_cast<int>(pairs.size()), s);
-    }
-  });
+  return s;
+}
+
+nlohmann::json MissionsExperiment::runUnit(int i) const {
+  const Setup& setup_now = setup();
+  SimMissionOptions mo = o_.mission;
+  mo.rover.seed = sim::hashCombine(o_.seed, 100 + static_cast<std::uint64_t>(i));
+  mo.mission.keep_itms = false;
+  const auto& p = setup_now.pairs.at(static_cast<std::size_t>(i));
+  nlohmann::json s;
+  try {
+    s = runSimulatedMission(setup_now.world, *setup_now.caster, Point(p[0], p[1], NAN), Point(p[2], p[3], NAN), mo).summary;
+    s["rover_seed"] = mo.rover.seed;  // itmnav mission --seed reproduces it
+  } catch (const Error& e) {
+    s = {{"reached", false}, {"outcome", std::string("error: ") + e.what()}, {"from", {p[0], p[1]}}, {"to", {p[2], p[3]}}};
+  }
+  return s;
+}
+
+nlohmann::json MissionsExperiment::merge(const std::vector<nlohmann::json>& results) const {
   int reached = 0, collisions = 0, tipovers = 0, within_0_5 = 0, within_1 = 0, within_2 = 0;
   std::vector<double> err, ratio, wall, odo, heading;
   for (const auto& s : results) {
@@ -188,16 +225,27 @@ nlohmann::json runMissionsExperiment(const MissionsExperimentOptions& o,
     if (s.contains("wall_time_s")) wall.push_back(s["wall_time_s"].get<double>());
     if (s.contains("odometry_error_pct")) odo.push_back(s["odometry_error_pct"].get<double>());
   }
-  return {{"seed", o.seed}, {"world", o.dem_file.empty() ? "met" : o.dem_file}, {"count", results.size()},
-          {"reached", reached}, {"success_rate", double(reached) / results.size()}, {"collisions", collisions}, {"tipovers", tipovers},
+  const double n = results.empty() ? 1.0 : double(results.size());
+  return {{"seed", o_.seed}, {"world", o_.dem_file.empty() ? "met" : o_.dem_file}, {"count", results.size()},
+          {"reached", reached}, {"success_rate", reached / n}, {"collisions", collisions}, {"tipovers", tipovers},
           {"within_0_5_m", within_0_5}, {"within_1_m", within_1}, {"within_2_m", within_2},
-          {"success_rate_0_5_m", double(within_0_5) / results.size()}, {"success_rate_1_m", double(within_1) / results.size()},
-          {"success_rate_2_m", double(within_2) / results.size()},
+          {"success_rate_0_5_m", within_0_5 / n}, {"success_rate_1_m", within_1 / n},
+          {"success_rate_2_m", within_2 / n},
           {"final_error_m_mean", stats(err).mean}, {"final_error_m_median", stats(err).median}, {"final_error_m_p95", stats(err).p95},
           {"final_error_m_max", err.empty() ? 0.0 : *std::max_element(err.begin(), err.end())},
           {"final_heading_error_deg_mean", stats(heading).mean}, {"final_heading_error_deg_p95", stats(heading).p95},
           {"travelled_over_straight_mean", stats(ratio).mean}, {"odometry_error_pct_mean", stats(odo).mean},
           {"wall_time_s_median", stats(wall).median}, {"wall_time_s_mean", stats(wall).mean}, {"missions", results}};
+}
+
+}  // namespace
+
+std::unique_ptr<SplitExperiment> missionsExperiment(const MissionsExperimentOptions& options) {
+  return std::make_unique<MissionsExperiment>(options);
+}
+
+nlohmann::json runMissionsExperiment(const MissionsExperimentOptions& o, const UnitProgress& progress) {
+  return runSplitExperiment(*missionsExperiment(o), progress);
 }
 
 std::string formatMissionsExperiment(const nlohmann::json& r) {

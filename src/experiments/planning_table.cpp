@@ -1,10 +1,8 @@
 #include "itmnav/experiments/planning_table.h"
 
-#include <tbb/parallel_for.h>
-
 #include <algorithm>
-#include <atomic>
 #include <cmath>
+#include <memory>
 #include <mutex>
 #include <sstream>
 
@@ -28,12 +26,44 @@ struct ScanJob {
   double snap_radius_m = 2.0;  ///< real sensors on tall mounts see no ground for metres around them
 };
 
+/// One A* query's numbers, as a unit records them (JSON) and the table summarises them.
 struct Query {
-  int scan = 0;
+  bool real = false;  ///< a real capture (else a simulated scan)
   double distance = 0;
-  int attempts = 0;
-  planning::PlanResult astar, dijkstra;
+  bool ok = false;
+  double time_ms = 0, setup_ms = 0, blind_m = 0, length_m = 0, euclidean_m = 0, euclidean_snapped_m = 0, points = 0;
+  double max_slope_deg = 0, weighted_slope_deg = 0, nodes = 0;
+  double dijkstra_time_ms = 0, dijkstra_setup_ms = 0, dijkstra_nodes = 0;
 };
+
+nlohmann::json toJson(const Query& q) {
+  return {{"real", q.real}, {"distance_m", q.distance}, {"ok", q.ok}, {"time_ms", q.time_ms}, {"setup_ms", q.setup_ms},
+          {"blind_m", q.blind_m}, {"length_m", q.length_m}, {"euclidean_m", q.euclidean_m},
+          {"euclidean_snapped_m", q.euclidean_snapped_m}, {"points", q.points}, {"max_slope_deg", q.max_slope_deg},
+          {"weighted_slope_deg", q.weighted_slope_deg}, {"nodes", q.nodes}, {"dijkstra_time_ms", q.dijkstra_time_ms},
+          {"dijkstra_setup_ms", q.dijkstra_setup_ms}, {"dijkstra_nodes", q.dijkstra_nodes}};
+}
+
+Query queryFromJson(const nlohmann::json& j) {
+  Query q;
+  q.real = j.at("real").get<bool>();
+  q.distance = j.at("distance_m").get<double>();
+  q.ok = j.at("ok").get<bool>();
+  q.time_ms = j.at("time_ms").get<double>();
+  q.setup_ms = j.at("setup_ms").get<double>();
+  q.blind_m = j.at("blind_m").get<double>();
+  q.length_m = j.at("length_m").get<double>();
+  q.euclidean_m = j.at("euclidean_m").get<double>();
+  q.euclidean_snapped_m = j.at("euclidean_snapped_m").get<double>();
+  q.points = j.at("points").get<double>();
+  q.max_slope_deg = j.at("max_slope_deg").get<double>();
+  q.weighted_slope_deg = j.at("weighted_slope_deg").get<double>();
+  q.nodes = j.at("nodes").get<double>();
+  q.dijkstra_time_ms = j.at("dijkstra_time_ms").get<double>();
+  q.dijkstra_setup_ms = j.at("dijkstra_setup_ms").get<double>();
+  q.dijkstra_nodes = j.at("dijkstra_nodes").get<double>();
+  return q;
+}
 
 // Paper Table 2 (SICK-based LIDAR): mean and std per row.
 const nlohmann::json kPaper = {
@@ -77,25 +107,22 @@ nlohmann::json summarize(const std::vector<Query>& qs, double distance, int scan
   std::vector<double> t, len, planned, euc, euc_snapped, pts, ms, ws, td, ratio_t, ratio_search, ratio_n;
   int found = 0;
   for (const Query& q : qs) {
-    if (q.distance != distance || q.astar.status != planning::PlanStatus::ok) continue;
+    if (q.distance != distance || !q.ok) continue;
     ++found;
-    t.push_back(q.astar.stats.time_ms);
+    t.push_back(q.time_ms);
     // From the requested start, as the rover drives it: the blind drive to a snapped start, then the plan.
-    const planning::PlanResult& a = q.astar;
-    const double blind = a.start_requested ? (a.start - *a.start_requested).norm() : 0.0;
-    len.push_back(blind + a.stats.length_m);
-    planned.push_back(a.stats.length_m);
-    euc.push_back(a.stats.euclidean_m);
-    euc_snapped.push_back(a.stats.euclidean_snapped_m);
-    pts.push_back(double(q.astar.waypoints.size()));
-    ms.push_back(q.astar.stats.max_slope_deg);
-    ws.push_back(q.astar.stats.weighted_slope_deg);
-    td.push_back(q.dijkstra.stats.time_ms);
-    ratio_t.push_back(q.dijkstra.stats.time_ms / std::max(1e-6, q.astar.stats.time_ms));
+    len.push_back(q.blind_m + q.length_m);
+    planned.push_back(q.length_m);
+    euc.push_back(q.euclidean_m);
+    euc_snapped.push_back(q.euclidean_snapped_m);
+    pts.push_back(q.points);
+    ms.push_back(q.max_slope_deg);
+    ws.push_back(q.weighted_slope_deg);
+    td.push_back(q.dijkstra_time_ms);
+    ratio_t.push_back(q.dijkstra_time_ms / std::max(1e-6, q.time_ms));
     // Each plan builds its own context; without that shared setup, the searches alone.
-    const double search_a = q.astar.stats.time_ms - q.astar.stats.setup_ms, search_d = q.dijkstra.stats.time_ms - q.dijkstra.stats.setup_ms;
-    ratio_search.push_back(search_d / std::max(1e-6, search_a));
-    ratio_n.push_back(double(q.dijkstra.stats.nodes_expanded) / std::max<double>(1, double(q.astar.stats.nodes_expanded)));
+    ratio_search.push_back((q.dijkstra_time_ms - q.dijkstra_setup_ms) / std::max(1e-6, q.time_ms - q.setup_ms));
+    ratio_n.push_back(q.dijkstra_nodes / std::max<double>(1, q.nodes));
   }
   auto ms_pair = [](const std::vector<double>& v) { const Stats s = stats(v); return nlohmann::json{s.mean, s.std}; };
   return {{"found", found}, {"of", scans}, {"time_ms", ms_pair(t)}, {"time_ms_median", stats(t).median},
@@ -108,74 +135,130 @@ nlohmann::json summarize(const std::vector<Query>& qs, double distance, int scan
           {"length_over_euclidean", stats(len).mean / std::max(1e-9, stats(euc).mean)}};
 }
 
-}  // namespace
-
-nlohmann::json runPlanningExperiment(const PlanningExperimentOptions& o, const std::function<void(int, int)>& progress) {
-  if (o.scans < 0 || o.distances.empty() || o.attempts < 1) throw InvalidArgument("planning experiment: need scans, distances and attempts >= 1");
-  const sim::World world = sim::makeMetWorld(o.seed, o.terrain);
-  const spatial::RayCaster caster(world.mesh);
-  const int total = o.scans + static_cast<int>(o.real_scans.size());
-  std::vector<ScanJob> jobs(total);
-  std::atomic<int> done{0};
-  std::mutex m;
-  // ITMs in parallel; the plans below run one at a time so their timings are not shared cores.
-  tbb::parallel_for(0, total, [&](int i) {
-    const std::uint64_t seed = sim::hashCombine(o.seed, 0x7AB1E2 + static_cast<std::uint64_t>(i));
-    jobs[i] = i < o.scans ? simulatedJob(world, caster, seed, o.pipeline) : realJob(o.real_scans[i - o.scans], seed, o.pipeline);
-    const int n = ++done;
-    if (progress) {
-      std::lock_guard<std::mutex> lock(m);
-      progress(n, total);
-    }
-  });
-  std::vector<Query> queries;
-  std::vector<std::vector<nlohmann::json>> per_scan(total);
-  for (int i = 0; i < total; ++i) {
-    const ScanJob& job = jobs[i];
-    sim::Rng rng(job.seed);
-    for (double d : o.distances) {
-      Query q;
-      q.scan = i;
-      q.distance = d;
-      for (q.attempts = 1; q.attempts <= o.attempts; ++q.attempts) {
-        // A destination at distance d inside the terrain; only unreachable ones count as attempts.
-        Point goal;
-        for (int draw = 0; draw < 1000; ++draw) {
-          const double a = rng.uniform(0, 2 * M_PI);
-          goal = Point(job.origin.x() + d * std::cos(a), job.origin.y() + d * std::sin(a), NAN);
-          if (!job.inside_terrain || (goal.x() > 0.5 && goal.y() > 0.5 && goal.x() < world.width_m - 0.5 && goal.y() < world.depth_m - 0.5)) break;
-        }
-        planning::PlannerOptions po = o.planner;
-        po.start_snap_radius_m = std::max(po.start_snap_radius_m, job.snap_radius_m);
-        po.algorithm = planning::SearchAlgorithm::astar;
-        q.astar = planning::plan(job.itm, job.origin, goal, po);
-        if (q.astar.status != planning::PlanStatus::ok) continue;
-        po.algorithm = planning::SearchAlgorithm::dijkstra;
-        q.dijkstra = planning::plan(job.itm, job.origin, goal, po);
-        break;
-      }
-      per_scan[i].push_back({{"distance_m", d}, {"status", planning::statusName(q.astar.status)}, {"attempts", std::min(q.attempts, o.attempts)}, {"snap_radius_m", job.snap_radius_m}, {"message", q.astar.message},
-                             {"time_ms", q.astar.stats.time_ms}, {"length_m", q.astar.stats.length_m},
-                             {"nodes_astar", q.astar.stats.nodes_expanded}, {"nodes_dijkstra", q.dijkstra.stats.nodes_expanded}});
-      queries.push_back(std::move(q));
-    }
+/// One scan per unit (simulated ones first, then the real captures): its ITM, then its queries.
+/// The queries of one process run one at a time (a mutex), so that two plans never share cores;
+/// other units' ITMs may be built meanwhile.
+class PlanningExperiment final : public SplitExperiment {
+ public:
+  explicit PlanningExperiment(PlanningExperimentOptions o) : o_(std::move(o)) {
+    if (o_.scans < 0 || o_.distances.empty() || o_.attempts < 1) throw InvalidArgument("planning experiment: need scans, distances and attempts >= 1");
   }
-  nlohmann::json out = {{"seed", o.seed}, {"scans_simulated", o.scans}, {"real_scans", o.real_scans},
-                        {"cost", planning::costKindName(o.planner.cost)}, {"paper", kPaper}, {"rows", nlohmann::json::array()}};
+  int unitCount() const override { return o_.scans + static_cast<int>(o_.real_scans.size()); }
+  nlohmann::json runUnit(int i) const override;
+  nlohmann::json merge(const std::vector<nlohmann::json>& units) const override;
+  std::string format(const nlohmann::json& result) const override { return formatPlanningTable(result); }
+
+ private:
+  struct Setup {
+    sim::World world;
+    std::unique_ptr<spatial::RayCaster> caster;
+  };
+  const Setup& setup() const {
+    std::call_once(once_, [this] {
+      auto s = std::make_unique<Setup>();
+      s->world = sim::makeMetWorld(o_.seed, o_.terrain);
+      s->caster = std::make_unique<spatial::RayCaster>(s->world.mesh);
+      setup_ = std::move(s);
+    });
+    return *setup_;
+  }
+  PlanningExperimentOptions o_;
+  mutable std::once_flag once_;
+  mutable std::unique_ptr<Setup> setup_;
+  mutable std::mutex plan_mutex_;
+};
+
+nlohmann::json PlanningExperiment::runUnit(int i) const {
+  const std::uint64_t seed = sim::hashCombine(o_.seed, 0x7AB1E2 + static_cast<std::uint64_t>(i));
+  const bool real = i >= o_.scans;
+  const sim::World* world = real ? nullptr : &setup().world;
+  const ScanJob job = real ? realJob(o_.real_scans.at(static_cast<std::size_t>(i - o_.scans)), seed, o_.pipeline)
+                           : simulatedJob(*world, *setup().caster, seed, o_.pipeline);
+  nlohmann::json unit = {{"real", real}, {"cells", job.itm.cellCount()}, {"queries", nlohmann::json::array()},
+                         {"per_scan", nlohmann::json::array()}};
+  std::lock_guard<std::mutex> lock(plan_mutex_);
+  sim::Rng rng(job.seed);
+  for (double d : o_.distances) {
+    Query q;
+    q.real = real;
+    q.distance = d;
+    planning::PlanResult astar, dijkstra;
+    int attempts = 1;
+    for (; attempts <= o_.attempts; ++attempts) {
+      // A destination at distance d inside the terrain; only unreachable ones count as attempts.
+      Point goal;
+      for (int draw = 0; draw < 1000; ++draw) {
+        const double a = rng.uniform(0, 2 * M_PI);
+        goal = Point(job.origin.x() + d * std::cos(a), job.origin.y() + d * std::sin(a), NAN);
+        if (!job.inside_terrain ||
+            (goal.x() > 0.5 && goal.y() > 0.5 && goal.x() < world->width_m - 0.5 && goal.y() < world->depth_m - 0.5))
+          break;
+      }
+      planning::PlannerOptions po = o_.planner;
+      po.start_snap_radius_m = std::max(po.start_snap_radius_m, job.snap_radius_m);
+      po.algorithm = planning::SearchAlgorithm::astar;
+      astar = planning::plan(job.itm, job.origin, goal, po);
+      if (astar.status != planning::PlanStatus::ok) continue;
+      po.algorithm = planning::SearchAlgorithm::dijkstra;
+      dijkstra = planning::plan(job.itm, job.origin, goal, po);
+      break;
+    }
+    q.ok = astar.status == planning::PlanStatus::ok;
+    q.time_ms = astar.stats.time_ms;
+    q.setup_ms = astar.stats.setup_ms;
+    q.blind_m = astar.start_requested ? (astar.start - *astar.start_requested).norm() : 0.0;
+    q.length_m = astar.stats.length_m;
+    q.euclidean_m = astar.stats.euclidean_m;
+    q.euclidean_snapped_m = astar.stats.euclidean_snapped_m;
+    q.points = double(astar.waypoints.size());
+    q.max_slope_deg = astar.stats.max_slope_deg;
+    q.weighted_slope_deg = astar.stats.weighted_slope_deg;
+    q.nodes = double(astar.stats.nodes_expanded);
+    q.dijkstra_time_ms = dijkstra.stats.time_ms;
+    q.dijkstra_setup_ms = dijkstra.stats.setup_ms;
+    q.dijkstra_nodes = double(dijkstra.stats.nodes_expanded);
+    unit["per_scan"].push_back({{"distance_m", d}, {"status", planning::statusName(astar.status)}, {"attempts", std::min(attempts, o_.attempts)},
+                                {"snap_radius_m", job.snap_radius_m}, {"message", astar.message}, {"time_ms", astar.stats.time_ms},
+                                {"length_m", astar.stats.length_m}, {"nodes_astar", astar.stats.nodes_expanded},
+                                {"nodes_dijkstra", dijkstra.stats.nodes_expanded}});
+    unit["queries"].push_back(toJson(q));
+  }
+  return unit;
+}
+
+nlohmann::json PlanningExperiment::merge(const std::vector<nlohmann::json>& units) const {
+  nlohmann::json out = {{"seed", o_.seed}, {"scans_simulated", o_.scans}, {"real_scans", o_.real_scans},
+                        {"cost", planning::costKindName(o_.planner.cost)}, {"paper", kPaper}, {"rows", nlohmann::json::array()}};
+  std::vector<Query> sim_q, real_q;
   std::vector<double> tris_sim;
-  for (int i = 0; i < o.scans; ++i) tris_sim.push_back(double(jobs[i].itm.cellCount()));
+  nlohmann::json per_scan = nlohmann::json::array();
+  for (const nlohmann::json& u : units) {
+    if (!u.at("real").get<bool>()) tris_sim.push_back(u.at("cells").get<double>());
+    for (const nlohmann::json& q : u.at("queries")) (q.at("real").get<bool>() ? real_q : sim_q).push_back(queryFromJson(q));
+    per_scan.push_back(u.at("per_scan"));
+  }
   out["triangles"] = {stats(tris_sim).mean, stats(tris_sim).std};
-  for (double d : o.distances) {
-    std::vector<Query> sim_q, real_q;
-    for (const Query& q : queries) (q.scan < o.scans ? sim_q : real_q).push_back(q);
-    nlohmann::json row = summarize(sim_q, d, o.scans);
+  for (double d : o_.distances) {
+    nlohmann::json row = summarize(sim_q, d, o_.scans);
     row["triangles"] = out["triangles"];
-    if (!o.real_scans.empty()) row["real"] = summarize(real_q, d, static_cast<int>(o.real_scans.size()));
+    if (!o_.real_scans.empty()) row["real"] = summarize(real_q, d, static_cast<int>(o_.real_scans.size()));
     row["distance_m"] = d;
     out["rows"].push_back(row);
   }
   out["per_scan"] = per_scan;
   return out;
+}
+
+}  // namespace
+
+std::unique_ptr<SplitExperiment> planningExperiment(const PlanningExperimentOptions& options) {
+  return std::make_unique<PlanningExperiment>(options);
+}
+
+nlohmann::json runPlanningExperiment(const PlanningExperimentOptions& o, const std::function<void(int, int)>& progress) {
+  return runSplitExperiment(*planningExperiment(o), [&](int done, int total, const nlohmann::json&) {
+    if (progress) progress(done, total);
+  });
 }
 
 std::string formatPlanningTable(const nlohmann::json& r) {

@@ -9,6 +9,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "itmnav/experiments/split_experiment.h"
 #include "itmnav/sim/terrain.h"
 #include "itmnav/terrain/scan_to_itm.h"
 
@@ -26,6 +27,8 @@ struct DecimationExperimentOptions {
 /// Per sensor and target: mean/std of points and triangles out and of the real ratios.
 /// Points are counted against the scan's returns, triangles against the filtered mesh the
 /// decimator receives. `progress` (optional) is called with the number of scans done.
+/// One unit per scan (sick360 first), the world built once per process.
+std::unique_ptr<SplitExperiment> decimationExperiment(const DecimationExperimentOptions& options);
 nlohmann::json runDecimationExperiment(const DecimationExperimentOptions& options,
                                        const std::function<void(int done, int total)>& progress = {});
 

@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include "itmnav/experiments/sim_mission.h"
+#include "itmnav/experiments/split_experiment.h"
 
 namespace itmnav::experiments {
 
@@ -37,8 +38,9 @@ struct MissionsExperimentOptions {
   SimMissionOptions mission;
 };
 
-nlohmann::json runMissionsExperiment(const MissionsExperimentOptions& options,
-                                     const std::function<void(int done, int total, const nlohmann::json& summary)>& progress = {});
+/// One unit per mission (the world and every start/goal pair drawn once per process).
+std::unique_ptr<SplitExperiment> missionsExperiment(const MissionsExperimentOptions& options);
+nlohmann::json runMissionsExperiment(const MissionsExperimentOptions& options, const UnitProgress& progress = {});
 std::string formatMissionsExperiment(const nlohmann::json& result);
 
 }  // namespace itmnav::experiments

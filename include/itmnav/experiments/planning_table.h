@@ -10,6 +10,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "itmnav/experiments/split_experiment.h"
 #include "itmnav/planning/planner.h"
 #include "itmnav/sim/terrain.h"
 #include "itmnav/terrain/scan_to_itm.h"
@@ -27,6 +28,8 @@ struct PlanningExperimentOptions {
   planning::PlannerOptions planner;
 };
 
+/// One unit per scan (simulated first, then the real captures), the world built once per process.
+std::unique_ptr<SplitExperiment> planningExperiment(const PlanningExperimentOptions& options);
 nlohmann::json runPlanningExperiment(const PlanningExperimentOptions& options,
                                      const std::function<void(int done, int total)>& progress = {});
 std::string formatPlanningTable(const nlohmann::json& result);

@@ -1,0 +1,143 @@
+#include "split_experiments.h"
+
+#include <fmt/core.h>
+
+#include <algorithm>
+
+#include "cli_util.h"
+#include "commands.h"
+#include "itmnav/core/errors.h"
+#include "itmnav/experiments/decimation_table.h"
+#include "itmnav/experiments/navigation_experiments.h"
+#include "itmnav/experiments/planning_table.h"
+
+namespace itmnav::cli {
+
+const std::vector<std::string>& splitExperimentNames() {
+  static const std::vector<std::string> names = {"missions", "decimation", "planning"};
+  return names;
+}
+
+std::vector<std::string> splitExperimentOptionNames(const std::string& e) {
+  if (e == "decimation") return {"--seed", "--sick", "--ilris", "--bound"};
+  if (e == "planning") return {"--seed", "--rover", "--scans", "--real", "--cost"};
+  if (e == "missions") return {"--seed", "--rover", "--count", "--dem", "--min-distance", "--localization"};
+  throw InvalidArgument("unknown experiment '" + e + "' (expected missions, decimation or planning)");
+}
+
+void addSplitExperimentOptions(CLI::App* cmd, SplitExperimentArgs& a, const std::string& e) {
+  const bool all = e == "all", dec = all || e == "decimation", pla = all || e == "planning", mis = all || e == "missions";
+  cmd->add_option("--seed", a.seed, "World seed; positions, noise, destinations and missions derive from it")->check(seedValue());
+  if (pla || mis) cmd->add_option("--rover", a.rover, "Rover YAML (planning model)")->check(CLI::ExistingFile);
+  if (dec) {
+    cmd->add_option("--sick", a.sick, "decimation: sick360 scans (default 100)")->check(wholeIn(0, 100000));
+    cmd->add_option("--ilris", a.ilris, "decimation: ilris3d scans (default 90)")->check(wholeIn(0, 100000));
+    cmd->add_option("--bound", a.bound, "decimation: both (default) or points (the paper's sense)")->check(CLI::IsMember({"both", "points"}));
+  }
+  if (pla) {
+    cmd->add_option("--scans", a.scans, "planning: simulated sick360 scans across the emulated terrain (default 94)")->check(wholeIn(0, 100000));
+    cmd->add_option("--real", a.real, "planning: real captures to add (any scan format itmnav reads), planned in their sensor frame")
+        ->check(CLI::ExistingFile);
+    cmd->add_option("--cost", a.cost, "planning: distance | slope | footprint (default)")->check(CLI::IsMember({"distance", "slope", "footprint"}));
+  }
+  if (mis) {
+    cmd->add_option("--count", a.count, "missions: how many (default 20)")->check(wholeIn(1, 1000000));
+    cmd->add_option("--dem", a.dem, "missions: build the world from this DEM (GeoTIFF, ESRI ASCII, PDS) instead of the MET preset")
+        ->check(CLI::ExistingFile);
+    cmd->add_option("--min-distance", a.min_distance, "missions: start and goal at least this far apart (default 40 m)")->check(finiteIn(0, 1e6));
+    cmd->add_option("--localization", a.localization,
+                    "missions: odometry (default; the paper's) or scans (each scan registered against the previous one)")
+        ->check(CLI::IsMember({"odometry", "scans"}));
+  }
+}
+
+nlohmann::json toJson(const SplitExperimentArgs& a) {
+  return {{"experiment", a.experiment}, {"seed", a.seed}, {"rover", a.rover}, {"sick", a.sick}, {"ilris", a.ilris}, {"bound", a.bound},
+          {"scans", a.scans}, {"real", a.real}, {"cost", a.cost}, {"count", a.count}, {"min_distance", a.min_distance},
+          {"dem", a.dem}, {"localization", a.localization}};
+}
+
+namespace {
+template <typename T>
+void field(const nlohmann::json& j, const char* name, T& value, const std::string& where) {
+  if (!j.contains(name)) throw InvalidArgument(where + ": missing field '" + name + "'");
+  try {
+    value = j.at(name).get<T>();
+  } catch (const nlohmann::json::exception&) {
+    throw InvalidArgument(where + ": field '" + name + "' has the wrong type (" + j.at(name).type_name() + ")");
+  }
+}
+}  // namespace
+
+SplitExperimentArgs splitExperimentArgsFromJson(const nlohmann::json& j, const std::string& where) {
+  if (!j.is_object()) throw InvalidArgument(where + ": expected an object of experiment options");
+  SplitExperimentArgs a;
+  field(j, "experiment", a.experiment, where);
+  field(j, "seed", a.seed, where);
+  field(j, "rover", a.rover, where);
+  field(j, "sick", a.sick, where);
+  field(j, "ilris", a.ilris, where);
+  field(j, "bound", a.bound, where);
+  field(j, "scans", a.scans, where);
+  field(j, "real", a.real, where);
+  field(j, "cost", a.cost, where);
+  field(j, "count", a.count, where);
+  field(j, "min_distance", a.min_distance, where);
+  field(j, "dem", a.dem, where);
+  field(j, "localization", a.localization, where);
+  const auto& names = splitExperimentNames();
+  if (std::find(names.begin(), names.end(), a.experiment) == names.end())
+    throw InvalidArgument(where + ": field 'experiment' is '" + a.experiment + "' (expected missions, decimation or planning)");
+  return a;
+}
+
+std::unique_ptr<experiments::SplitExperiment> makeSplitExperiment(const SplitExperimentArgs& a, const PipelineConfig& config) {
+  if (a.experiment == "decimation") {
+    experiments::DecimationExperimentOptions o;
+    o.sick_scans = a.sick;
+    o.ilris_scans = a.ilris;
+    o.seed = a.seed;
+    o.terrain = config.terrain;
+    o.pipeline = config.itm;
+    if (!a.bound.empty()) o.pipeline.decimation.along_line_of_sight = a.bound == "both";
+    return experiments::decimationExperiment(o);
+  }
+  if (a.experiment == "planning") {
+    experiments::PlanningExperimentOptions o;
+    o.scans = a.scans;
+    o.seed = a.seed;
+    o.real_scans = a.real;
+    o.terrain = config.terrain;
+    o.pipeline = config.itm;
+    o.planner = config.mission.local;
+    o.planner.rover = loadRover(a.rover, config.rover);
+    if (!a.cost.empty()) o.planner.cost = planning::parseCostKind(a.cost);
+    return experiments::planningExperiment(o);
+  }
+  if (a.experiment == "missions") {
+    experiments::MissionsExperimentOptions o;
+    o.count = a.count;
+    o.seed = a.seed;
+    o.dem_file = a.dem;
+    o.min_distance_m = a.min_distance;
+    o.terrain = config.terrain;
+    o.mission = simMissionOptions(config, a.rover, a.seed);
+    o.mission.mission.localization = navigation::parseLocalization(a.localization);
+    return experiments::missionsExperiment(o);
+  }
+  throw InvalidArgument("unknown experiment '" + a.experiment + "' (expected missions, decimation or planning)");
+}
+
+void runSplitExperimentCommand(const SplitExperimentArgs& a, const PipelineConfig& config, const std::string& out) {
+  const auto experiment = makeSplitExperiment(a, config);
+  if (a.experiment == "planning") std::printf("seed %llu\n", static_cast<unsigned long long>(a.seed));
+  const auto start = std::chrono::steady_clock::now();
+  const nlohmann::json r = experiments::runSplitExperiment(*experiment, [&](int done, int total, const nlohmann::json& unit) {
+    const std::string line = experiment->describeUnit(unit);
+    if (!line.empty()) progress(fmt::format("  {} / {}: {}", done, total, line));
+    else if (done % 10 == 0 || done == total) progress(fmt::format("  {} / {} units", done, total));
+  });
+  finishExperiment(experiment->format(r), r, out, start);
+}
+
+}  // namespace itmnav::cli

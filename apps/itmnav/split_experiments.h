@@ -1,0 +1,50 @@
+// The experiments that split into units (Table 1 `decimation`, Table 2 `planning`, `missions`):
+// their command-line options, kept in one struct that `itmnav experiment ...` and
+// `itmnav campaign create` both fill, that a campaign's manifest stores as JSON, and that builds
+// the same experiments::SplitExperiment wherever it is read back.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include "config.h"
+#include "itmnav/experiments/split_experiment.h"
+
+namespace itmnav::cli {
+
+struct SplitExperimentArgs {
+  std::string experiment;  ///< "decimation" | "planning" | "missions"
+  std::uint64_t seed = 1;
+  std::string rover;       ///< rover YAML (planning, missions); empty: the configuration's
+  int sick = 100, ilris = 90;  ///< decimation
+  std::string bound;           ///< decimation: both | points; empty: the configuration's
+  int scans = 94;              ///< planning: simulated scans
+  std::vector<std::string> real;  ///< planning: real captures
+  std::string cost;               ///< planning: empty: the configuration's
+  int count = 20;                 ///< missions
+  double min_distance = 40;
+  std::string dem, localization = "odometry";
+};
+
+/// The experiment names, in the order `campaign create --experiment` lists them.
+const std::vector<std::string>& splitExperimentNames();
+
+/// Registers on `cmd` the options of `experiment` ("all": every experiment's, each once).
+void addSplitExperimentOptions(CLI::App* cmd, SplitExperimentArgs& args, const std::string& experiment);
+/// The options (long names) that belong to `experiment`.
+std::vector<std::string> splitExperimentOptionNames(const std::string& experiment);
+
+nlohmann::json toJson(const SplitExperimentArgs& args);
+/// Throws InvalidArgument naming `where` and the field on a missing or mistyped field.
+SplitExperimentArgs splitExperimentArgsFromJson(const nlohmann::json& j, const std::string& where);
+
+std::unique_ptr<experiments::SplitExperiment> makeSplitExperiment(const SplitExperimentArgs& args, const PipelineConfig& config);
+
+/// Runs every unit here and prints/writes as `itmnav experiment ...` does.
+void runSplitExperimentCommand(const SplitExperimentArgs& args, const PipelineConfig& config, const std::string& out);
+
+}  // namespace itmnav::cli
