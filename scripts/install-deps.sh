@@ -9,7 +9,8 @@ core=(
   libeigen3-dev libnanoflann-dev libembree-dev libgdal-dev gdal-bin libsqlite3-dev
   libcli11-dev libfmt-dev libspdlog-dev nlohmann-json3-dev libyaml-cpp-dev libtbb-dev
   libgtest-dev libgmock-dev libbenchmark-dev
-  pybind11-dev python3-dev python3-numpy
+  pybind11-dev python3-dev python3-numpy python3-pytest
+  slurm-wlm munge
   clang libclang-rt-14-dev
 )
 peers=(libvtk9-dev libcgal-dev libgmp-dev libmpfr-dev libopenmesh-dev libmeshoptimizer-dev libopen3d-dev)

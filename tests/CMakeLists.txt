@@ -33,6 +33,7 @@ add_executable(itmnav_tests
   atlas_reliability_test.cpp
   registration_test.cpp
   estimation_odometry_test.cpp
+  campaign_test.cpp
 )
 target_link_libraries(itmnav_tests PRIVATE itmnav::itmnav GTest::gtest TBB::tbb SQLite::SQLite3)
 target_compile_definitions(itmnav_tests PRIVATE
@@ -67,6 +68,11 @@ set_tests_properties(HostileInputSuite PROPERTIES TIMEOUT 900)
 if(NOT ITMNAV_SANITIZE)
   add_test(NAME KillTest COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/hostile/kill_test.py $<TARGET_FILE:itmnav> --runs 20)
   set_tests_properties(KillTest PROPERTIES TIMEOUT 900)
+  # Issue 21: a single-node Slurm on localhost runs a missions campaign as a job array and a
+  # dependent merge; the result equals the local run's. Skipped (exit 77, reason printed) only
+  # where Slurm is not installed or the test is not root; CI installs it and runs as root.
+  add_test(NAME SlurmCampaign COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/slurm/slurm_campaign_test.sh $<TARGET_FILE:itmnav>)
+  set_tests_properties(SlurmCampaign PROPERTIES TIMEOUT 900 SKIP_RETURN_CODE 77)
 endif()
 
 # Oracles from CGAL (GPL): a test program of their own, so nothing GPL reaches the library,
