@@ -1,7 +1,14 @@
+# The configuration reader (YAML onto the Options structs), shared by the CLI and the Python
+# bindings: one binder, one set of checks and messages.
+add_library(itmnav_cli_config STATIC config.cpp)
+set_target_properties(itmnav_cli_config PROPERTIES POSITION_INDEPENDENT_CODE ON)
+target_include_directories(itmnav_cli_config PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(itmnav_cli_config PUBLIC itmnav::itmnav yaml-cpp)
+itmnav_target_defaults(itmnav_cli_config)
+
 add_executable(itmnav
   main.cpp
   interrupts.cpp
-  config.cpp
   cli_util.cpp
   cmd_terrain.cpp
   cmd_scan.cpp
@@ -21,5 +28,5 @@ add_executable(itmnav
   campaign.cpp
   slurm_scripts.cpp
 )
-target_link_libraries(itmnav PRIVATE itmnav::itmnav CLI11::CLI11 yaml-cpp fmt::fmt TBB::tbb)
+target_link_libraries(itmnav PRIVATE itmnav_cli_config itmnav::itmnav CLI11::CLI11 yaml-cpp fmt::fmt TBB::tbb)
 itmnav_target_defaults(itmnav)

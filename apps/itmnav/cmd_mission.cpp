@@ -14,17 +14,6 @@
 
 namespace itmnav::cli {
 
-experiments::SimMissionOptions simMissionOptions(const PipelineConfig& config, const std::string& rover_file, std::uint64_t seed) {
-  experiments::SimMissionOptions o;
-  o.mission = config.mission;
-  o.mission.local.rover = loadRover(rover_file, config.rover);
-  o.mission.global.rover = o.mission.local.rover;
-  o.lidar = lidarOptions(config, "sick360");
-  o.rover = config.rover_sim;
-  o.rover.seed = seed;
-  return o;
-}
-
 int runMissionCommand(const sim::World& world, const Point& from, const Point& to, const std::string& out,
                       experiments::SimMissionOptions o, const std::string& atlas_path) {
   MissionFolder folder(out);  // refuses a folder of someone else's files before any work

@@ -25,8 +25,6 @@ void addPlanningExperiments(CLI::App* experiment, const GlobalOptions& global);
 /// `experiment odometry` and `experiment missions`.
 void addNavigationExperiments(CLI::App* experiment, const GlobalOptions& global);
 
-/// The mission options from the configuration, a rover file and a seed.
-experiments::SimMissionOptions simMissionOptions(const PipelineConfig& config, const std::string& rover_file, std::uint64_t seed);
 /// Runs and writes one simulated mission into `out` (whole, see MissionFolder); 0 when reached,
 /// 4 otherwise, 130 when interrupted (what was done is written, outcome "interrupted").
 /// With `atlas_path`, every leg's scan and ITM are also recorded into that Atlas.

@@ -82,6 +82,9 @@ class SectionBinder {
     }
   }
 
+ public:
+  const std::set<std::string>& keys() const { return known_; }
+
  private:
   [[noreturn]] void fail(const std::string& key, const std::string& expected) const {
     throw ConfigError(file_ + ": key '" + key + "': expected " + expected);
@@ -287,20 +290,21 @@ void bind(SectionBinder& b, sim::RoverSimOptions& o) {
   b.finish();
 }
 
-planning::RoverModel loadRoverUnchecked(const std::string& path, planning::RoverModel rover) {
-  if (path.empty()) return rover;
-  YAML::Node root = loadYaml(path, "rover file");
+planning::RoverModel roverFromYamlUnchecked(const YAML::Node& root, planning::RoverModel rover, const std::string& path) {
   SectionBinder b(root, "rover", path);
   bind(b, rover);
   checkRover(rover, path);
   return rover;
 }
 
-PipelineConfig loadConfigUnchecked(const std::string& path) {
+planning::RoverModel loadRoverUnchecked(const std::string& path, planning::RoverModel rover) {
+  if (path.empty()) return rover;
+  return roverFromYamlUnchecked(loadYaml(path, "rover file"), rover, path);
+}
+
+PipelineConfig configFromYamlUnchecked(YAML::Node root, const std::string& path) {  // non-const: a missing section reads as undefined
   PipelineConfig config;
-  if (path.empty()) return config;
   config.file = path;
-  YAML::Node root = loadYaml(path, "configuration file");  // non-const: a missing section reads as undefined
   if (root.IsNull()) return config;
   if (!root.IsMap()) throw ConfigError(path + ": expected a mapping of sections (terrain, lidar)");
   static const std::vector<std::string> sections = {"terrain",    "lidar",   "triangulation", "filters",        "decimation",
@@ -349,6 +353,11 @@ PipelineConfig loadConfigUnchecked(const std::string& path) {
   return config;
 }
 
+PipelineConfig loadConfigUnchecked(const std::string& path) {
+  if (path.empty()) return PipelineConfig{};
+  return configFromYamlUnchecked(loadYaml(path, "configuration file"), path);
+}
+
 /// yaml-cpp's own exceptions (a key that is a mapping, say) as a ConfigError naming the file
 /// and line, in our words rather than yaml-cpp's.
 template <class Load>
@@ -371,6 +380,36 @@ PipelineConfig loadConfig(const std::string& path) {
   return withYamlErrorsNamed(path, [&] { return loadConfigUnchecked(path); });
 }
 
+PipelineConfig configFromYaml(const YAML::Node& root, const std::string& where) {
+  return withYamlErrorsNamed(where, [&] { return configFromYamlUnchecked(root, where); });
+}
+
+planning::RoverModel roverFromYaml(const YAML::Node& root, planning::RoverModel rover, const std::string& where) {
+  return withYamlErrorsNamed(where, [&] { return roverFromYamlUnchecked(root, rover, where); });
+}
+
+std::vector<std::string> configSectionKeys(const std::string& section) {
+  const YAML::Node empty;
+  SectionBinder b(empty, section, "");
+  PipelineConfig c;
+  sim::LidarOptions lidar;
+  if (section == "terrain") bind(b, c.terrain);
+  else if (section == "lidar") bind(b, lidar);
+  else if (section == "triangulation") bind(b, c.itm.triangulation);
+  else if (section == "filters") bind(b, c.itm.filters);
+  else if (section == "decimation") bind(b, c.itm.decimation);
+  else if (section == "rover") bind(b, c.rover);
+  else if (section == "planner" || section == "global_planner") bind(b, c.mission.local);
+  else if (section == "segmentation") bind(b, c.mission.segmentation);
+  else if (section == "controller") bind(b, c.mission.controller);
+  else if (section == "odometry") bind(b, c.mission.odometry);
+  else if (section == "odometry_noise") bind(b, c.mission.odometry.noise);
+  else if (section == "mission") bind(b, c.mission);
+  else if (section == "rover_sim") bind(b, c.rover_sim);
+  else throw InvalidArgument("unknown configuration section '" + section + "'");
+  return {b.keys().begin(), b.keys().end()};
+}
+
 sim::LidarOptions lidarOptions(const PipelineConfig& config, const std::string& sensor) {
   return withYamlErrorsNamed(config.file, [&] {
     sim::LidarOptions o = sim::sensorPreset(sensor);
@@ -379,6 +418,21 @@ sim::LidarOptions lidarOptions(const PipelineConfig& config, const std::string& 
     o.sensor = sensor;
     return o;
   });
+}
+
+experiments::SimMissionOptions simMissionOptions(const PipelineConfig& config, const planning::RoverModel& rover, std::uint64_t seed) {
+  experiments::SimMissionOptions o;
+  o.mission = config.mission;
+  o.mission.local.rover = rover;
+  o.mission.global.rover = rover;
+  o.lidar = lidarOptions(config, "sick360");
+  o.rover = config.rover_sim;
+  o.rover.seed = seed;
+  return o;
+}
+
+experiments::SimMissionOptions simMissionOptions(const PipelineConfig& config, const std::string& rover_file, std::uint64_t seed) {
+  return simMissionOptions(config, loadRover(rover_file, config.rover), seed);
 }
 
 }  // namespace itmnav::cli

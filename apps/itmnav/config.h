@@ -20,9 +20,11 @@
 
 #include <optional>
 #include <string>
+#include <vector>
 
 #include <yaml-cpp/yaml.h>
 
+#include "itmnav/experiments/sim_mission.h"
 #include "itmnav/navigation/mission.h"
 #include "itmnav/planning/rover.h"
 #include "itmnav/sim/rover_sim.h"
@@ -51,6 +53,17 @@ planning::RoverModel loadRover(const std::string& path, planning::RoverModel rov
 
 /// Defaults when `path` is empty.
 PipelineConfig loadConfig(const std::string& path);
+/// The same from a YAML document already in memory (the Python bindings build one from keyword
+/// arguments); `where` names it in messages.
+PipelineConfig configFromYaml(const YAML::Node& root, const std::string& where);
+/// A rover mapping (as in a rover file) applied over `rover`, checked.
+planning::RoverModel roverFromYaml(const YAML::Node& root, planning::RoverModel rover, const std::string& where);
+/// The keys a section takes (its struct's fields), sorted.
+std::vector<std::string> configSectionKeys(const std::string& section);
+/// The simulated mission's options from the configuration, a rover model and the rover's seed.
+experiments::SimMissionOptions simMissionOptions(const PipelineConfig& config, const planning::RoverModel& rover, std::uint64_t seed);
+/// The same with the rover from a file (empty: the configuration's rover section).
+experiments::SimMissionOptions simMissionOptions(const PipelineConfig& config, const std::string& rover_file, std::uint64_t seed);
 /// The preset `sensor` with the config's `lidar:` section applied over it.
 sim::LidarOptions lidarOptions(const PipelineConfig& config, const std::string& sensor);
 
