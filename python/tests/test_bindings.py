@@ -79,6 +79,15 @@ def test_library_errors_carry_the_cli_message(tmp_path):
         itmnav.read_scan(str(tmp_path / "nowhere.csv"))
 
 
+def test_plan_on_a_real_scan():
+    itm = itmnav.mesh(shared(OUSTER))
+    p = itmnav.plan(itm, (-13.2, 2.0), (-7.1, -1.8))
+    assert p["status"] == "ok", p["message"]
+    assert p["length_m"] > 5 and p["waypoints"].shape[1] == 3
+    z = itm.centroids[p["cells"], 2]
+    assert z.max() - z.min() < 1.0  # on the ground, not over the cars
+
+
 def test_plan_on_a_real_dem():
     g = itmnav.dem_itm(shared("earth-dems/DEM-kootenai_37x50_1x1.asc"))
     p = itmnav.plan(g, (556443.2, 5394935.8), (556489.2, 5394958.8))
