@@ -9,6 +9,7 @@
 #include "itmnav/sim/lidar.h"
 #include "itmnav/sim/random.h"
 #include "itmnav/spatial/ray_caster.h"
+#include "lazy_world.h"
 #include "summary.h"
 
 namespace itmnav::experiments {
@@ -52,27 +53,13 @@ class DecimationExperiment final : public SplitExperiment {
   std::string format(const nlohmann::json& result) const override { return formatDecimationTable(result); }
 
  private:
-  struct Setup {
-    sim::World world;
-    std::unique_ptr<spatial::RayCaster> caster;
-  };
-  const Setup& setup() const {
-    std::call_once(once_, [this] {
-      auto s = std::make_unique<Setup>();
-      s->world = sim::makeMetWorld(o_.seed, o_.terrain);
-      s->caster = std::make_unique<spatial::RayCaster>(s->world.mesh);
-      setup_ = std::move(s);
-    });
-    return *setup_;
-  }
   DecimationExperimentOptions o_;
-  mutable std::once_flag once_;
-  mutable std::unique_ptr<Setup> setup_;
+  LazyMetWorld met_{o_.seed, o_.terrain};
 };
 
 nlohmann::json DecimationExperiment::runUnit(int i) const {
-  const sim::World& world = setup().world;
-  const spatial::RayCaster& caster = *setup().caster;
+  const sim::World& world = met_.world();
+  const spatial::RayCaster& caster = met_.caster();
   const std::string sensor = i < o_.sick_scans ? "sick360" : "ilris3d";
   sim::LidarOptions lidar = sim::sensorPreset(sensor);
   // A position and heading across the terrain; views that see (almost) nothing, such as an

@@ -12,6 +12,7 @@
 #include "itmnav/sim/random.h"
 #include "itmnav/spatial/ray_caster.h"
 #include "itmnav/terrain/itm.h"
+#include "lazy_world.h"
 #include "summary.h"
 
 namespace itmnav::experiments {
@@ -149,31 +150,17 @@ class PlanningExperiment final : public SplitExperiment {
   std::string format(const nlohmann::json& result) const override { return formatPlanningTable(result); }
 
  private:
-  struct Setup {
-    sim::World world;
-    std::unique_ptr<spatial::RayCaster> caster;
-  };
-  const Setup& setup() const {
-    std::call_once(once_, [this] {
-      auto s = std::make_unique<Setup>();
-      s->world = sim::makeMetWorld(o_.seed, o_.terrain);
-      s->caster = std::make_unique<spatial::RayCaster>(s->world.mesh);
-      setup_ = std::move(s);
-    });
-    return *setup_;
-  }
   PlanningExperimentOptions o_;
-  mutable std::once_flag once_;
-  mutable std::unique_ptr<Setup> setup_;
+  LazyMetWorld met_{o_.seed, o_.terrain};
   mutable std::mutex plan_mutex_;
 };
 
 nlohmann::json PlanningExperiment::runUnit(int i) const {
   const std::uint64_t seed = sim::hashCombine(o_.seed, 0x7AB1E2 + static_cast<std::uint64_t>(i));
   const bool real = i >= o_.scans;
-  const sim::World* world = real ? nullptr : &setup().world;
+  const sim::World* world = real ? nullptr : &met_.world();
   const ScanJob job = real ? realJob(o_.real_scans.at(static_cast<std::size_t>(i - o_.scans)), seed, o_.pipeline)
-                           : simulatedJob(*world, *setup().caster, seed, o_.pipeline);
+                           : simulatedJob(*world, met_.caster(), seed, o_.pipeline);
   nlohmann::json unit = {{"real", real}, {"cells", job.itm.cellCount()}, {"queries", nlohmann::json::array()},
                          {"per_scan", nlohmann::json::array()}};
   std::lock_guard<std::mutex> lock(plan_mutex_);
