@@ -91,8 +91,9 @@ itmnav_module(experiments
   SOURCES experiments/decimation_table.cpp experiments/filter_quality.cpp experiments/grid_vs_itm.cpp
           experiments/planning_table.cpp experiments/cost_functions.cpp experiments/sim_mission.cpp
           experiments/navigation_experiments.cpp experiments/split_experiment.cpp
+          experiments/registration_experiment.cpp
   PUBLIC itmnav::core itmnav::io itmnav::spatial itmnav::sim itmnav::terrain itmnav::planning
-         itmnav::estimation itmnav::navigation itmnav::report nlohmann_json::nlohmann_json
+         itmnav::estimation itmnav::navigation itmnav::registration itmnav::report nlohmann_json::nlohmann_json
   PRIVATE TBB::tbb fmt::fmt)
 
 # The Atlas: maps, relations between them, poses derived through chains (SQLite, R*Tree).

@@ -79,6 +79,11 @@ TEST(Campaign, Table2MergesIntoTheLocalRun) {
   expectSameAsLocal("planning --scans 3 --seed 2", "--experiment planning --scans 3 --seed 2", {"--task 1", ""}, false);
 }
 
+TEST(Campaign, RegistrationMergesIntoTheLocalRun) {
+  // Its table holds ICP times: the JSON is compared, timings aside.
+  expectSameAsLocal("registration --pairs 3 --seed 2", "--experiment registration --pairs 3 --seed 2", {"--shard 1/2", ""}, false);
+}
+
 TEST(Campaign, AFailedUnitIsRecordedReportedAndRetried) {
   test::TempDir dir;
   // A small DEM: the world of the campaign; removed after creation, every unit fails naming it.

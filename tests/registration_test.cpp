@@ -10,6 +10,7 @@
 #include <random>
 
 #include "itmnav/core/geometry.h"
+#include "itmnav/experiments/registration_experiment.h"
 #include "itmnav/registration/icp.h"
 #include "test_util.h"
 
@@ -148,6 +149,28 @@ TEST(ScanLocalization, AMissionRelocalizedByItsScansKnowsWhereItIsBetterThanOdom
   }
   EXPECT_GE(accepted, 1);
   EXPECT_LT(after, before) << "mean error before " << before / (legs.size() - 1) << " m, after " << after / (legs.size() - 1) << " m";
+}
+
+}  // namespace
+}  // namespace itmnav
+
+namespace itmnav {
+namespace {
+
+TEST(RegistrationExperiment, PairsEndCloserToTheTruthThanTheyStarted) {
+  experiments::RegistrationExperimentOptions o;
+  o.pairs = 4;
+  o.seed = 3;
+  const auto experiment = experiments::registrationExperiment(o);
+  const nlohmann::json r = experiments::runSplitExperiment(*experiment);
+  ASSERT_EQ(r["scanned"].get<int>(), 4) << r.dump(1);
+  for (const auto& p : r["pairs_detail"]) {
+    EXPECT_LT(p["translation_error_m"].get<double>(), p["initial_translation_error_m"].get<double>()) << p.dump();
+    EXPECT_LT(p["rotation_error_deg"].get<double>(), p["initial_rotation_error_deg"].get<double>()) << p.dump();
+    EXPECT_TRUE(std::isfinite(p["nees"].get<double>()));
+  }
+  EXPECT_GE(r["good"].get<int>(), 3) << experiment->format(r);
+  EXPECT_NE(experiment->format(r).find("NEES mean"), std::string::npos);
 }
 
 }  // namespace

@@ -1,4 +1,5 @@
 // itmnav experiment odometry [--runs N] [--seed S] [--out FILE.json]
+// itmnav experiment registration [--pairs N] [--seed S] [--baseline M] [--init-error M] [--init-error-deg D] [--out FILE.json]
 // itmnav experiment missions [--count N] [--seed S] [--dem FILE] [--min-distance M] [--localization odometry|scans] [--out FILE.json]
 #include <fmt/core.h>
 
@@ -40,6 +41,13 @@ void addNavigationExperiments(CLI::App* cmd, const GlobalOptions& global) {
   addSplitExperimentOptions(mi, *margs, "missions");
   mi->add_option("--out", a->out, "Write the results as JSON")->check(writableOutputFile());
   mi->callback([a, margs, &global] { runSplitExperimentCommand(*margs, loadConfig(global.config_file), a->out); });
+
+  auto rargs = std::make_shared<SplitExperimentArgs>();
+  rargs->experiment = "registration";
+  auto* re = cmd->add_subcommand("registration", "Scan pairs registered from an odometry-like guess, against the truth: accuracy, time, covariance consistency");
+  addSplitExperimentOptions(re, *rargs, "registration");
+  re->add_option("--out", a->out, "Write the results as JSON")->check(writableOutputFile());
+  re->callback([a, rargs, &global] { runSplitExperimentCommand(*rargs, loadConfig(global.config_file), a->out); });
 }
 
 }  // namespace itmnav::cli

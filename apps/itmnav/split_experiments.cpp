@@ -10,11 +10,12 @@
 #include "itmnav/experiments/decimation_table.h"
 #include "itmnav/experiments/navigation_experiments.h"
 #include "itmnav/experiments/planning_table.h"
+#include "itmnav/experiments/registration_experiment.h"
 
 namespace itmnav::cli {
 
 const std::vector<std::string>& splitExperimentNames() {
-  static const std::vector<std::string> names = {"missions", "decimation", "planning"};
+  static const std::vector<std::string> names = {"missions", "decimation", "planning", "registration"};
   return names;
 }
 
@@ -22,11 +23,13 @@ std::vector<std::string> splitExperimentOptionNames(const std::string& e) {
   if (e == "decimation") return {"--seed", "--sick", "--ilris", "--bound"};
   if (e == "planning") return {"--seed", "--rover", "--scans", "--real", "--cost"};
   if (e == "missions") return {"--seed", "--rover", "--count", "--dem", "--min-distance", "--localization"};
-  throw InvalidArgument("unknown experiment '" + e + "' (expected missions, decimation or planning)");
+  if (e == "registration") return {"--seed", "--pairs", "--baseline", "--init-error", "--init-error-deg"};
+  throw InvalidArgument("unknown experiment '" + e + "' (expected missions, decimation, planning or registration)");
 }
 
 void addSplitExperimentOptions(CLI::App* cmd, SplitExperimentArgs& a, const std::string& e) {
-  const bool all = e == "all", dec = all || e == "decimation", pla = all || e == "planning", mis = all || e == "missions";
+  const bool all = e == "all", dec = all || e == "decimation", pla = all || e == "planning", mis = all || e == "missions",
+             reg = all || e == "registration";
   cmd->add_option("--seed", a.seed, "World seed; positions, noise, destinations and missions derive from it")->check(seedValue());
   if (pla || mis) cmd->add_option("--rover", a.rover, "Rover YAML (planning model)")->check(CLI::ExistingFile);
   if (dec) {
@@ -49,12 +52,20 @@ void addSplitExperimentOptions(CLI::App* cmd, SplitExperimentArgs& a, const std:
                     "missions: odometry (default; the paper's) or scans (each scan registered against the previous one)")
         ->check(CLI::IsMember({"odometry", "scans"}));
   }
+  if (reg) {
+    cmd->add_option("--pairs", a.pairs, "registration: scan pairs (default 50)")->check(wholeIn(1, 1000000));
+    cmd->add_option("--baseline", a.baseline, "registration: metres between a pair's scans (default 5, a mission's leg)")->check(finiteIn(0, 100));
+    cmd->add_option("--init-error", a.init_error, "registration: sigma of the initial guess's x, y error in metres (default 0.3)")
+        ->check(finiteIn(0, 10));
+    cmd->add_option("--init-error-deg", a.init_error_deg, "registration: sigma of its yaw error in degrees (default 3)")->check(finiteIn(0, 90));
+  }
 }
 
 nlohmann::json toJson(const SplitExperimentArgs& a) {
   return {{"experiment", a.experiment}, {"seed", a.seed}, {"rover", a.rover}, {"sick", a.sick}, {"ilris", a.ilris}, {"bound", a.bound},
           {"scans", a.scans}, {"real", a.real}, {"cost", a.cost}, {"count", a.count}, {"min_distance", a.min_distance},
-          {"dem", a.dem}, {"localization", a.localization}};
+          {"dem", a.dem}, {"localization", a.localization}, {"pairs", a.pairs}, {"baseline", a.baseline},
+          {"init_error", a.init_error}, {"init_error_deg", a.init_error_deg}};
 }
 
 namespace {
@@ -85,9 +96,13 @@ SplitExperimentArgs splitExperimentArgsFromJson(const nlohmann::json& j, const s
   field(j, "min_distance", a.min_distance, where);
   field(j, "dem", a.dem, where);
   field(j, "localization", a.localization, where);
+  field(j, "pairs", a.pairs, where);
+  field(j, "baseline", a.baseline, where);
+  field(j, "init_error", a.init_error, where);
+  field(j, "init_error_deg", a.init_error_deg, where);
   const auto& names = splitExperimentNames();
   if (std::find(names.begin(), names.end(), a.experiment) == names.end())
-    throw InvalidArgument(where + ": field 'experiment' is '" + a.experiment + "' (expected missions, decimation or planning)");
+    throw InvalidArgument(where + ": field 'experiment' is '" + a.experiment + "' (expected missions, decimation, planning or registration)");
   return a;
 }
 
@@ -125,7 +140,19 @@ std::unique_ptr<experiments::SplitExperiment> makeSplitExperiment(const SplitExp
     o.mission.mission.localization = navigation::parseLocalization(a.localization);
     return experiments::missionsExperiment(o);
   }
-  throw InvalidArgument("unknown experiment '" + a.experiment + "' (expected missions, decimation or planning)");
+  if (a.experiment == "registration") {
+    experiments::RegistrationExperimentOptions o;
+    o.pairs = a.pairs;
+    o.seed = a.seed;
+    o.baseline_m = a.baseline;
+    o.init_error_m = a.init_error;
+    o.init_error_deg = a.init_error_deg;
+    o.terrain = config.terrain;
+    o.lidar = lidarOptions(config, "sick360");
+    o.localizer = config.mission.localizer;
+    return experiments::registrationExperiment(o);
+  }
+  throw InvalidArgument("unknown experiment '" + a.experiment + "' (expected missions, decimation, planning or registration)");
 }
 
 void runSplitExperimentCommand(const SplitExperimentArgs& a, const PipelineConfig& config, const std::string& out) {

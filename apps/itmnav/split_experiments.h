@@ -1,4 +1,5 @@
-// The experiments that split into units (Table 1 `decimation`, Table 2 `planning`, `missions`):
+// The experiments that split into units (Table 1 `decimation`, Table 2 `planning`, `missions`,
+// `registration`):
 // their command-line options, kept in one struct that `itmnav experiment ...` and
 // `itmnav campaign create` both fill, that a campaign's manifest stores as JSON, and that builds
 // the same experiments::SplitExperiment wherever it is read back.
@@ -17,7 +18,7 @@
 namespace itmnav::cli {
 
 struct SplitExperimentArgs {
-  std::string experiment;  ///< "decimation" | "planning" | "missions"
+  std::string experiment;  ///< "missions" | "decimation" | "planning" | "registration"
   std::uint64_t seed = 1;
   std::string rover;       ///< rover YAML (planning, missions); empty: the configuration's
   int sick = 100, ilris = 90;  ///< decimation
@@ -28,6 +29,8 @@ struct SplitExperimentArgs {
   int count = 20;                 ///< missions
   double min_distance = 40;
   std::string dem, localization = "odometry";
+  int pairs = 50;                 ///< registration
+  double baseline = 5, init_error = 0.3, init_error_deg = 3;
 };
 
 /// The experiment names, in the order `campaign create --experiment` lists them.
