@@ -37,7 +37,7 @@ itmnav_module(spatial
   PRIVATE embree TBB::tbb)
 
 itmnav_module(terrain
-  SOURCES terrain/delaunay_2d.cpp terrain/polar_mesh.cpp terrain/polar_triangulation.cpp
+  SOURCES terrain/delaunay_2d.cpp terrain/polar_mesh.cpp terrain/polar_triangulation.cpp terrain/grid_recovery.cpp
           terrain/artifact_filters.cpp terrain/decimation.cpp terrain/collapse_topology.cpp terrain/collapse_error.cpp
           terrain/azimuth_order.cpp
           terrain/itm.cpp terrain/dem_mesh.cpp terrain/scan_to_itm.cpp

@@ -1,6 +1,8 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <random>
 
 #include "itmnav/core/geometry.h"
 #include "itmnav/io/scan_io.h"
@@ -167,6 +169,90 @@ TEST(PolarTriangulation, UnorganizedScanUsesDelaunay) {
   EXPECT_EQ(test::countParamOverlapsBrute(m), 0u);
   EXPECT_EQ(test::checkEmbedding(m).total(), 0u);
 }
+
+/// The scan as a point list: rows and columns dropped, returns shuffled.
+PolarScan asPointList(PolarScan scan, std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::shuffle(scan.samples.begin(), scan.samples.end(), rng);
+  for (auto& s : scan.samples) s.row = s.col = -1;
+  scan.rows = scan.cols = 0;
+  return scan;
+}
+
+TEST(PolarTriangulation, RecoversTheGridOfAPointListTakenOnFixedSteps) {
+  const PolarScan organized = test::boxScan(0.0, 0.5);
+  terrain::TriangulationStats so, su;
+  const auto a = terrain::triangulatePolar(organized, {}, &so);
+  const auto b = terrain::triangulatePolar(asPointList(organized, 7), {}, &su);
+  ASSERT_EQ(so.method, "grid") << so.grid_rejected;
+  EXPECT_EQ(su.method, "grid") << su.grid_rejected;
+  EXPECT_NE(su.grid_recovered.find("columns of 0.5 deg"), std::string::npos) << su.grid_recovered;
+  EXPECT_EQ(b.vertexCount(), a.vertexCount());
+  EXPECT_NEAR(double(b.triangleCount()), double(a.triangleCount()), 0.002 * double(a.triangleCount()));
+  const auto defects = test::checkEmbedding(b);
+  EXPECT_EQ(defects.total(), 0u) << defects.misoriented << " " << defects.bad_edges << " " << defects.bad_vertex_turns;
+}
+
+TEST(PolarTriangulation, ARecoveredGridKeepsAMissingRowOpen) {
+  // A lattice of 0.5 deg with every return of one elevation row gone: nothing may join the rows on
+  // either side of it (the organized grid would keep that row empty, not close it).
+  PolarScan scan = test::boxScan(0.0, 0.5);
+  double el_mid = 0;
+  {
+    std::vector<double> els;
+    for (const auto& s : scan.samples) els.push_back(s.elevation);
+    std::sort(els.begin(), els.end());
+    el_mid = els[els.size() / 2];
+  }
+  const double step = 0.5 * kDegree;
+  std::vector<PolarSample> kept;
+  for (const auto& s : scan.samples)
+    if (std::abs(s.elevation - el_mid) > 0.25 * step) kept.push_back(s);
+  ASSERT_LT(kept.size(), scan.samples.size());
+  scan.samples = kept;
+  terrain::TriangulationStats st;
+  const auto m = terrain::triangulatePolar(asPointList(scan, 3), {}, &st);
+  ASSERT_EQ(st.method, "grid") << st.grid_rejected;
+  for (const auto& t : m.mesh.triangles) {
+    const double lo = std::min({m.elevation[t[0]], m.elevation[t[1]], m.elevation[t[2]]});
+    const double hi = std::max({m.elevation[t[0]], m.elevation[t[1]], m.elevation[t[2]]});
+    EXPECT_LT(hi - lo, 1.5 * step) << "a triangle spans the missing row";
+  }
+}
+
+TEST(PolarTriangulation, APointListOffAnyLatticeGoesToDelaunaySayingWhy) {
+  PolarScan scan = asPointList(test::boxScan(0.0, 0.5), 5);
+  sim::Rng rng(11);
+  for (auto& s : scan.samples) s.elevation += rng.uniform(-1.0, 1.0) * kDegree;  // two steps of jitter: no rows left
+  terrain::TriangulationStats st;
+  const auto m = terrain::triangulatePolar(scan, {}, &st);
+  EXPECT_EQ(st.method, "delaunay");
+  EXPECT_TRUE(st.grid_recovered.empty());
+  EXPECT_NE(st.grid_rejected.find("could not be recovered"), std::string::npos) << st.grid_rejected;
+  EXPECT_EQ(test::checkEmbedding(m).total(), 0u);
+}
+
+class PolarTriangulationOnRealPointList : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(PolarTriangulationOnRealPointList, RecoversTheSensorsGrid) {
+  const std::string path = test::sharedData(GetParam());
+  if (path.empty()) GTEST_SKIP() << "../shared/data/" << GetParam() << " is absent";
+  const PolarScan scan = io::readScan(path);
+  terrain::TriangulationStats so, su;
+  const auto a = terrain::triangulatePolar(scan, {}, &so);
+  const auto b = terrain::triangulatePolar(asPointList(scan, 1), {}, &su);
+  EXPECT_EQ(su.method, "grid") << su.grid_rejected;
+  EXPECT_NE(su.grid_recovered.find(std::to_string(scan.rows) + " rows x " + std::to_string(scan.cols) + " columns"), std::string::npos)
+      << su.grid_recovered;
+  EXPECT_TRUE(su.full_turn);
+  EXPECT_NEAR(double(b.triangleCount()), double(a.triangleCount()), 0.002 * double(a.triangleCount()));
+  const auto defects = test::checkEmbedding(b);
+  EXPECT_EQ(defects.total(), 0u) << defects.misoriented << " " << defects.bad_edges << " " << defects.bad_vertex_turns << " " << defects.boundary_crossings;
+}
+
+INSTANTIATE_TEST_SUITE_P(SharedData, PolarTriangulationOnRealPointList,
+                         ::testing::Values("ouster-sdk-range-images/OS-1-32-G_v2.1.1_1024x10.polar.csv",
+                                           "ouster-sdk-range-images/OS-0-128-U1_v2.3.0_1024x10.polar.csv"));
 
 class PolarTriangulationOnRealScan : public ::testing::TestWithParam<const char*> {};
 

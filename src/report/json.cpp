@@ -19,6 +19,7 @@ nlohmann::json toJson(const terrain::ItmReport& r) {
                         {"full_turn", r.triangulation.full_turn},
                         {"duplicates_merged", r.triangulation.duplicates_merged}};
   if (!r.triangulation.grid_rejected.empty()) j["triangulation"]["grid_rejected"] = r.triangulation.grid_rejected;
+  if (!r.triangulation.grid_recovered.empty()) j["triangulation"]["grid_recovered"] = r.triangulation.grid_recovered;
   j["triangles_delaunay"] = r.triangles_delaunay;
   j["removed_by_filter"] = {{"range_ratio", r.removed_by_filter.range_ratio},
                             {"perimeter", r.removed_by_filter.perimeter},

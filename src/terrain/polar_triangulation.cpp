@@ -3,11 +3,16 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdio>
+#include <cstdint>
 #include <unordered_map>
+
+#include <tbb/parallel_sort.h>
 
 #include "itmnav/core/errors.h"
 #include "itmnav/core/geometry.h"
 #include "itmnav/terrain/delaunay_2d.h"
+#include "grid_recovery.h"
 
 namespace itmnav::terrain {
 namespace {
@@ -376,12 +381,47 @@ PolarMesh triangulatePolar(const PolarScan& scan, const TriangulationOptions& op
   TriangulationStats local;
   TriangulationStats& st = stats ? *stats : local;
   st = {};
-  const std::vector<Direction> dirs = uniqueDirections(scan, options.direction_quantum_rad, st.duplicates_merged);
+  std::vector<Direction> dirs = uniqueDirections(scan, options.direction_quantum_rad, st.duplicates_merged);
   if (dirs.empty()) throw InvalidArgument("triangulatePolar: the scan has no returns");
+  std::string why;
+  // A point list taken on fixed steps: its grid recovered, then the grid path as for any
+  // organized scan, with the directions put in grid order (row by row) for locality.
+  PolarScan recovered;
+  const PolarScan* grid_scan = &scan;
+  if (!scan.organized() && options.method != "delaunay") {
+    std::vector<double> az(dirs.size()), el(dirs.size());
+    for (std::size_t i = 0; i < dirs.size(); ++i) az[i] = dirs[i].az, el[i] = dirs[i].el;
+    RecoveredGrid rg;
+    if (recoverGrid(az, el, rg, why)) {
+      recovered.rows = rg.rows;
+      recovered.cols = rg.cols;
+      recovered.samples = scan.samples;
+      for (auto& s : recovered.samples) s.row = s.col = -1;
+      std::vector<std::uint64_t> order(dirs.size());  // (cell << 32) | direction: sorted, the grid order
+      for (std::size_t i = 0; i < dirs.size(); ++i) {
+        recovered.samples[dirs[i].sample].row = rg.row[i];
+        recovered.samples[dirs[i].sample].col = rg.col[i];
+        const std::uint64_t cell = static_cast<std::uint64_t>(rg.row[i]) * static_cast<std::uint64_t>(rg.cols) + static_cast<std::uint64_t>(rg.col[i]);
+        order[i] = cell << 32 | i;
+      }
+      tbb::parallel_sort(order.begin(), order.end());
+      std::vector<Direction> reordered(dirs.size());
+      for (std::size_t i = 0; i < order.size(); ++i) reordered[i] = dirs[order[i] & 0xffffffffu];
+      dirs = std::move(reordered);
+      grid_scan = &recovered;
+      char text[256];
+      std::snprintf(text, sizeof text, "%d rows x %d columns of %.4g deg%s from the point list (rows %.3g deg apart at least, %.2g deg wide at most)",
+                    rg.rows, rg.cols, rg.azimuth_step * 180 / M_PI, rg.full_turn ? ", a full turn," : "", rg.min_row_gap * 180 / M_PI,
+                    rg.row_spread * 180 / M_PI);
+      st.grid_recovered = text;
+    } else {
+      why = "the scan is not organized and its grid could not be recovered: " + why;
+    }
+  }
   PolarMesh m = makeVertices(scan, dirs);
   GridLayout grid;
-  std::string why;
-  const bool grid_ok = options.method != "delaunay" && buildGrid(scan, dirs, grid, why);
+  const bool grid_ok = options.method != "delaunay" && (scan.organized() || grid_scan != &scan) && buildGrid(*grid_scan, dirs, grid, why);
+  if (!grid_ok && grid_scan != &scan) st.grid_recovered += " (but the grid path refused it: " + why + ")";
   if (options.method == "grid" && !grid_ok) throw InvalidArgument("grid triangulation impossible: " + why);
   if (grid_ok) {
     st.method = "grid";

@@ -15,7 +15,8 @@ struct TriangulationOptions {
   /// front is never hidden by the ground behind it.
   double direction_quantum_rad = 1e-6;
   /// "auto": the O(n) grid path when the scan is organized with constant angular steps
-  /// (after de-staggering rows), else the general Delaunay. "grid" or "delaunay" force one.
+  /// (after de-staggering rows) or, exported as a point list, was taken on fixed angular steps
+  /// (the grid is recovered from the directions), else the general Delaunay. "grid" or "delaunay" force one.
   std::string method = "auto";
 };
 
@@ -24,6 +25,9 @@ struct TriangulationStats {
   std::size_t duplicates_merged = 0;
   bool full_turn = false;
   std::string grid_rejected;       ///< why "auto" did not take the grid path, if it did not
+  /// When an unorganized scan's fixed-step grid was recovered (then the grid path ran): its
+  /// rows, columns and steps; empty otherwise (grid_rejected then says why not).
+  std::string grid_recovered;
 };
 
 /// Triangles are oriented so their normals face the sensor. Throws InvalidArgument on an
