@@ -38,7 +38,7 @@ nlohmann::json readJson(const std::string& path) { return nlohmann::json::parse(
 std::string tableOf(const std::string& out) {
   std::istringstream in(out);
   std::string line, table;
-  const std::regex progress(R"(^  (\d+ / \d+|unit \d+)[ :].*)"), timing(R"(^(wall time|merged \d+ units|campaign |seed ).*)");
+  const std::regex progress(R"(^  \d+/\d+ \w+, .*)"), timing(R"(^(wall time|merged \d+ units|campaign |seed ).*)");
   while (std::getline(in, line))
     if (!std::regex_match(line, progress) && !std::regex_match(line, timing)) table += line + "\n";
   return table;
@@ -194,6 +194,32 @@ TEST(Campaign, SubmitWritesAJobArrayAndADependentMerge) {
   }
   ASSERT_EQ(system(("sh " + dir.file("c/slurm/merge.sh") + " > /dev/null 2>&1").c_str()), 0);
   EXPECT_EQ(readJson(dir.file("c/result.json"))["count"], 2);
+}
+
+}  // namespace
+}  // namespace itmnav
+
+namespace itmnav {
+namespace {
+
+TEST(Progress, PlainLinesOffATerminalABarOnOneNothingWhenQuiet) {
+  std::string out;
+  ASSERT_EQ(test::runCli("experiment registration --pairs 2 --seed 4", &out), 0) << out;
+  EXPECT_NE(out.find("  2/2 pairs, "), std::string::npos) << out;  // the last line, always printed
+  EXPECT_EQ(out.find('\r'), std::string::npos) << out;
+  ASSERT_EQ(test::runCli("--quiet experiment registration --pairs 2 --seed 4", &out), 0) << out;
+  EXPECT_EQ(out.find("pairs, "), std::string::npos) << out;
+  EXPECT_NE(out.find("NEES mean"), std::string::npos) << out;  // the result still prints
+  if (std::system("command -v script > /dev/null 2>&1") != 0) GTEST_SKIP() << "script(1) not installed: no terminal to test the bar on";
+  const std::string command = "script -qec '" + std::string(ITMNAV_CLI) + " experiment registration --pairs 2 --seed 4' /dev/null 2>&1";
+  FILE* p = popen(command.c_str(), "r");
+  ASSERT_NE(p, nullptr);
+  char buf[4096];
+  out.clear();
+  while (std::size_t n = std::fread(buf, 1, sizeof buf, p)) out.append(buf, n);
+  ASSERT_EQ(pclose(p), 0) << out;
+  EXPECT_NE(out.find("\r\033[K  [############"), std::string::npos) << out;  // a bar redrawn in place
+  EXPECT_NE(out.find("left"), std::string::npos) << out;
 }
 
 }  // namespace

@@ -24,6 +24,7 @@ add_executable(itmnav
   cmd_experiment_planning.cpp
   cmd_experiment_navigation.cpp
   split_experiments.cpp
+  progress.cpp
   cmd_campaign.cpp
   campaign.cpp
   slurm_scripts.cpp

@@ -9,6 +9,7 @@
 #include <mutex>
 
 #include "cli_util.h"
+#include "progress.h"
 #include "itmnav/core/errors.h"
 #include "itmnav/io/atomic_file.h"
 #include "itmnav/io/text_parsing.h"
@@ -157,6 +158,7 @@ RunSummary runCampaignUnits(const Campaign& c, const std::vector<int>& units, in
   s.skipped = already_done;
   std::mutex m;
   const std::string host = hostName();
+  ProgressBar bar(unitName(c.args.experiment), static_cast<int>(units.size()));
   tbb::parallel_for(std::size_t{0}, units.size(), [&](std::size_t k) {
     const int i = units[k];
     const auto start = std::chrono::steady_clock::now();
@@ -173,11 +175,13 @@ RunSummary runCampaignUnits(const Campaign& c, const std::vector<int>& units, in
     }
     record["wall_time_s"] = elapsedMs(start) / 1000;
     writeJson(unitPath(c, i), record);
-    std::lock_guard<std::mutex> lock(m);
-    ++s.ran;
-    (record["status"] == "ok" ? s.ok : s.failed)++;
-    progress("  unit " + std::to_string(i) + " (" + std::to_string(s.ran) + " / " + std::to_string(units.size()) + ")" +
-             (line.empty() ? std::string() : ": " + line));
+    const bool ok = record["status"] == "ok";
+    {
+      std::lock_guard<std::mutex> lock(m);
+      ++s.ran;
+      (ok ? s.ok : s.failed)++;
+    }
+    bar.step("unit " + std::to_string(i) + (line.empty() ? std::string() : ": " + line), !ok);
   });
   return s;
 }

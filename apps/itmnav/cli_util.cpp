@@ -1,4 +1,5 @@
 #include "cli_util.h"
+#include "progress.h"
 
 #include "itmnav/core/geometry.h"
 
@@ -140,6 +141,7 @@ double elapsedMs(std::chrono::steady_clock::time_point start) {
 }
 
 void progress(const std::string& line) {
+  if (quiet()) return;
   std::fprintf(stderr, "%s\n", line.c_str());
   std::fflush(stderr);
 }

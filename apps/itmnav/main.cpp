@@ -4,6 +4,7 @@
 
 #include "commands.h"
 #include "interrupts.h"
+#include "progress.h"
 #include "itmnav/core/errors.h"
 
 int main(int argc, char** argv) {
@@ -15,6 +16,7 @@ int main(int argc, char** argv) {
   GlobalOptions global;
   app.add_option("--config", global.config_file, "YAML file whose sections/keys map onto the Options structs")
       ->check(CLI::ExistingFile);
+  app.add_flag_callback("--quiet,-q", [] { setQuiet(true); }, "No progress output (bars, per-leg and per-unit lines); results and errors still print");
   addDemoCommand(app, global);
   addTerrainCommand(app, global);
   addScanCommand(app, global);

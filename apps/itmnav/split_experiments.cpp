@@ -6,6 +6,7 @@
 
 #include "cli_util.h"
 #include "commands.h"
+#include "progress.h"
 #include "itmnav/core/errors.h"
 #include "itmnav/experiments/decimation_table.h"
 #include "itmnav/experiments/navigation_experiments.h"
@@ -155,14 +156,19 @@ std::unique_ptr<experiments::SplitExperiment> makeSplitExperiment(const SplitExp
   throw InvalidArgument("unknown experiment '" + a.experiment + "' (expected missions, decimation, planning or registration)");
 }
 
+std::string unitName(const std::string& experiment) {
+  if (experiment == "missions") return "missions";
+  if (experiment == "registration") return "pairs";
+  return "scans";
+}
+
 void runSplitExperimentCommand(const SplitExperimentArgs& a, const PipelineConfig& config, const std::string& out) {
   const auto experiment = makeSplitExperiment(a, config);
   if (a.experiment == "planning") std::printf("seed %llu\n", static_cast<unsigned long long>(a.seed));
   const auto start = std::chrono::steady_clock::now();
-  const nlohmann::json r = experiments::runSplitExperiment(*experiment, [&](int done, int total, const nlohmann::json& unit) {
-    const std::string line = experiment->describeUnit(unit);
-    if (!line.empty()) progress(fmt::format("  {} / {}: {}", done, total, line));
-    else if (done % 10 == 0 || done == total) progress(fmt::format("  {} / {} units", done, total));
+  ProgressBar bar(unitName(a.experiment), experiment->unitCount());
+  const nlohmann::json r = experiments::runSplitExperiment(*experiment, [&](int, int, const nlohmann::json& unit) {
+    bar.step(experiment->describeUnit(unit));
   });
   finishExperiment(experiment->format(r), r, out, start);
 }

@@ -47,6 +47,9 @@ SplitExperimentArgs splitExperimentArgsFromJson(const nlohmann::json& j, const s
 
 std::unique_ptr<experiments::SplitExperiment> makeSplitExperiment(const SplitExperimentArgs& args, const PipelineConfig& config);
 
+/// What the experiment's units are, for progress: "missions", "scans", "pairs".
+std::string unitName(const std::string& experiment);
+
 /// Runs every unit here and prints/writes as `itmnav experiment ...` does.
 void runSplitExperimentCommand(const SplitExperimentArgs& args, const PipelineConfig& config, const std::string& out);
 
