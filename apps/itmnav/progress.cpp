@@ -32,7 +32,7 @@ ProgressBar::ProgressBar(std::string what, int total)
       start_(std::chrono::steady_clock::now()), last_print_(start_) {}
 
 ProgressBar::~ProgressBar() {
-  if (tty_ && !quiet() && done_ > 0) std::fputc('\n', stderr);  // leave the last bar on its own line
+  if (tty_ && !quiet() && done_ > 0 && done_ < total_) std::fputc('\n', stderr);  // an unfinished bar keeps its line
 }
 
 void ProgressBar::step(const std::string& detail, bool always) {
@@ -44,6 +44,7 @@ void ProgressBar::step(const std::string& detail, bool always) {
   if (tty_) {
     if (always) std::fprintf(stderr, "\r\033[K  %s\n", detail.c_str());
     draw(always ? std::string() : detail, false);
+    if (last) std::fputc('\n', stderr);  // the finished bar keeps its line; what follows starts on the next
     return;
   }
   if (always || last || std::chrono::duration<double>(now - last_print_).count() >= kPlainPeriodS) {
