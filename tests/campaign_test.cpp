@@ -224,3 +224,25 @@ TEST(Progress, PlainLinesOffATerminalABarOnOneNothingWhenQuiet) {
 
 }  // namespace
 }  // namespace itmnav
+
+namespace itmnav {
+namespace {
+
+TEST(ConfigSections, LocalizerAndIcpReachTheRegistrationExperiment) {
+  test::TempDir dir;
+  test::writeText(dir.file("c.yaml"), "icp:\n  covariance_inflation: 40\nlocalizer:\n  voxel_m: 0.2\n");
+  std::string out;
+  ASSERT_EQ(test::runCli("--config " + dir.file("c.yaml") + " -q experiment registration --pairs 1 --out " + dir.file("r.json"), &out), 0) << out;
+  const auto r = nlohmann::json::parse(test::readText(dir.file("r.json")));
+  EXPECT_EQ(r["covariance_inflation"], 40.0);
+  EXPECT_EQ(r["voxel_m"], 0.2);
+  test::writeText(dir.file("bad.yaml"), "icp:\n  max_iterations: 0\n");
+  EXPECT_EQ(test::runCli("--config " + dir.file("bad.yaml") + " experiment registration --pairs 1", &out), 1) << out;
+  EXPECT_NE(out.find("icp.max_iterations"), std::string::npos) << out;
+  test::writeText(dir.file("bad.yaml"), "localizer:\n  min_fitnes: 0.5\n");
+  EXPECT_EQ(test::runCli("--config " + dir.file("bad.yaml") + " experiment registration --pairs 1", &out), 1) << out;
+  EXPECT_NE(out.find("localizer.min_fitnes"), std::string::npos) << out;
+}
+
+}  // namespace
+}  // namespace itmnav

@@ -250,6 +250,23 @@ void bind(SectionBinder& b, estimation::OdometryNoise& o) {
   b.finish();
 }
 
+void bind(SectionBinder& b, navigation::ScanLocalizerOptions& o) {  // all but its ICP options (section icp)
+  b.field("voxel_m", o.voxel_m, closed(0, 100));
+  b.field("min_fitness", o.min_fitness, share());
+  b.field("max_disagreement", o.max_disagreement, positive(1e12));
+  b.finish();
+}
+
+void bind(SectionBinder& b, registration::IcpOptions& o) {
+  b.field("max_distance_m", o.max_distance_m, positive(1000));
+  b.field("min_gate_m", o.min_gate_m, closed(0, 1000));
+  b.field("max_iterations", o.max_iterations, closed(1, 10000));
+  b.field("convergence_m", o.convergence_m, positive(1));
+  b.field("max_condition", o.max_condition, positive(1e15));
+  b.field("covariance_inflation", o.covariance_inflation, positive(1e9));
+  b.finish();
+}
+
 void bind(SectionBinder& b, navigation::MissionOptions& o) {  // the executive's own scalars
   b.field("goal_tolerance_m", o.goal_tolerance_m, positive(1000));
   b.field("near_goal_radius_m", o.near_goal_radius_m, closed(0,1000));
@@ -309,7 +326,8 @@ PipelineConfig configFromYamlUnchecked(YAML::Node root, const std::string& path)
   if (!root.IsMap()) throw ConfigError(path + ": expected a mapping of sections (terrain, lidar)");
   static const std::vector<std::string> sections = {"terrain",    "lidar",   "triangulation", "filters",        "decimation",
                                                      "rover",      "planner", "global_planner", "segmentation", "controller",
-                                                     "odometry",   "odometry_noise", "mission", "rover_sim"};
+                                                     "odometry",   "odometry_noise", "mission", "rover_sim",
+                                                     "localizer",  "icp"};
   for (const auto& kv : root) {
     const auto key = kv.first.as<std::string>();
     if (std::find(sections.begin(), sections.end(), key) == sections.end()) {
@@ -347,6 +365,10 @@ PipelineConfig configFromYamlUnchecked(YAML::Node root, const std::string& path)
   bind(odometry_noise, config.mission.odometry.noise);
   SectionBinder mission(root["mission"], "mission", path);
   bind(mission, config.mission);
+  SectionBinder localizer(root["localizer"], "localizer", path);
+  bind(localizer, config.mission.localizer);
+  SectionBinder icp(root["icp"], "icp", path);
+  bind(icp, config.mission.localizer.icp);
   SectionBinder rover_sim(root["rover_sim"], "rover_sim", path);
   bind(rover_sim, config.rover_sim);
   config.mission.itm = config.itm;
@@ -406,6 +428,8 @@ std::vector<std::string> configSectionKeys(const std::string& section) {
   else if (section == "odometry_noise") bind(b, c.mission.odometry.noise);
   else if (section == "mission") bind(b, c.mission);
   else if (section == "rover_sim") bind(b, c.rover_sim);
+  else if (section == "localizer") bind(b, c.mission.localizer);
+  else if (section == "icp") bind(b, c.mission.localizer.icp);
   else throw InvalidArgument("unknown configuration section '" + section + "'");
   return {b.keys().begin(), b.keys().end()};
 }
