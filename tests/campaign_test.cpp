@@ -6,7 +6,8 @@
 
 #include <filesystem>
 #include <fstream>
-#include <regex>
+#include <cctype>
+#include <sstream>
 
 #include "test_util.h"
 
@@ -34,18 +35,35 @@ nlohmann::json withoutTimings(const nlohmann::json& j) {
 
 nlohmann::json readJson(const std::string& path) { return nlohmann::json::parse(test::readText(path)); }
 
-/// The table's lines (progress lines start with two spaces and a count; the wall-time line is a timing).
+/// A progress line: "  N/M what, ..." (std::regex is avoided: GCC 12 warns inside it under -O2 -Werror).
+bool isProgressLine(const std::string& line) {
+  std::size_t i = 2;
+  if (line.compare(0, 2, "  ") != 0 || i >= line.size() || !std::isdigit(static_cast<unsigned char>(line[i]))) return false;
+  while (i < line.size() && std::isdigit(static_cast<unsigned char>(line[i]))) ++i;
+  if (i >= line.size() || line[i] != '/') return false;
+  const std::size_t comma = line.find(", ", i);
+  return comma != std::string::npos && line.find(' ', i) < comma;
+}
+
+/// The table's lines (without progress lines and the lines that are timings).
 std::string tableOf(const std::string& out) {
   std::istringstream in(out);
   std::string line, table;
-  const std::regex progress(R"(^  \d+/\d+ \w+, .*)"), timing(R"(^(wall time|merged \d+ units|campaign |seed ).*)");
-  while (std::getline(in, line))
-    if (!std::regex_match(line, progress) && !std::regex_match(line, timing)) table += line + "\n";
+  while (std::getline(in, line)) {
+    bool timing = false;
+    for (const char* prefix : {"wall time", "merged ", "campaign ", "seed "}) timing = timing || line.rfind(prefix, 0) == 0;
+    if (!isProgressLine(line) && !timing) table += line + "\n";
+  }
   return table;
 }
 
 std::string maskTimings(std::string table) {
-  return std::regex_replace(table, std::regex(R"(wall time per mission median [0-9.]+ s)"), "wall time per mission median T s");
+  const std::string key = "wall time per mission median ";
+  for (std::size_t at = table.find(key); at != std::string::npos; at = table.find(key, at + 1)) {
+    const std::size_t from = at + key.size(), to = table.find(" s", from);
+    if (to != std::string::npos) table.replace(from, to - from, "T");
+  }
+  return table;
 }
 
 void expectSameAsLocal(const std::string& experiment_args, const std::string& create_args, const std::vector<std::string>& runs,
@@ -60,6 +78,7 @@ void expectSameAsLocal(const std::string& experiment_args, const std::string& cr
   ASSERT_EQ(runCli("campaign merge " + dir.file("c") + " --out " + dir.file("merged.json"), &out), 0) << out;
   EXPECT_EQ(withoutTimings(readJson(dir.file("merged.json"))), withoutTimings(readJson(dir.file("local.json"))));
   if (compare_table) {
+    EXPECT_GT(tableOf(out).size(), 100u) << out;  // the table is there, not only progress
     EXPECT_EQ(maskTimings(tableOf(out)), maskTimings(tableOf(local_out)));
   }
 }
