@@ -27,8 +27,12 @@ find_package(yaml-cpp 0.7 REQUIRED)
 find_package(CLI11 2.1 REQUIRED)
 find_package(fmt 9 REQUIRED)
 find_package(SQLite3 REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 
 include(cmake/ItmnavWarnings.cmake)
+
+include(cmake/ItmnavWeb.cmake)
 
 add_subdirectory(src)
 add_subdirectory(apps/itmnav)

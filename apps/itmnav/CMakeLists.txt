@@ -28,6 +28,14 @@ add_executable(itmnav
   cmd_campaign.cpp
   campaign.cpp
   slurm_scripts.cpp
+  cmd_view.cpp
+  console/console_data.cpp
+  console/console_server.cpp
 )
-target_link_libraries(itmnav PRIVATE itmnav_cli_config itmnav::itmnav CLI11::CLI11 yaml-cpp fmt::fmt TBB::tbb)
+target_link_libraries(itmnav PRIVATE itmnav_cli_config itmnav::itmnav CLI11::CLI11 yaml-cpp fmt::fmt TBB::tbb PkgConfig::HTTPLIB)
+# The console's page, bundled by esbuild from npm at build time (web/); served by `itmnav view`.
+if(ITMNAV_WEB_DIST)
+  target_compile_definitions(itmnav PRIVATE ITMNAV_WEB_DIST="${ITMNAV_WEB_DIST}")
+  add_dependencies(itmnav itmnav_web)
+endif()
 itmnav_target_defaults(itmnav)

@@ -2,11 +2,13 @@
 #include <fmt/core.h>
 
 #include <filesystem>
+#include <cstdio>
 #include <ctime>
 #include <optional>
 
 #include "commands.h"
 #include "config.h"
+#include "console/console_cli.h"
 #include "interrupts.h"
 #include "mission_output.h"
 #include "itmnav/navigation/map_store.h"
@@ -15,7 +17,8 @@
 namespace itmnav::cli {
 
 int runMissionCommand(const sim::World& world, const Point& from, const Point& to, const std::string& out,
-                      experiments::SimMissionOptions o, const std::string& atlas_path) {
+                      experiments::SimMissionOptions o, const std::string& atlas_path,
+                      const std::function<void(MissionFolder&)>& on_begin) {
   MissionFolder folder(out);  // refuses a folder of someone else's files before any work
   // The maps go into the Atlas file when there is one (each leg's scan too), into one in memory
   // otherwise.
@@ -31,7 +34,10 @@ int runMissionCommand(const sim::World& world, const Point& from, const Point& t
   progress(fmt::format("mission from ({:.1f}, {:.1f}) to ({:.1f}, {:.1f}), {:.1f} m straight", from.x(), from.y(), to.x(), to.y(),
                        std::hypot(to.x() - from.x(), to.y() - from.y())));
   acceptGracefulStop();  // SIGINT/SIGTERM: the current leg ends, what was done is written, exit 130
-  o.mission.stop_requested = interruptRequested;
+  const auto also_stop = o.mission.stop_requested;  // a caller's own condition (the console's shutdown)
+  o.mission.stop_requested = [also_stop] { return interruptRequested() || (also_stop && also_stop()); };
+  folder.begin(world, caster, from, to, navigation::localPlannerOptions(o.mission));
+  if (on_begin) on_begin(folder);
   const experiments::SimMissionResult r = experiments::runSimulatedMission(
       world, caster, from, to, o, [&](const navigation::Leg& leg, const Pose& truth) {
         folder.appendLeg(leg, truth);
@@ -54,6 +60,8 @@ void addMissionCommand(CLI::App& app, const GlobalOptions& global) {
     std::string world, from, to, out, rover, atlas, localization = "odometry";
     std::uint64_t seed = 1;
     int max_legs = 60;
+    int serve = -1;
+    console::ServerOptions server;
   };
   auto a = std::make_shared<Args>();
   auto* cmd = app.add_subcommand("mission", "Over-the-horizon traverse in simulation: global path, then scan -> ITM -> way-point -> plan -> drive");
@@ -67,6 +75,10 @@ void addMissionCommand(CLI::App& app, const GlobalOptions& global) {
   cmd->add_option("--max-legs", a->max_legs, "Give up after this many scans (default 60)")->check(wholeIn(1, 100000));
   cmd->add_option("--localization", a->localization, "odometry (default; the paper's) or scans (each scan registered against the previous one)")
       ->check(CLI::IsMember({"odometry", "scans"}));
+  cmd->add_option("--serve", a->serve, "Serve the operator's console on this port while the mission runs (0: any free port), "
+                                    "its legs appearing as they finish; after the mission, serve until Ctrl-C")
+      ->check(CLI::Range(0, 65535));
+  addConsoleOptions(cmd, a->server);
   cmd->callback([a, cmd, &global] {
     const PipelineConfig config = loadConfig(global.config_file);
     experiments::SimMissionOptions o = simMissionOptions(config, a->rover, a->seed);
@@ -74,7 +86,22 @@ void addMissionCommand(CLI::App& app, const GlobalOptions& global) {
     o.mission.localization = navigation::parseLocalization(a->localization);
     const sim::World world = sim::readWorld(a->world);
     const Point from = parsePoint(a->from, "--from"), to = parsePoint(a->to, "--to");
-    const int rc = runMissionCommand(world, from, to, a->out, o, a->atlas);
+    int rc = 0;
+    if (a->serve < 0) {
+      rc = runMissionCommand(world, from, to, a->out, o, a->atlas);
+    } else {
+      a->server.port = a->serve;
+      a->server.config = config;
+      console::ConsoleServer server(a->out, a->server);
+      server.start();
+      rc = runMissionCommand(world, from, to, a->out, o, a->atlas, [&](MissionFolder& folder) {
+        server.addLiveMission("", folder.currentPath(), a->out);
+        std::printf("itmnav mission: console at %s\n", server.url().c_str());
+        std::fflush(stdout);
+      });
+      server.liveMissionDone("");
+      if (rc != kExitInterrupted) serveUntilInterrupted(server, a->out);
+    }
     if (rc != 0) throw CLI::RuntimeError(rc);
   });
 }

@@ -28,6 +28,7 @@ int main(int argc, char** argv) {
   addAtlasCommand(app, global);
   addRegisterCommand(app, global);
   addCampaignCommand(app, global);
+  addViewCommand(app, global);
   // Exit codes (README): 0 success, 1 bad input, 2 bad command line, 3 a bug (please report),
   // 4 a plan or mission that did not succeed, 130 interrupted (SIGINT or SIGTERM).
   startInterruptWatcher();

@@ -8,6 +8,8 @@
 
 #include "itmnav/core/errors.h"
 #include "itmnav/io/atomic_file.h"
+#include "itmnav/io/dem_io.h"
+#include "itmnav/report/json.h"
 #include "itmnav/io/ply.h"
 #include "itmnav/io/top_down_map.h"
 
@@ -38,7 +40,9 @@ std::string itmFileName(int leg_index) { return fmt::format("itm_{:03d}.ply", le
 }  // namespace
 
 bool MissionFolder::isMissionFile(const std::string& name) {
-  if (name == "mission.json" || name == "map.png" || name == "legs.jsonl") return true;
+  if (name == "mission.json" || name == "map.png" || name == "legs.jsonl" || name == "planner.json" || name == "terrain.tif" ||
+      name == "global_dem.tif")
+    return true;
   return name.size() == 11 && name.rfind("itm_", 0) == 0 && name.substr(7) == ".ply" &&
          std::all_of(name.begin() + 4, name.begin() + 7, [](char c) { return c >= '0' && c <= '9'; });
 }
@@ -48,14 +52,39 @@ MissionFolder::MissionFolder(const std::string& out) : folder_(out, isMissionFil
   if (!legs_) throw FileError(out, "cannot create legs.jsonl in the mission's temporary folder");
 }
 
+std::filesystem::path MissionFolder::currentPath() const {
+  std::lock_guard<std::mutex> lock(path_mutex_);
+  return finished_ ? folder_.target() : folder_.path();
+}
+
+void MissionFolder::begin(const sim::World& world, const spatial::RayCaster& caster, const Point& from, const Point& to,
+                          const planning::PlannerOptions& local_planner) {
+  const double cell = std::max(0.1, std::max(world.width_m, world.depth_m) / 400);
+  io::writeDemGeoTiff((folder_.path() / "terrain.tif").string(), surfaceGrid(world, caster, cell));
+  io::writeDemGeoTiff((folder_.path() / "global_dem.tif").string(), world.global_dem);
+  const nlohmann::json j = {{"from", {from.x(), from.y()}},
+                            {"to", {to.x(), to.y()}},
+                            {"world_width_m", world.width_m},
+                            {"world_depth_m", world.depth_m},
+                            {"local_planner", report::costOptionsToJson(local_planner)}};
+  io::AtomicFile f((folder_.path() / "planner.json").string(), false);
+  f.stream() << j.dump(2) << "\n";
+  f.commit();
+}
+
 void MissionFolder::appendLeg(const navigation::Leg& leg, const Pose& truth) {
   nlohmann::json j = experiments::legJson(leg);
   const Point t = truth.translation();
   j["true_position"] = {t.x(), t.y(), t.z()};
   if (!leg.map.mesh.triangles.empty()) {
     j["itm_file"] = itmFileName(leg.index);
-    io::writePly((folder_.path() / itmFileName(leg.index)).string(), leg.map.worldMesh());
+    // Double coordinates: a viewer asking the cost model about a cell sees the planner's numbers.
+    io::PlyWriteOptions ply;
+    ply.double_coordinates = true;
+    io::writePly((folder_.path() / itmFileName(leg.index)).string(), leg.map.worldMesh(), ply);
+    itm_of_map_[leg.map_id] = itmFileName(leg.index);
   }
+  if (const auto it = itm_of_map_.find(leg.choice.map_id); it != itm_of_map_.end()) j["plan_itm_file"] = it->second;
   legs_ << j.dump() << "\n";
   legs_.flush();
   if (!legs_) throw FileError(folder_.target().string(), "cannot write legs.jsonl (disk full?)");
@@ -69,6 +98,7 @@ nlohmann::json MissionFolder::finish(const sim::World& world, const spatial::Ray
   for (std::size_t k = 0; k < result.mission.legs.size(); ++k) {
     const auto& leg = result.mission.legs[k];
     if (!leg.map.mesh.triangles.empty()) j["legs"][k]["itm_file"] = itmFileName(leg.index);
+    if (const auto it = itm_of_map_.find(leg.choice.map_id); it != itm_of_map_.end()) j["legs"][k]["plan_itm_file"] = it->second;
   }
   j["legs_log"] = "legs.jsonl";
   // Fig. 16h: hillshade, global path green, travelled (true) red, odometry black.
@@ -90,7 +120,9 @@ nlohmann::json MissionFolder::finish(const sim::World& world, const spatial::Ray
   f.stream() << j.dump(2) << "\n";
   f.commit();
   legs_.close();
+  std::lock_guard<std::mutex> lock(path_mutex_);
   folder_.commit();
+  finished_ = true;
   return j;
 }
 

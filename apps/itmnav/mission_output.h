@@ -2,7 +2,10 @@
 // mission.json and map.png (Fig. 16h); all in a staged folder put in place whole at the end.
 #pragma once
 
+#include <filesystem>
 #include <fstream>
+#include <map>
+#include <mutex>
 #include <string>
 
 #include "itmnav/experiments/sim_mission.h"
@@ -17,17 +20,28 @@ namespace itmnav::cli {
 class MissionFolder {
  public:
   explicit MissionFolder(const std::string& out);
+  /// What a viewer needs before the first leg: planner.json (start, goal and the local
+  /// planner's cost options), terrain.tif (the true surface on a display grid) and
+  /// global_dem.tif (the mission's global map).
+  void begin(const sim::World& world, const spatial::RayCaster& caster, const Point& from, const Point& to,
+             const planning::PlannerOptions& local_planner);
   /// Appends the leg to legs.jsonl (with the true position) and writes its ITM.
   void appendLeg(const navigation::Leg& leg, const Pose& truth);
   /// Writes mission.json and map.png and puts the folder in place; returns mission.json.
   nlohmann::json finish(const sim::World& world, const spatial::RayCaster& caster, const experiments::SimMissionResult& result);
 
-  /// True for the names a mission folder holds (mission.json, map.png, legs.jsonl, itm_NNN.ply).
+  /// True for the names a mission folder holds (mission.json, map.png, legs.jsonl, itm_NNN.ply,
+  /// planner.json, terrain.tif, global_dem.tif).
   static bool isMissionFile(const std::string& name);
+  /// Where the files are now: the staged folder until finish(), then the output folder.
+  std::filesystem::path currentPath() const;
 
  private:
   io::StagedFolder folder_;
   std::ofstream legs_;
+  std::map<int, std::string> itm_of_map_;  // MapStore id -> the ITM file of that map
+  mutable std::mutex path_mutex_;
+  bool finished_ = false;
 };
 
 /// One progress line per leg.

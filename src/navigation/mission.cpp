@@ -53,6 +53,14 @@ Localization parseLocalization(const std::string& name) {
   throw InvalidArgument("localization: expected odometry or scans, got '" + name + "'");
 }
 
+planning::PlannerOptions localPlannerOptions(const MissionOptions& o) {
+  planning::PlannerOptions l = o.local;
+  // Local plans are made in the frame of the leg's scan and driven on odometry, which drifts
+  // ~2 % of the way before the next scan: the footprint is widened by that much.
+  l.rover.footprint_radius_m += o.drift_margin_m;
+  return l;
+}
+
 planning::PlannerOptions globalPlannerOptions(const MissionOptions& o) {
   planning::PlannerOptions g = o.global;
   g.rover.slope_max_deg = std::min(g.rover.slope_max_deg, std::max(o.local.rover.theta_max_deg, -o.local.rover.theta_min_deg));
@@ -67,11 +75,7 @@ class MissionRun {
  public:
   MissionRun(RoverInterface& rover, estimation::PoseSource& pose, MapStore& maps, const Dem& global_map, const Point& goal,
              const MissionOptions& o)
-      : rover_(rover), pose_(pose), maps_(maps), global_map_(global_map), goal_(goal), o_(o), local_(o.local) {
-    // Local plans are made in the frame of the leg's scan and driven on odometry, which drifts
-    // ~2 % of the way before the next scan: the footprint is widened by that much.
-    local_.rover.footprint_radius_m += o.drift_margin_m;
-  }
+      : rover_(rover), pose_(pose), maps_(maps), global_map_(global_map), goal_(goal), o_(o), local_(localPlannerOptions(o)) {}
 
   MissionResult run(const std::function<void(const Leg&)>& on_leg) {
     m_.odometry_track.push_back(pose_.pose().translation());
@@ -216,6 +220,7 @@ class MissionRun {
     } else {
       planning::PlanningContext context(maps_.worldItm(leg.map_id), local_);
       leg.choice = chooseWaypoint(context, global_path_, est.translation(), goal_, o_.segmentation, &progress_, knowledge_);
+      leg.choice.map_id = leg.map_id;
       if (leg.choice.found) return;
     }
     for (int id : maps_.mapsCovering(est.translation().x(), est.translation().y(), local_.start_snap_radius_m)) {
@@ -225,6 +230,7 @@ class MissionRun {
       WaypointChoice again = chooseWaypoint(earlier, global_path_, est.translation(), goal_, o_.segmentation, &p, knowledge_);
       if (again.found) {
         again.message = "planned on an earlier scan's ITM (map " + std::to_string(id) + ")";
+        again.map_id = id;
         leg.choice = std::move(again);
         progress_ = p;
       }

@@ -16,9 +16,13 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 class DistanceCost : public CostModel {
  public:
   DistanceCost(const terrain::Itm& itm, AreaTerm form) : itm_(itm), form_(form) {}
-  double edgeCost(int i, int j) override {
-    const double d = (itm_.centroid[j] - itm_.centroid[i]).norm();
-    return d * areaTerm(d, itm_.area[i], itm_.area[j], form_);
+  double edgeCost(int i, int j) override { return edgeTerms(i, j).cost; }
+  EdgeTerms edgeTerms(int i, int j) override {
+    EdgeTerms t;
+    t.distance_m = (itm_.centroid[j] - itm_.centroid[i]).norm();
+    t.area_term = areaTerm(t.distance_m, itm_.area[i], itm_.area[j], form_);
+    t.cost = t.distance_m * t.area_term;
+    return t;
   }
   bool cellTraversable(int) override { return true; }
 
@@ -32,9 +36,12 @@ class SlopeCost : public DistanceCost {
  public:
   SlopeCost(const terrain::Itm& itm, const RoverModel& rover, AreaTerm form)
       : DistanceCost(itm, form), max_(rover.slope_max_deg * kDegree), weight_(rover.slope_weight) {}
-  double edgeCost(int i, int j) override {
-    if (!cellTraversable(j)) return kInf;
-    return DistanceCost::edgeCost(i, j) * (1 + weight_ * itm_.slope[j] / max_);
+  double edgeCost(int i, int j) override { return edgeTerms(i, j).cost; }
+  EdgeTerms edgeTerms(int i, int j) override {
+    EdgeTerms t = DistanceCost::edgeTerms(i, j);
+    t.alpha = cellTraversable(j) ? 1 + weight_ * itm_.slope[j] / max_ : kInf;
+    t.cost = std::isfinite(t.alpha) ? t.cost * t.alpha : kInf;
+    return t;
   }
   bool cellTraversable(int cell) override { return itm_.slope[cell] <= max_; }
 
@@ -56,14 +63,27 @@ class FootprintCost : public CostModel {
   }
   double edgeCost(int i, int j) override {
     const FootprintTerms& f = terms(j);
-    const double gamma = gammaPenalty(f.roughness_m, rover_);
-    if (!std::isfinite(gamma)) return kInf;
+    if (!std::isfinite(gammaPenalty(f.roughness_m, rover_))) return kInf;  // the search's fast path
+    return edgeTerms(i, j).cost;
+  }
+  EdgeTerms edgeTerms(int i, int j) override {
+    const FootprintTerms& f = terms(j);
+    EdgeTerms t;
+    t.footprint = true;
+    t.roughness_m = f.roughness_m;
+    t.footprint_cells = f.cells;
+    t.gamma = gammaPenalty(f.roughness_m, rover_);
     const Vector travel = itm_.centroid[j] - itm_.centroid[i];
     const TrackAngles a = trackAngles(f.mean_normal, travel, itm_.up);
-    const double alpha = alphaPenalty(a.theta, rover_), beta = betaPenalty(a.phi, rover_);
-    if (!std::isfinite(alpha) || !std::isfinite(beta)) return kInf;
-    const double d = travel.norm();
-    return d * alpha * beta * gamma * areaTerm(d, itm_.area[i], itm_.area[j], form_);  // Eq. 1
+    t.theta = a.theta;
+    t.phi = a.phi;
+    t.alpha = alphaPenalty(a.theta, rover_);
+    t.beta = betaPenalty(a.phi, rover_);
+    t.distance_m = travel.norm();
+    t.area_term = areaTerm(t.distance_m, itm_.area[i], itm_.area[j], form_);
+    const bool finite = std::isfinite(t.gamma) && std::isfinite(t.alpha) && std::isfinite(t.beta);
+    t.cost = finite ? t.distance_m * t.alpha * t.beta * t.gamma * t.area_term : kInf;  // Eq. 1
+    return t;
   }
   bool cellTraversable(int cell) override {
     const FootprintTerms& f = terms(cell);
@@ -199,6 +219,15 @@ AreaTerm parseAreaTerm(const std::string& name) {
   if (name == "shape") return AreaTerm::shape;
   if (name == "none") return AreaTerm::none;
   throw InvalidArgument("area term '" + name + "': expected paper, shape or none");
+}
+
+const char* areaTermName(AreaTerm form) {
+  switch (form) {
+    case AreaTerm::paper: return "paper";
+    case AreaTerm::shape: return "shape";
+    case AreaTerm::none: return "none";
+  }
+  return "?";
 }
 
 double areaTerm(double distance, double area_i, double area_j, AreaTerm form) {

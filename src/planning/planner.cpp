@@ -21,22 +21,27 @@ class ClearedCost : public CostModel {
  public:
   ClearedCost(std::unique_ptr<CostModel> inner, const terrain::Itm& itm, const ClearanceMap& clearance, double half_width)
       : inner_(std::move(inner)), itm_(itm), clearance_(clearance), half_width_(half_width) {}
-  double edgeCost(int i, int j) override {
-    const double ci = centroidClearance(i), cj = centroidClearance(j);
-    if (ci < half_width_ || cj < half_width_) return kInf;  // both segments end at a centroid
-    const Point m = portalMidpoint(itm_, i, j);
-    // Clearance is 1-Lipschitz: a centroid with margin to spare clears any segment shorter than
-    // the margin without a query.
-    const bool quick = ci >= half_width_ + (m - itm_.centroid[i]).head<2>().norm() &&
-                       cj >= half_width_ + (m - itm_.centroid[j]).head<2>().norm();
-    if (!quick && (!clearance_.clear(itm_.centroid[i], m, half_width_) || !clearance_.clear(m, itm_.centroid[j], half_width_)))
-      return kInf;
-    return inner_->edgeCost(i, j);
+  double edgeCost(int i, int j) override { return cleared(i, j) ? inner_->edgeCost(i, j) : kInf; }
+  EdgeTerms edgeTerms(int i, int j) override {
+    EdgeTerms t = inner_->edgeTerms(i, j);
+    t.cleared = cleared(i, j);
+    if (!t.cleared) t.cost = kInf;
+    return t;
   }
   bool cellTraversable(int cell) override { return centroidClearance(cell) >= half_width_ && inner_->cellTraversable(cell); }
   std::size_t footprintsComputed() const override { return inner_->footprintsComputed(); }
 
  private:
+  bool cleared(int i, int j) {
+    const double ci = centroidClearance(i), cj = centroidClearance(j);
+    if (ci < half_width_ || cj < half_width_) return false;  // both segments end at a centroid
+    const Point m = portalMidpoint(itm_, i, j);
+    // Clearance is 1-Lipschitz: a centroid with margin to spare clears any segment shorter than
+    // the margin without a query.
+    const bool quick = ci >= half_width_ + (m - itm_.centroid[i]).head<2>().norm() &&
+                       cj >= half_width_ + (m - itm_.centroid[j]).head<2>().norm();
+    return quick || (clearance_.clear(itm_.centroid[i], m, half_width_) && clearance_.clear(m, itm_.centroid[j], half_width_));
+  }
   double centroidClearance(int c) {
     if (std::isnan(centroid_clearance_[c])) {
       const Point& p = itm_.centroid[c];
@@ -214,6 +219,8 @@ PlanResult plan(PlanningContext& ctx, const Point& from, const Point& to, const 
   r.stats.euclidean_m = std::isfinite(requested.z()) ? (goal_point - requested).norm() : xyDistance(goal_point, requested);
   r.stats.euclidean_snapped_m = (goal_point - start_point).norm();
   r.stats.cost = s.cost;
+  r.edge_costs.assign(r.cells.size(), 0.0);
+  for (std::size_t k = 1; k < r.cells.size(); ++k) r.edge_costs[k] = ctx.cost->edgeCost(r.cells[k - 1], r.cells[k]);
   const CorridorPath path = corridorPath(itm, ctx.clearance, r.cells, start_point, goal_point, hw, o.smoothing);
   r.waypoints = path.points;
   r.smoothing = path.used;

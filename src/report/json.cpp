@@ -1,6 +1,10 @@
 #include "itmnav/report/json.h"
 
 #include <cmath>
+#include <type_traits>
+
+#include "itmnav/core/errors.h"
+#include "itmnav/core/geometry.h"
 
 namespace itmnav::report {
 
@@ -82,6 +86,79 @@ nlohmann::json planToJson(const planning::PlanResult& r, const terrain::Itm& itm
     j["euclidean_snapped_m"] = r.stats.euclidean_snapped_m;
   }
   return j;
+}
+
+namespace {
+// Every RoverModel field, by name, for both directions.
+template <typename F>
+void forEachRoverField(planning::RoverModel& r, F&& f) {
+  f("footprint_radius_m", r.footprint_radius_m);
+  f("width_m", r.width_m);
+  f("length_m", r.length_m);
+  f("theta_min_deg", r.theta_min_deg);
+  f("theta_max_deg", r.theta_max_deg);
+  f("phi_max_deg", r.phi_max_deg);
+  f("delta_max_m", r.delta_max_m);
+  f("ka", r.ka);
+  f("slope_max_deg", r.slope_max_deg);
+  f("slope_weight", r.slope_weight);
+  f("hard_cell_slope_deg", r.hard_cell_slope_deg);
+  f("wall_min_area_m2", r.wall_min_area_m2);
+  f("min_hole_m", r.min_hole_m);
+  f("exact_footprint", r.exact_footprint);
+}
+
+nlohmann::json finiteOrNull(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
+}  // namespace
+
+nlohmann::json costOptionsToJson(const planning::PlannerOptions& o) {
+  nlohmann::json rover;
+  planning::RoverModel r = o.rover;
+  forEachRoverField(r, [&](const char* key, auto& value) { rover[key] = value; });
+  return {{"cost", planning::costKindName(o.cost)}, {"area_term", planning::areaTermName(o.area_term)}, {"rover", rover}};
+}
+
+planning::PlannerOptions costOptionsFromJson(const nlohmann::json& j, const std::string& where) {
+  const FileLocation at{where, std::nullopt, std::nullopt};
+  auto field = [&](const nlohmann::json& obj, const char* key, const std::string& path) -> const nlohmann::json& {
+    if (!obj.is_object() || !obj.contains(key)) throw ParseError(at, path, "a value", "nothing");
+    return obj.at(key);
+  };
+  auto text = [&](const nlohmann::json& v, const std::string& path, const char* expected) {
+    if (!v.is_string()) throw ParseError(at, path, expected, v.dump());
+    return v.get<std::string>();
+  };
+  planning::PlannerOptions o;
+  try {
+    o.cost = planning::parseCostKind(text(field(j, "cost", "cost"), "cost", "distance, slope or footprint"));
+  } catch (const InvalidArgument&) {
+    throw ParseError(at, "cost", "distance, slope or footprint", j["cost"].dump());
+  }
+  try {
+    o.area_term = planning::parseAreaTerm(text(field(j, "area_term", "area_term"), "area_term", "paper, shape or none"));
+  } catch (const InvalidArgument&) {
+    throw ParseError(at, "area_term", "paper, shape or none", j["area_term"].dump());
+  }
+  const nlohmann::json& rover = field(j, "rover", "rover");
+  forEachRoverField(o.rover, [&](const char* key, auto& value) {
+    const std::string path = std::string("rover.") + key;
+    const nlohmann::json& v = field(rover, key, path);
+    using T = std::decay_t<decltype(value)>;
+    if constexpr (std::is_same_v<T, bool>) {
+      if (!v.is_boolean()) throw ParseError(at, path, "true or false", v.dump());
+    } else if (!v.is_number()) {
+      throw ParseError(at, path, "a number", v.dump());
+    }
+    value = v.get<T>();
+  });
+  return o;
+}
+
+nlohmann::json toJson(const planning::EdgeTerms& t) {
+  return {{"distance_m", t.distance_m},   {"theta_deg", t.theta / kDegree}, {"phi_deg", t.phi / kDegree},
+          {"roughness_m", t.roughness_m}, {"footprint_cells", t.footprint_cells}, {"alpha", finiteOrNull(t.alpha)},
+          {"beta", finiteOrNull(t.beta)}, {"gamma", finiteOrNull(t.gamma)},     {"area_term", t.area_term},
+          {"cost", finiteOrNull(t.cost)}, {"footprint", t.footprint},            {"cleared", t.cleared}};
 }
 
 }  // namespace itmnav::report

@@ -105,6 +105,9 @@ struct MissionResult {
 /// The global planner's options: `global`, with the acceptable slope no steeper than the
 /// rover's climb limit (a global path the local planner would refuse is no guide).
 planning::PlannerOptions globalPlannerOptions(const MissionOptions& options);
+/// The local planner's options as the executive uses them: `local`, its footprint widened by
+/// drift_margin_m.
+planning::PlannerOptions localPlannerOptions(const MissionOptions& options);
 
 /// Runs a mission from `initial` (the rover's known start pose) to `goal` over `global_map`,
 /// on odometry. `on_leg` (optional) is called after each leg. The maps go into `maps` when

@@ -60,6 +60,7 @@ struct WaypointChoice {
   int cell = -1;
   int step_backs = 0;             ///< fall-back points tried before one was reachable
   planning::PlanResult plan;      ///< the local plan to the way-point
+  int map_id = -1;                ///< the map (MapStore id) the plan was made on; set by the executive
   std::string message;
 };
 

@@ -57,13 +57,31 @@ double gammaPenalty(double roughness_m, const RoverModel& rover);
 /// `none`: 1. Exponents are capped at 50 so a sliver is very expensive but never a wall.
 enum class AreaTerm { paper, shape, none };
 AreaTerm parseAreaTerm(const std::string& name);
+const char* areaTermName(AreaTerm form);
 double areaTerm(double distance, double area_i, double area_j, AreaTerm form);
+
+/// Every factor of Eq. 1 for one move from cell i into its neighbour j, as the model computed
+/// it: cost = distance * alpha * beta * gamma * area term (the slope model puts its penalty in
+/// alpha). Angles in radians. A factor the model does not use is 1; `footprint` says whether
+/// theta, phi and roughness were computed. `cleared` is false when the planner's clearance
+/// check refused the edge (cost infinity whatever the factors).
+struct EdgeTerms {
+  double distance_m = 0;
+  double theta = 0, phi = 0, roughness_m = 0;  ///< Eq. 3-6 and 9 on the footprint of j
+  int footprint_cells = 0;
+  double alpha = 1, beta = 1, gamma = 1, area_term = 1;
+  double cost = 0;
+  bool footprint = false;
+  bool cleared = true;
+};
 
 class CostModel {
  public:
   virtual ~CostModel() = default;
   /// Cost of moving from cell i to its neighbour j; +infinity when not traversable.
   virtual double edgeCost(int i, int j) = 0;
+  /// The factors behind edgeCost(i, j): the same numbers, `cost` equal to it bit for bit.
+  virtual EdgeTerms edgeTerms(int i, int j) = 0;
   /// Whether the rover may stand on the cell at all (some heading is within the limits).
   virtual bool cellTraversable(int cell) = 0;
   /// Cells whose footprint terms were computed so far (0 for models without a footprint).

@@ -48,6 +48,7 @@ struct PlanResult {
   PlanStatus status = PlanStatus::no_path;
   std::string message;
   std::vector<int> cells;
+  std::vector<double> edge_costs;  ///< per cell of `cells`: the cost of the move into it (0 for the first)
   std::vector<Point> waypoints;  ///< after simplification
   std::vector<Point> spline;
   Smoothing smoothing = Smoothing::none;

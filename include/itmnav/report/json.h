@@ -35,4 +35,15 @@ void addVerification(nlohmann::json& report, const spatial::BoundCheck& check, d
 /// with a snapped start start_requested, start_snap_distance_m, euclidean_snapped_m.
 nlohmann::json planToJson(const planning::PlanResult& result, const terrain::Itm& itm);
 
+/// The options an edge cost depends on: cost, area_term and rover {every RoverModel field}.
+/// What a viewer needs to ask the same cost model the planner used.
+nlohmann::json costOptionsToJson(const planning::PlannerOptions& options);
+/// Reads costOptionsToJson()'s form back over defaults; throws ParseError naming `where` and
+/// the field on a missing or mistyped one.
+planning::PlannerOptions costOptionsFromJson(const nlohmann::json& j, const std::string& where);
+
+/// distance_m, theta_deg, phi_deg, roughness_m, footprint_cells, alpha, beta, gamma,
+/// area_term, cost (null when infinite), footprint, cleared.
+nlohmann::json toJson(const planning::EdgeTerms& terms);
+
 }  // namespace itmnav::report
