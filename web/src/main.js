@@ -75,8 +75,13 @@ function marker(p, colour, radius) {
   return m;
 }
 
+/// Large meshes (the world's 1.4 M triangles) stay indexed, each vertex coloured by the mean of
+/// its faces' values: a third of the vertices to shade per frame.
+const INDEXED_ABOVE = 400000;
+
 /// One face per triangle (non-indexed), so each face carries its own colour.
 function faceMesh(decoded, material, file) {
+  if (decoded.faces > INDEXED_ABOVE) return indexedMesh(decoded, material, file);
   const n = decoded.faces, pos = new Float32Array(n * 9), src = decoded.positions, idx = decoded.indices;
   for (let f = 0; f < n; ++f)
     for (let k = 0; k < 3; ++k) {
@@ -93,7 +98,39 @@ function faceMesh(decoded, material, file) {
   return mesh;
 }
 
+function indexedMesh(decoded, material, file) {
+  const g = new THREE.BufferGeometry();
+  g.setAttribute('position', new THREE.BufferAttribute(decoded.positions, 3));
+  g.setIndex(new THREE.BufferAttribute(decoded.indices, 1));
+  g.setAttribute('color', new THREE.BufferAttribute(new Float32Array(decoded.vertices * 3), 3));
+  g.computeVertexNormals();
+  const mesh = new THREE.Mesh(g, material);
+  mesh.position.set(decoded.origin[0] - state.origin.x, decoded.origin[1] - state.origin.y, decoded.origin[2] - state.origin.z);
+  mesh.userData = { file, faces: decoded.faces, attributes: decoded.attributes, indexed: true, sum: new Float32Array(decoded.vertices), count: new Uint16Array(decoded.vertices) };
+  return mesh;
+}
+
+function colourIndexed(mesh, name, range) {
+  const values = mesh.userData.attributes[name], idx = mesh.geometry.index.array, col = mesh.geometry.getAttribute('color').array;
+  const { sum, count } = mesh.userData;
+  sum.fill(0);
+  count.fill(0);
+  for (let f = 0; f < mesh.userData.faces; ++f) {
+    const v = values ? values[f] : NaN;
+    if (!Number.isFinite(v)) continue;
+    for (let k = 0; k < 3; ++k) { sum[idx[3 * f + k]] += v; count[idx[3 * f + k]]++; }
+  }
+  const c = [0, 0, 0];
+  for (let i = 0; i < count.length; ++i) {
+    if (count[i]) ramp((sum[i] / count[i] - range[0]) / (range[1] - range[0]), c, 0);
+    else c[0] = NO_VALUE[0], c[1] = NO_VALUE[1], c[2] = NO_VALUE[2];
+    col[3 * i] = c[0]; col[3 * i + 1] = c[1]; col[3 * i + 2] = c[2];
+  }
+  mesh.geometry.getAttribute('color').needsUpdate = true;
+}
+
 function colourMesh(mesh, name, range) {
+  if (mesh.userData.indexed) return colourIndexed(mesh, name, range);
   const values = mesh.userData.attributes[name], col = mesh.geometry.getAttribute('color').array;
   const c = [0, 0, 0];
   for (let f = 0; f < mesh.userData.faces; ++f) {
@@ -109,7 +146,6 @@ function colourMesh(mesh, name, range) {
 function colourables() { return [...groups.itms.children, ...groups.world.children]; }
 
 async function setColour(name) {
-  state.colour = name;
   const meshes = colourables();
   if (name === 'cost_per_m') {
     status('asking the planner\'s cost model for every cell...');
@@ -126,6 +162,7 @@ async function setColour(name) {
   drawLegend($('legend'), name, range, true);
   $('legend').title = LABELS[name] || name;
   $('colour').value = name;
+  state.colour = name;
   view.invalidate();
 }
 
@@ -429,12 +466,9 @@ async function runMission() {
 
 /// A mission the console started appears once its folder holds its first files.
 async function waitForMission(path) {
-  for (let k = 0; k < 600; ++k) {
-    try {
-      return await getJson(`api/mission?path=${encodeURIComponent(path)}`);
-    } catch (e) {
-      if (e.status !== 404) throw e;
-    }
+  for (let k = 0; k < 1200; ++k) {
+    const m = await getJson(`api/mission?path=${encodeURIComponent(path)}`);
+    if (!m.pending) return m;
     await new Promise((r) => setTimeout(r, 250));
   }
   throw new Error(`${path} did not start`);
@@ -495,6 +529,31 @@ window.itmnavConsole = {
   },
   worldScreenPosition: (x, y) => view.toScreen(new THREE.Vector3(x - state.origin.x, y - state.origin.y, surfaceZ([x, y]) - state.origin.z)),
   measureFps: (ms) => view.measureFps(ms),
+  /// Top-down, centred on a cell, `across` metres wide (a click then hits it).
+  focusCell: (file, face, across = 0.5) => {
+    const m = groups.itms.children.find((x) => x.userData.file === file);
+    if (!m) return false;
+    const p = m.geometry.getAttribute('position').array, o = 9 * face;
+    const c = new THREE.Vector3((p[o] + p[o + 3] + p[o + 6]) / 3, (p[o + 1] + p[o + 4] + p[o + 7]) / 3, (p[o + 2] + p[o + 5] + p[o + 8]) / 3).add(m.position);
+    const box = new THREE.Box3(c.clone().addScalar(-across / 2), c.clone().addScalar(across / 2));
+    view.fit(box);
+    $('topdown').click();
+    return true;
+  },
+  /// Pixels of the 3D view: distinct colours (up to 4096 counted) and the share unlike the background.
+  pixelStats: () => {
+    const src = view.renderer.domElement, c = document.createElement('canvas');
+    c.width = src.width; c.height = src.height;
+    const g = c.getContext('2d');
+    g.drawImage(src, 0, 0);
+    const d = g.getImageData(0, 0, c.width, c.height).data, colours = new Set();
+    let other = 0;
+    for (let i = 0; i < d.length; i += 4) {
+      if (colours.size < 4096) colours.add((d[i] << 16) | (d[i + 1] << 8) | d[i + 2]);
+      if (Math.abs(d[i] - 0xdf) + Math.abs(d[i + 1] - 0xe3) + Math.abs(d[i + 2] - 0xe6) > 12) other++;
+    }
+    return { distinct: colours.size, not_background: other / (d.length / 4) };
+  },
   triangles: () => colourables().reduce((s, m) => s + m.userData.faces, 0) + groups.terrain.children.reduce((s, m) => s + m.userData.faces, 0),
   fitAll,
 };

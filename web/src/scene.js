@@ -104,6 +104,7 @@ export class View {
 
   updateOverlay() {
     const mpp = this.metresPerPixel();
+    if (!(mpp > 0) || !Number.isFinite(mpp)) return;
     const target = 120 * mpp;
     const p = Math.pow(10, Math.floor(Math.log10(target)));
     const nice = [5, 2, 1].map((k) => k * p).find((v) => v <= target) || p;
@@ -116,7 +117,7 @@ export class View {
     const b = this._project.set(t.x, t.y + 10 * mpp * 40, t.z).project(this.camera);
     const w = this.container.clientWidth, h = this.container.clientHeight;
     const angle = Math.atan2((b.x - ax) * w, (b.y - ay) * h);
-    this.north.setAttribute('transform', `rotate(${(angle * 180) / Math.PI})`);
+    if (Number.isFinite(angle)) this.north.setAttribute('transform', `rotate(${(angle * 180) / Math.PI})`);
   }
 
   /// Page coordinates of a scene point.

@@ -210,6 +210,13 @@ std::shared_ptr<ItmCosts> ConsoleServer::costs(const std::string& relative) {
   return costs_.emplace(relative, std::move(c)).first->second;
 }
 
+Point ConsoleServer::defaultStart() const {
+  // Where `itmnav demo` starts: the west end of the world, half way across.
+  const auto desc = readJsonFile(root_ / sim::WorldFiles::kDescription);
+  if (!desc) throw RequestError(409, "this folder is not a world (no world.json)");
+  return {0.06 * desc->value("width_m", 0.0), 0.5 * desc->value("depth_m", 0.0), NAN};
+}
+
 json ConsoleServer::folderJson() const {
   json j = {{"root", fs::absolute(root_).filename().string()}, {"missions", json::array()}};
   std::error_code ec;
@@ -218,8 +225,8 @@ json ConsoleServer::folderJson() const {
   if (is_world) {
     const auto desc = readJsonFile(root_ / sim::WorldFiles::kDescription);
     j["world"] = {{"description", *desc}, {"mesh", sim::WorldFiles::kMesh}, {"global_dem", sim::WorldFiles::kGlobalDem}};
-    const double w = desc->value("width_m", 0.0), d = desc->value("depth_m", 0.0);
-    j["world"]["default_start"] = {0.06 * w, 0.5 * d};
+    const Point start = defaultStart();
+    j["world"]["default_start"] = {start.x(), start.y()};
   }
   std::vector<std::string> found;
   if (fs::is_directory(root_, ec)) {
@@ -299,8 +306,7 @@ ConsoleServer::WorldState& ConsoleServer::world() {
 json ConsoleServer::planRequest(const std::string& body) {
   const json req = parseBody(body, R"({"from": [x, y], "to": [x, y]})");
   WorldState& w = world();
-  const json& start = folderJson()["world"]["default_start"];
-  const Point from = xyField(req, "from", false, Point(start[0].get<double>(), start[1].get<double>(), NAN));
+  const Point from = xyField(req, "from", false, defaultStart());
   const Point to = xyField(req, "to", true, Point::Zero());
   requireOnMap(w.dem, from, "start");
   requireOnMap(w.dem, to, "goal");
@@ -314,8 +320,7 @@ json ConsoleServer::planRequest(const std::string& body) {
 json ConsoleServer::startMission(const std::string& body) {
   const json req = parseBody(body, R"({"from": [x, y], "to": [x, y], "seed": S, "max_legs": N})");
   WorldState& w = world();
-  const json& start = folderJson()["world"]["default_start"];
-  const Point from = xyField(req, "from", false, Point(start[0].get<double>(), start[1].get<double>(), NAN));
+  const Point from = xyField(req, "from", false, defaultStart());
   const Point to = xyField(req, "to", true, Point::Zero());
   requireOnMap(w.dem, from, "start");
   requireOnMap(w.dem, to, "goal");
@@ -410,6 +415,7 @@ void ConsoleServer::routes() {
     }
   };
 
+  s.Get("/favicon.ico", [](const httplib::Request&, httplib::Response& res) { res.status = 204; });
   s.Get("/", guarded([this](const httplib::Request&, httplib::Response& res) {
     res.set_content(readWhole(options_.web_dir / "index.html"), "text/html; charset=utf-8");
   }));
@@ -423,8 +429,17 @@ void ConsoleServer::routes() {
   }));
   s.Get("/api/folder", guarded([this](const httplib::Request&, httplib::Response& res) { sendJson(res, folderJson()); }));
   s.Get("/api/mission", guarded([this, param, integer](const httplib::Request& req, httplib::Response& res) {
-    const std::string since = req.has_param("since") ? req.get_param_value("since") : "0";
-    sendJson(res, missionJson(param(req, "path"), static_cast<std::size_t>(integer(since, "since"))));
+    const std::string since = req.has_param("since") ? req.get_param_value("since") : "0", path = param(req, "path");
+    {
+      // The console's own mission before its folder holds anything: pending, not missing.
+      std::lock_guard<std::mutex> lock(mutex_);
+      const bool live = std::any_of(live_.begin(), live_.end(), [&](const auto& l) { return l->relative == path; });
+      if (mission_running_ && path == mission_path_ && !live) {
+        sendJson(res, {{"path", path}, {"pending", true}, {"live", true}, {"done", false}, {"legs", json::array()}, {"legs_total", 0}});
+        return;
+      }
+    }
+    sendJson(res, missionJson(path, static_cast<std::size_t>(integer(since, "since"))));
   }));
   s.Get("/api/mesh", guarded([this, param](const httplib::Request& req, httplib::Response& res) {
     const std::string rel = param(req, "file");

@@ -66,6 +66,7 @@ class ConsoleServer {
   std::filesystem::path resolve(const std::string& relative, bool directory = false) const;
   std::shared_ptr<ItmCosts> costs(const std::string& relative);
   nlohmann::json folderJson() const;
+  Point defaultStart() const;
   nlohmann::json missionJson(const std::string& relative, std::size_t since) const;
   nlohmann::json planRequest(const std::string& body);
   nlohmann::json startMission(const std::string& body);
