@@ -11,6 +11,7 @@ core=(
   libgtest-dev libgmock-dev libbenchmark-dev
   pybind11-dev python3-dev python3-numpy python3-pytest
   slurm-wlm munge
+  libcpp-httplib-dev nodejs chromium
   clang libclang-rt-14-dev
 )
 peers=(libvtk9-dev libcgal-dev libgmp-dev libmpfr-dev libopenmesh-dev libmeshoptimizer-dev libopen3d-dev)
@@ -22,6 +23,9 @@ missing=()
 for p in "${want[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
 done
+# The console's page needs npm: part of the nodejs package where that comes from NodeSource, a
+# package of its own in Debian.
+if ! command -v npm > /dev/null; then missing+=(npm); fi
 if ((${#missing[@]} == 0)); then
   echo "install-deps: all ${#want[@]} packages present"
   exit 0

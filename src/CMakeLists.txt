@@ -26,7 +26,7 @@ target_compile_definitions(itmnav_core PUBLIC ITMNAV_VERSION="${PROJECT_VERSION}
 
 itmnav_module(io
   SOURCES io/atomic_file.cpp io/text_parsing.cpp io/ply.cpp io/scan_io.cpp io/scan_csv.cpp
-          io/scan_binary.cpp io/dem_io.cpp io/file_info.cpp io/top_down_map.cpp
+          io/scan_binary.cpp io/dem_io.cpp io/file_info.cpp io/top_down_map.cpp io/bitmap_font.cpp
   PUBLIC itmnav::core nlohmann_json::nlohmann_json
   PRIVATE GDAL::GDAL fmt::fmt)
 

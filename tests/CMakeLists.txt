@@ -34,12 +34,17 @@ add_executable(itmnav_tests
   registration_test.cpp
   estimation_odometry_test.cpp
   campaign_test.cpp
+  planning_terms_test.cpp
+  console_data_test.cpp
 )
-target_link_libraries(itmnav_tests PRIVATE itmnav::itmnav GTest::gtest TBB::tbb SQLite::SQLite3)
+target_link_libraries(itmnav_tests PRIVATE itmnav::itmnav itmnav_console_data GTest::gtest TBB::tbb SQLite::SQLite3)
 target_compile_definitions(itmnav_tests PRIVATE
   ITMNAV_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data"
   ITMNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   ITMNAV_CLI="$<TARGET_FILE:itmnav>")
+if(ITMNAV_SANITIZE)
+  target_compile_definitions(itmnav_tests PRIVATE ITMNAV_SANITIZED_BUILD=1)
+endif()
 add_dependencies(itmnav_tests itmnav)
 itmnav_target_defaults(itmnav_tests)
 gtest_discover_tests(itmnav_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
@@ -73,6 +78,14 @@ if(NOT ITMNAV_SANITIZE)
   # where Slurm is not installed or the test is not root; CI installs it and runs as root.
   add_test(NAME SlurmCampaign COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/slurm/slurm_campaign_test.sh $<TARGET_FILE:itmnav>)
   set_tests_properties(SlurmCampaign PROPERTIES TIMEOUT 900 SKIP_RETURN_CODE 77)
+  # Issue 20: the console in Debian's chromium driven by playwright-core (from the page's npm
+  # install): layers, colouring, a cell's cost terms against the planner's, a goal picked on a
+  # world, bad requests, path traversal, screenshot. Skipped (77, reason printed) only without
+  # chromium or the built page; CI installs both.
+  if(ITMNAV_WEB_DIST)
+    add_test(NAME ConsoleBrowser COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/web/console_test.sh $<TARGET_FILE:itmnav> ${CMAKE_BINARY_DIR}/web/node_modules)
+    set_tests_properties(ConsoleBrowser PROPERTIES TIMEOUT 900 SKIP_RETURN_CODE 77)
+  endif()
 endif()
 
 # Oracles from CGAL (GPL): a test program of their own, so nothing GPL reaches the library,

@@ -84,21 +84,25 @@ void expectSameAsLocal(const std::string& experiment_args, const std::string& cr
 }
 
 TEST(Campaign, MissionsMergeIntoTheLocalRunWhateverTheSplit) {
+  if (test::kSanitizedBuild) GTEST_SKIP() << "release build only: the same merge under ASan/UBSan takes minutes and the other campaign tests cover its memory use";
   expectSameAsLocal("missions --count 3 --seed 4 --min-distance 12", "--experiment missions --count 3 --seed 4 --min-distance 12",
                     {"--task 2", "--shard 0/2", "--shard 1/2"});
 }
 
 TEST(Campaign, Table1MergesIntoTheLocalRun) {
+  if (test::kSanitizedBuild) GTEST_SKIP() << "release build only: the same merge under ASan/UBSan takes minutes and the other campaign tests cover its memory use";
   expectSameAsLocal("decimation --sick 2 --ilris 1 --seed 2", "--experiment decimation --sick 2 --ilris 1 --seed 2",
                     {"--shard 2/3", ""});
 }
 
 TEST(Campaign, Table2MergesIntoTheLocalRun) {
+  if (test::kSanitizedBuild) GTEST_SKIP() << "release build only: the same merge under ASan/UBSan takes minutes and the other campaign tests cover its memory use";
   // Its table holds plan times: only the JSON is compared, timings aside.
   expectSameAsLocal("planning --scans 3 --seed 2", "--experiment planning --scans 3 --seed 2", {"--task 1", ""}, false);
 }
 
 TEST(Campaign, RegistrationMergesIntoTheLocalRun) {
+  if (test::kSanitizedBuild) GTEST_SKIP() << "release build only: the same merge under ASan/UBSan takes minutes and the other campaign tests cover its memory use";
   // Its table holds ICP times: the JSON is compared, timings aside.
   expectSameAsLocal("registration --pairs 3 --seed 2", "--experiment registration --pairs 3 --seed 2", {"--shard 1/2", ""}, false);
 }

@@ -8,6 +8,14 @@
 
 namespace itmnav::test {
 
+/// True in the ASan/UBSan build (ITMNAV_SANITIZE): the slowest end-to-end equalities run in
+/// the release build only, and say so when skipped.
+#ifdef ITMNAV_SANITIZED_BUILD
+constexpr bool kSanitizedBuild = true;
+#else
+constexpr bool kSanitizedBuild = false;
+#endif
+
 /// A fresh directory under the system temp dir, removed on destruction.
 class TempDir {
  public:

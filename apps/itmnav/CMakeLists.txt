@@ -6,6 +6,12 @@ target_include_directories(itmnav_cli_config PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(itmnav_cli_config PUBLIC itmnav::itmnav yaml-cpp)
 itmnav_target_defaults(itmnav_cli_config)
 
+# The console backend's data side (meshes for the page, cells' cost terms), tested on its own.
+add_library(itmnav_console_data STATIC console/console_data.cpp)
+target_include_directories(itmnav_console_data PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(itmnav_console_data PUBLIC itmnav::itmnav)
+itmnav_target_defaults(itmnav_console_data)
+
 add_executable(itmnav
   main.cpp
   interrupts.cpp
@@ -29,10 +35,9 @@ add_executable(itmnav
   campaign.cpp
   slurm_scripts.cpp
   cmd_view.cpp
-  console/console_data.cpp
   console/console_server.cpp
 )
-target_link_libraries(itmnav PRIVATE itmnav_cli_config itmnav::itmnav CLI11::CLI11 yaml-cpp fmt::fmt TBB::tbb PkgConfig::HTTPLIB)
+target_link_libraries(itmnav PRIVATE itmnav_cli_config itmnav_console_data itmnav::itmnav CLI11::CLI11 yaml-cpp fmt::fmt TBB::tbb PkgConfig::HTTPLIB)
 # The console's page, bundled by esbuild from npm at build time (web/); served by `itmnav view`.
 if(ITMNAV_WEB_DIST)
   target_compile_definitions(itmnav PRIVATE ITMNAV_WEB_DIST="${ITMNAV_WEB_DIST}")

@@ -43,7 +43,8 @@ async function request(url, method = 'GET', body) {
 }
 
 async function openPage(browser, url, errors) {
-  const page = await browser.newPage({ viewport: { width: 1280, height: 800 } });
+  const [vw, vh] = (process.env.CONSOLE_VIEWPORT || '1280x800').split('x').map(Number);
+  const page = await browser.newPage({ viewport: { width: vw, height: vh } });
   page.on('console', (m) => { if (m.type() === 'error') errors.push(m.text()); });
   page.on('pageerror', (e) => errors.push(String(e)));
   const t0 = Date.now();
@@ -172,7 +173,7 @@ async function worldChecks(browser, worldDir) {
     check(again.status === 409, `second mission while one runs: ${again.status} (${again.json && again.json.error})`);
     const still = (await request(`${url}api/status`)).json;
     check(still.mission === status.mission, 'the running mission is untouched');
-    await page.waitForFunction(() => window.itmnavConsole.state.legs.length >= 1, null, { timeout: 120000 });
+    await page.waitForFunction(() => window.itmnavConsole.layerCounts().itms >= 1, null, { timeout: 120000 });
     const first = await page.evaluate(() => ({ legs: window.itmnavConsole.state.legs.length, counts: window.itmnavConsole.layerCounts(), live: !window.itmnavConsole.state.mission.done }));
     check(first.legs >= 1 && first.counts.itms >= 1, `first leg arrived on the page (${first.legs} legs, ${first.counts.itms} ITMs)`);
     await page.waitForFunction(() => window.itmnavConsole.state.mission.done || window.itmnavConsole.state.polling === null, null, { timeout: 180000 });
