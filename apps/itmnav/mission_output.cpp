@@ -9,6 +9,7 @@
 #include "itmnav/core/errors.h"
 #include "itmnav/io/atomic_file.h"
 #include "itmnav/io/dem_io.h"
+#include "itmnav/io/scan_io.h"
 #include "itmnav/report/json.h"
 #include "itmnav/io/ply.h"
 #include "itmnav/io/top_down_map.h"
@@ -37,14 +38,20 @@ Dem surfaceGrid(const sim::World& world, const spatial::RayCaster& caster, doubl
 
 namespace {
 std::string itmFileName(int leg_index) { return fmt::format("itm_{:03d}.ply", leg_index); }
+std::string scanFileName(int leg_index) { return fmt::format("scan_{:03d}.pscan", leg_index); }
+bool numbered(const std::string& name, const char* prefix, const char* suffix) {
+  const std::string p = prefix, x = suffix;
+  return name.size() == p.size() + 3 + x.size() && name.rfind(p, 0) == 0 && name.substr(p.size() + 3) == x &&
+         std::all_of(name.begin() + static_cast<long>(p.size()), name.begin() + static_cast<long>(p.size()) + 3,
+                     [](char c) { return c >= '0' && c <= '9'; });
+}
 }  // namespace
 
 bool MissionFolder::isMissionFile(const std::string& name) {
   if (name == "mission.json" || name == "map.png" || name == "legs.jsonl" || name == "planner.json" || name == "terrain.tif" ||
       name == "global_dem.tif")
     return true;
-  return name.size() == 11 && name.rfind("itm_", 0) == 0 && name.substr(7) == ".ply" &&
-         std::all_of(name.begin() + 4, name.begin() + 7, [](char c) { return c >= '0' && c <= '9'; });
+  return numbered(name, "itm_", ".ply") || numbered(name, "scan_", ".pscan");
 }
 
 MissionFolder::MissionFolder(const std::string& out) : folder_(out, isMissionFile) {
@@ -58,7 +65,7 @@ std::filesystem::path MissionFolder::currentPath() const {
 }
 
 void MissionFolder::begin(const sim::World& world, const spatial::RayCaster& caster, const Point& from, const Point& to,
-                          const planning::PlannerOptions& local_planner) {
+                          const planning::PlannerOptions& local_planner, const terrain::FilterOptions& filters) {
   const double cell = std::max(0.1, std::max(world.width_m, world.depth_m) / 400);
   io::writeDemGeoTiff((folder_.path() / "terrain.tif").string(), surfaceGrid(world, caster, cell));
   io::writeDemGeoTiff((folder_.path() / "global_dem.tif").string(), world.global_dem);
@@ -66,7 +73,8 @@ void MissionFolder::begin(const sim::World& world, const spatial::RayCaster& cas
                             {"to", {to.x(), to.y()}},
                             {"world_width_m", world.width_m},
                             {"world_depth_m", world.depth_m},
-                            {"local_planner", report::costOptionsToJson(local_planner)}};
+                            {"local_planner", report::costOptionsToJson(local_planner)},
+                            {"filters", report::toJson(filters)}};
   io::AtomicFile f((folder_.path() / "planner.json").string(), false);
   f.stream() << j.dump(2) << "\n";
   f.commit();
@@ -85,6 +93,10 @@ void MissionFolder::appendLeg(const navigation::Leg& leg, const Pose& truth) {
     itm_of_map_[leg.map_id] = itmFileName(leg.index);
   }
   if (const auto it = itm_of_map_.find(leg.choice.map_id); it != itm_of_map_.end()) j["plan_itm_file"] = it->second;
+  if (!leg.scan.samples.empty()) {
+    j["scan_file"] = scanFileName(leg.index);
+    io::writeScanBinary((folder_.path() / scanFileName(leg.index)).string(), leg.scan);
+  }
   legs_ << j.dump() << "\n";
   legs_.flush();
   if (!legs_) throw FileError(folder_.target().string(), "cannot write legs.jsonl (disk full?)");

@@ -20,18 +20,19 @@ namespace itmnav::cli {
 class MissionFolder {
  public:
   explicit MissionFolder(const std::string& out);
-  /// What a viewer needs before the first leg: planner.json (start, goal and the local
-  /// planner's cost options), terrain.tif (the true surface on a display grid) and
-  /// global_dem.tif (the mission's global map).
+  /// What a viewer needs before the first leg: planner.json (start, goal, the local planner's
+  /// cost options and the scan filters), terrain.tif (the true surface on a display grid) and
+  /// global_dem.tif (the mission's global map). Each leg then also writes its scan
+  /// (scan_NNN.pscan) when the mission keeps scans.
   void begin(const sim::World& world, const spatial::RayCaster& caster, const Point& from, const Point& to,
-             const planning::PlannerOptions& local_planner);
+             const planning::PlannerOptions& local_planner, const terrain::FilterOptions& filters);
   /// Appends the leg to legs.jsonl (with the true position) and writes its ITM.
   void appendLeg(const navigation::Leg& leg, const Pose& truth);
   /// Writes mission.json and map.png and puts the folder in place; returns mission.json.
   nlohmann::json finish(const sim::World& world, const spatial::RayCaster& caster, const experiments::SimMissionResult& result);
 
   /// True for the names a mission folder holds (mission.json, map.png, legs.jsonl, itm_NNN.ply,
-  /// planner.json, terrain.tif, global_dem.tif).
+  /// scan_NNN.pscan, planner.json, terrain.tif, global_dem.tif).
   static bool isMissionFile(const std::string& name);
   /// Where the files are now: the staged folder until finish(), then the output folder.
   std::filesystem::path currentPath() const;

@@ -154,6 +154,24 @@ planning::PlannerOptions costOptionsFromJson(const nlohmann::json& j, const std:
   return o;
 }
 
+nlohmann::json toJson(const terrain::FilterOptions& f) {
+  return {{"min_range_ratio", f.min_range_ratio}, {"max_perimeter_m", f.max_perimeter_m}, {"max_incidence_deg", f.max_incidence_deg}};
+}
+
+terrain::FilterOptions filterOptionsFromJson(const nlohmann::json& j, const std::string& where) {
+  const FileLocation at{where, std::nullopt, std::nullopt};
+  terrain::FilterOptions f;
+  if (!j.is_object()) throw ParseError(at, "filters", "an object", j.dump());
+  for (auto [key, value] : {std::pair<const char*, double*>{"min_range_ratio", &f.min_range_ratio},
+                            {"max_perimeter_m", &f.max_perimeter_m},
+                            {"max_incidence_deg", &f.max_incidence_deg}}) {
+    if (!j.contains(key)) continue;
+    if (!j[key].is_number()) throw ParseError(at, std::string("filters.") + key, "a number", j[key].dump());
+    *value = j[key].get<double>();
+  }
+  return f;
+}
+
 nlohmann::json toJson(const planning::EdgeTerms& t) {
   return {{"distance_m", t.distance_m},   {"theta_deg", t.theta / kDegree}, {"phi_deg", t.phi / kDegree},
           {"roughness_m", t.roughness_m}, {"footprint_cells", t.footprint_cells}, {"alpha", finiteOrNull(t.alpha)},

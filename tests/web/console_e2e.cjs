@@ -21,9 +21,9 @@ function check(ok, what) {
   if (!ok) failures++;
 }
 
-function serve(dir) {
+function serve(dir, args) {
   return new Promise((resolve, reject) => {
-    const p = spawn(itmnav, ['view', dir, '--port', '0'], { stdio: ['ignore', 'pipe', 'inherit'] });
+    const p = spawn(itmnav, args || ['view', dir, '--port', '0'], { stdio: ['ignore', 'pipe', 'inherit'] });
     let out = '';
     p.stdout.on('data', (d) => {
       out += d;
@@ -109,6 +109,18 @@ async function missionChecks(browser, missionDir) {
       check(rows === cell.moves_in.length && rows >= 1, `panel lists θ, φ, roughness, α, β, γ, area for ${rows} moves in`);
     }
 
+    // The timeline: a leg shows its scan and, on demand, the triangles its filters removed.
+    await page.evaluate(() => window.itmnavConsole.fitAll());
+    await page.click('#legs button[data-leg="0"]');
+    await page.waitForFunction(() => window.itmnavConsole.layerCounts().scan === 1, null, { timeout: 30000 });
+    await page.check('input[data-layer="filtered"]');
+    await page.waitForFunction(() => window.itmnavConsole.layerCounts().filtered === 1, null, { timeout: 60000 });
+    const legView = await page.evaluate(() => ({
+      itms: window.itmnavConsole.visibleItms(), filtered: window.itmnavConsole.filteredFaces(), status: document.getElementById('status').textContent }));
+    check(legView.itms === 1, `selecting leg 0 shows its ITM only (${legView.itms} visible)`);
+    check(legView.filtered > 100, `leg 0's filtered-out triangles shown: ${legView.status}`);
+    await page.click('#legs button[data-leg="0"]');
+
     // Safety: nothing outside the folder, clear errors for bad requests.
     for (const bad of ['../etc/passwd', '/etc/passwd', 'a/../../x', '..%2f..%2fetc%2fpasswd'])
       check([403, 404].includes((await request(`${url}files/${bad}`)).status), `files/${bad} refused`);
@@ -188,6 +200,28 @@ async function worldChecks(browser, worldDir) {
   check(errors.length === 0, `no console errors on the world page${errors.length ? ': ' + errors.join(' | ') : ''}`);
 }
 
+// `itmnav mission ... --serve 0`: the page follows the mission while it runs.
+async function serveChecks(browser, worldDir) {
+  const out = path.join(work, 'served_mission');
+  fs.rmSync(out, { recursive: true, force: true });
+  const { proc, url } = await serve(out, ['-q', 'mission', '--world', worldDir, '--from', '4,15', '--to', '22,15', '--out', out, '--serve', '0']);
+  const errors = [];
+  try {
+    const { page } = await openPage(browser, url, errors);
+    const early = await page.evaluate(() => ({ live: !window.itmnavConsole.state.mission.done, legs: window.itmnavConsole.state.legs.length }));
+    await page.waitForFunction(() => window.itmnavConsole.state.mission.done || window.itmnavConsole.state.polling === null, null, { timeout: 300000 });
+    const late = await page.evaluate(() => ({ legs: window.itmnavConsole.state.legs.length, counts: window.itmnavConsole.layerCounts() }));
+    const legs = fs.readFileSync(path.join(out, 'legs.jsonl'), 'utf8').trim().split('\n').length;
+    check(early.live, `mission --serve: the page opened while the mission ran (${early.legs} legs then)`);
+    check(late.legs === legs && late.counts.itms === legs, `mission --serve: every leg arrived without a reload (${late.legs} of ${legs})`);
+    check(late.counts.global_path === 1 && late.counts.true_track === 1, 'mission --serve: the final summary replaced the live tracks');
+    await page.close();
+  } finally {
+    proc.kill('SIGTERM');
+  }
+  check(errors.length === 0, `no console errors on the live page${errors.length ? ': ' + errors.join(' | ') : ''}`);
+}
+
 (async () => {
   fs.mkdirSync(work, { recursive: true });
   let world = flag('--world'), mission = flag('--mission');
@@ -209,6 +243,7 @@ async function worldChecks(browser, worldDir) {
   try {
     await missionChecks(browser, mission);
     if (!process.argv.includes('--no-world')) await worldChecks(browser, world);
+    if (!process.argv.includes('--no-serve')) await serveChecks(browser, world);
   } finally {
     await browser.close();
   }

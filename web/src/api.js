@@ -18,8 +18,9 @@ export function postJson(url, body) {
   return getJson(url, { method: 'POST', headers: { 'Content-Type': 'application/json' }, body: JSON.stringify(body) });
 }
 
-export async function getMesh(file, withCost) {
-  const url = `api/mesh?file=${encodeURIComponent(file)}${withCost ? '&cost=1' : ''}`;
+/// `kind`: mesh (a PLY or a DEM), scan (a scan's points) or filtered (its filtered-out triangles).
+export async function getMesh(file, withCost, kind = 'mesh') {
+  const url = `api/${kind}?file=${encodeURIComponent(file)}${withCost ? '&cost=1' : ''}`;
   const res = await fetch(url);
   if (!res.ok) {
     let msg = `${res.status}`;

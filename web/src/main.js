@@ -20,7 +20,10 @@ const LAYERS = [
   ['scan_origins', 'scan origins', true],
   ['waypoints', 'way-points', true],
   ['start_goal', 'start and goal', true],
+  ['scan', 'the selected leg\'s scan', true],
+  ['filtered', 'its filtered-out triangles', false],
 ];
+const REMOVED_BY = { 1: [0.85, 0.1, 0.1], 2: [1.0, 0.6, 0.0], 3: [0.6, 0.2, 0.8] };
 const COLOURS = { global_path: 0x1b9e3e, local_plans: 0x2f6fff, splines: 0x00b7d4, true_track: 0xd62728, odometry_track: 0x111111 };
 
 const state = {
@@ -183,7 +186,11 @@ function buildLayerToggles() {
     cb.type = 'checkbox';
     cb.checked = on;
     cb.dataset.layer = name;
-    cb.onchange = () => { groups[name].visible = cb.checked; view.invalidate(); };
+    cb.onchange = () => {
+      groups[name].visible = cb.checked;
+      if (name === 'filtered' && cb.checked) loadLegScan().catch((e) => status(e.message, true));
+      view.invalidate();
+    };
     groups[name].visible = on;
     l.append(cb, ` ${label} `);
     const count = document.createElement('span');
@@ -338,8 +345,43 @@ function startPolling() {
 }
 function stopPolling() { if (state.polling) clearInterval(state.polling); state.polling = null; }
 
+/// The selected leg's scan, and on demand the triangles its filters removed (from the backend,
+/// which re-runs the triangulation and the filters on the stored scan).
+async function loadLegScan() {
+  const leg = state.legs.find((l) => l.index === state.selectedLeg);
+  const want = leg && leg.scan_file ? legFile(leg.scan_file) : null;
+  if (groups.scan.userData.file !== want) {
+    clear(groups.scan);
+    clear(groups.filtered);
+    groups.scan.userData.file = want;
+    groups.filtered.userData.file = null;
+    if (want) {
+      const d = await getMesh(`${want}`, false, 'scan');
+      const g = new THREE.BufferGeometry();
+      g.setAttribute('position', new THREE.BufferAttribute(d.positions, 3));
+      const pts = new THREE.Points(g, new THREE.PointsMaterial({ color: 0x222222, size: 1.5, sizeAttenuation: false }));
+      pts.position.set(d.origin[0] - state.origin.x, d.origin[1] - state.origin.y, d.origin[2] - state.origin.z + 0.01);
+      groups.scan.add(pts);
+    }
+  }
+  if (want && groups.filtered.visible && groups.filtered.userData.file !== want) {
+    groups.filtered.userData.file = want;
+    const d = await getMesh(want, false, 'filtered');
+    const mesh = faceMesh(d, new THREE.MeshBasicMaterial({ vertexColors: true, side: THREE.DoubleSide, transparent: true, opacity: 0.85 }), want);
+    const col = mesh.geometry.getAttribute('color').array, by = d.attributes.removed_by;
+    for (let f = 0; f < d.faces; ++f) for (let k = 0; k < 3; ++k) col.set(REMOVED_BY[by[f]] || NO_VALUE, 9 * f + 3 * k);
+    mesh.position.z += 0.015;
+    groups.filtered.add(mesh);
+    const n = [1, 2, 3].map((v) => by.filter((x) => x === v).length);
+    status(`leg ${leg.index}: ${d.faces} triangles filtered out: ${n[0]} shadow (range ratio, red), ${n[1]} frontier (perimeter, orange), ${n[2]} edge-on (incidence, purple)`);
+  }
+  updateCounts();
+  view.invalidate();
+}
+
 function selectLeg(index) {
   state.selectedLeg = state.selectedLeg === index ? -1 : index;
+  loadLegScan().catch((e) => status(e.message, true));
   const all = state.selectedLeg < 0;
   for (const g of ['itms', 'local_plans', 'splines', 'scan_origins', 'waypoints'])
     for (const o of groups[g].children) o.visible = all || o.userData.leg === state.selectedLeg;
@@ -556,6 +598,8 @@ window.itmnavConsole = {
   },
   triangles: () => colourables().reduce((s, m) => s + m.userData.faces, 0) + groups.terrain.children.reduce((s, m) => s + m.userData.faces, 0),
   fitAll,
+  visibleItms: () => groups.itms.children.filter((m) => m.visible).length,
+  filteredFaces: () => groups.filtered.children.reduce((n, m) => n + m.userData.faces, 0),
 };
 
 main().catch((e) => status(e.message, true));

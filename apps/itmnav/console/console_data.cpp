@@ -3,12 +3,16 @@
 #include <cmath>
 #include <cstring>
 #include <fstream>
+#include <limits>
+#include <set>
 
 #include "itmnav/core/errors.h"
 #include "itmnav/core/geometry.h"
 #include "itmnav/io/ply.h"
 #include "itmnav/report/json.h"
+#include "itmnav/core/geometry.h"
 #include "itmnav/terrain/dem_mesh.h"
+#include "itmnav/terrain/polar_triangulation.h"
 
 namespace itmnav::cli::console {
 namespace fs = std::filesystem;
@@ -92,6 +96,43 @@ TriangleMesh demDisplayMesh(const Dem& dem, int step) {
   for (int r = 0; r < coarse.rows; ++r)
     for (int c = 0; c < coarse.cols; ++c) coarse.at(r, c) = dem.at(r * step, c * step);
   return terrain::demToMesh(coarse);
+}
+
+TriangleMesh scanPoints(const PolarScan& scan) {
+  TriangleMesh m;
+  m.vertices.reserve(scan.samples.size());
+  for (const auto& s : scan.samples) m.vertices.push_back(scan.sensor_pose * polarToCartesian(s));
+  return m;
+}
+
+TriangleMesh filteredOutTriangles(const PolarScan& scan, const terrain::FilterOptions& filters, std::vector<float>& removed_by) {
+  const terrain::PolarMesh full = terrain::triangulatePolar(scan);
+  // A triangle is known by its three scan samples (the filters renumber vertices).
+  auto key = [](const terrain::PolarMesh& m, const Triangle& t) {
+    std::array<int, 3> k{m.sample[static_cast<std::size_t>(t[0])], m.sample[static_cast<std::size_t>(t[1])],
+                         m.sample[static_cast<std::size_t>(t[2])]};
+    std::sort(k.begin(), k.end());
+    return k;
+  };
+  auto kept = [&](const terrain::FilterOptions& o) {
+    const terrain::PolarMesh m = terrain::filterArtifacts(full, o);
+    std::set<std::array<int, 3>> keys;
+    for (const Triangle& t : m.mesh.triangles) keys.insert(key(m, t));
+    return keys;
+  };
+  const double inf = std::numeric_limits<double>::infinity();
+  const auto all = kept(filters);
+  const auto by_range = kept({filters.min_range_ratio, inf, 90});
+  const auto by_perimeter = kept({0, filters.max_perimeter_m, 90});
+  std::vector<Triangle> out;
+  removed_by.clear();
+  for (const Triangle& t : full.mesh.triangles) {
+    const auto k = key(full, t);
+    if (all.count(k)) continue;
+    out.push_back(t);
+    removed_by.push_back(!by_range.count(k) ? 1.f : !by_perimeter.count(k) ? 2.f : 3.f);
+  }
+  return terrain::worldFrameMesh(terrain::withTriangles(full, std::move(out)));
 }
 
 namespace {

@@ -16,6 +16,7 @@
 #include "itmnav/core/dem.h"
 #include "itmnav/core/types.h"
 #include "itmnav/planning/planner.h"
+#include "itmnav/terrain/artifact_filters.h"
 #include "itmnav/terrain/itm.h"
 
 namespace itmnav::cli::console {
@@ -47,6 +48,13 @@ std::vector<std::pair<std::string, std::vector<float>>> displayAttributes(const 
 
 /// A DEM as a display mesh: every `step`-th post, holes left out.
 TriangleMesh demDisplayMesh(const Dem& dem, int step);
+
+/// The scan's returns in the world frame (its sensor pose applied), as mesh vertices.
+TriangleMesh scanPoints(const PolarScan& scan);
+/// The triangles of the scan's polar triangulation that the filters removed (paper §4), in the
+/// world frame, and for each the filter that removed it first: 1 range ratio (shadow),
+/// 2 perimeter (frontier), 3 incidence (seen edge-on).
+TriangleMesh filteredOutTriangles(const PolarScan& scan, const terrain::FilterOptions& filters, std::vector<float>& removed_by);
 
 /// An ITM file with the planner's cost model over it. The cost options come from the
 /// planner.json beside the file (a mission folder's), the planner's defaults otherwise.

@@ -14,6 +14,7 @@
 #include "mission_output.h"
 #include "itmnav/core/errors.h"
 #include "itmnav/io/dem_io.h"
+#include "itmnav/io/scan_io.h"
 #include "itmnav/navigation/mission.h"
 #include "itmnav/report/json.h"
 #include "itmnav/sim/world_io.h"
@@ -464,6 +465,26 @@ void ConsoleServer::routes() {
       throw RequestError(415, "'" + rel + "': a mesh is a .ply, a DEM a .tif, .asc or .img");
     }
     res.set_content(body, "application/octet-stream");
+  }));
+  // A leg's scan (points) and the triangles its filters removed, in the world frame.
+  s.Get("/api/scan", guarded([this, param](const httplib::Request& req, httplib::Response& res) {
+    const std::string rel = param(req, "file");
+    const PolarScan scan = io::readScan(resolve(rel).string());
+    std::vector<std::pair<std::string, std::vector<float>>> none;
+    res.set_content(encodeMesh(scanPoints(scan), none), "application/octet-stream");
+  }));
+  s.Get("/api/filtered", guarded([this, param](const httplib::Request& req, httplib::Response& res) {
+    const std::string rel = param(req, "file");
+    const PolarScan scan = io::readScan(resolve(rel).string());
+    terrain::FilterOptions filters;
+    try {
+      const auto planner = readJsonFile(resolve(join(parentOf(rel), "planner.json")));
+      if (planner && planner->contains("filters")) filters = report::filterOptionsFromJson((*planner)["filters"], "planner.json");
+    } catch (const RequestError&) {
+    }
+    std::vector<float> removed_by;
+    const TriangleMesh m = filteredOutTriangles(scan, filters, removed_by);
+    res.set_content(encodeMesh(m, {{"removed_by", removed_by}}), "application/octet-stream");
   }));
   s.Get("/api/attribute", guarded([this, param](const httplib::Request& req, httplib::Response& res) {
     const std::string rel = param(req, "file"), name = param(req, "name");

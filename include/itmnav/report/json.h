@@ -42,6 +42,11 @@ nlohmann::json costOptionsToJson(const planning::PlannerOptions& options);
 /// the field on a missing or mistyped one.
 planning::PlannerOptions costOptionsFromJson(const nlohmann::json& j, const std::string& where);
 
+/// min_range_ratio, max_perimeter_m, max_incidence_deg; and back (missing fields keep their
+/// defaults; a mistyped one is a ParseError naming `where`).
+nlohmann::json toJson(const terrain::FilterOptions& filters);
+terrain::FilterOptions filterOptionsFromJson(const nlohmann::json& j, const std::string& where);
+
 /// distance_m, theta_deg, phi_deg, roughness_m, footprint_cells, alpha, beta, gamma,
 /// area_term, cost (null when infinite), footprint, cleared.
 nlohmann::json toJson(const planning::EdgeTerms& terms);
