@@ -151,5 +151,23 @@ TEST(ConsoleData, CellTermsAreThePlannersForTheOptionsBesideTheFile) {
   EXPECT_THROW(cli::console::ItmCosts(dir.file("itm_000.ply"), dir.file("planner.json")), ParseError);
 }
 
+TEST(ConsoleData, DisplayLodStaysNearTheBudgetAndKeepsAttributes) {
+  const terrain::Itm itm = test::heightFieldItm(200, 0.05, [](double x, double y) { return 0.1 * std::sin(x) * std::cos(y); });
+  std::vector<std::pair<std::string, std::vector<float>>> attributes = {{"id", {}}};
+  for (std::size_t t = 0; t < itm.cellCount(); ++t) attributes[0].second.push_back(static_cast<float>(t));
+  const TriangleMesh lod = cli::console::displayLod(itm.mesh, 8000, attributes);
+  EXPECT_LE(lod.triangles.size(), 8000u * 11 / 10);
+  EXPECT_GE(lod.triangles.size(), 8000u / 2);
+  ASSERT_EQ(attributes[0].second.size(), lod.triangles.size());
+  for (const Triangle& t : lod.triangles) {
+    EXPECT_NE(t[0], t[1]);
+    EXPECT_NE(t[1], t[2]);
+    EXPECT_NE(t[0], t[2]);
+  }
+  for (const Point& p : lod.vertices) EXPECT_NEAR(p.z(), 0.1 * std::sin(p.x()) * std::cos(p.y()), 0.01);
+  auto small = attributes;
+  EXPECT_EQ(cli::console::displayLod(lod, 100000, small).triangles.size(), lod.triangles.size());
+}
+
 }  // namespace
 }  // namespace itmnav

@@ -64,7 +64,9 @@ async function missionChecks(browser, missionDir) {
     console.log(`layers: ${JSON.stringify(counts)}`);
     const mfps = await page.evaluate(() => window.itmnavConsole.measureFps(2000));
     const mtri = await page.evaluate(() => window.itmnavConsole.triangles());
-    console.log(`mission page: ${mtri} triangles shown, ${mfps.toFixed(1)} frames/s (continuous rendering, 1280x800)`);
+    const mmov = mtri > 500000 ? await page.evaluate(() => window.itmnavConsole.measureMovingFps(2000)) : null;
+    console.log(`mission page: ${mtri} triangles shown, ${mfps.toFixed(1)} frames/s (continuous rendering, 1280x800)` +
+      (mmov ? `; while the view moves ${mmov.fps.toFixed(1)} frames/s (${mmov.coarse_triangles} coarse triangles, half resolution)` : ''));
     const itms = legs.filter((l) => l.itm_file).length;
     check(counts.itms === itms, `ITM layer holds one mesh per leg with an ITM (${counts.itms} of ${itms})`);
     check(counts.scan_origins === legs.length, `a scan origin per leg (${counts.scan_origins})`);
@@ -154,7 +156,10 @@ async function worldChecks(browser, worldDir) {
     const { page, loadMs } = await openPage(browser, url, errors);
     const triangles = await page.evaluate(() => window.itmnavConsole.triangles());
     const fps = await page.evaluate(() => window.itmnavConsole.measureFps(3000));
-    console.log(`world page: ${triangles} triangles shown, loaded in ${loadMs} ms, ${fps.toFixed(1)} frames/s (continuous rendering, 1280x800)`);
+    const moving = await page.evaluate(() => window.itmnavConsole.measureMovingFps(3000));
+    console.log(`world page: ${triangles} triangles shown, loaded in ${loadMs} ms, ${fps.toFixed(1)} frames/s (continuous rendering, 1280x800); ` +
+      `while the view moves ${moving.fps.toFixed(1)} frames/s (${moving.coarse_triangles} coarse triangles, half resolution)`);
+    check(moving.coarse_triangles > 0 && moving.coarse_triangles < triangles / 3, 'a coarse copy for moving views');
     check(triangles > 100000, `world mesh shown (${triangles} triangles)`);
     const counts = await page.evaluate(() => window.itmnavConsole.layerCounts());
     check(counts.world === 1 && counts.dem === 1, 'world mesh and global DEM loaded');

@@ -2,7 +2,7 @@
 // the ITMs by any per-face attribute, answers a click on a cell with the planner's own cost
 // terms (from the backend), follows a live mission, and on a world takes the operator's goal.
 import * as THREE from 'three';
-import { getJson, postJson, getMesh } from './api.js';
+import { getJson, postJson, getMesh, decodeMesh } from './api.js';
 import { ramp, valueRange, drawLegend, NO_VALUE, LABELS } from './colours.js';
 import { View } from './scene.js';
 
@@ -133,7 +133,18 @@ function colourIndexed(mesh, name, range) {
 }
 
 function colourMesh(mesh, name, range) {
-  if (mesh.userData.indexed) return colourIndexed(mesh, name, range);
+  if (mesh.userData.indexed) colourIndexed(mesh, name, range);
+  else colourFaces(mesh, name, range);
+  const coarse = mesh.userData.coarse;
+  if (coarse) {
+    // The coarse copy's faces take the values of the faces they came from.
+    const fine = mesh.userData.attributes[name], src = coarse.userData.attributes.source_face;
+    if (fine) coarse.userData.attributes[name] = Float32Array.from(src, (f) => fine[f]);
+    colourFaces(coarse, name, range);
+  }
+}
+
+function colourFaces(mesh, name, range) {
   const values = mesh.userData.attributes[name], col = mesh.geometry.getAttribute('color').array;
   const c = [0, 0, 0];
   for (let f = 0; f < mesh.userData.faces; ++f) {
@@ -143,6 +154,58 @@ function colourMesh(mesh, name, range) {
     for (let k = 0; k < 3; ++k) col.set(c, 9 * f + 3 * k);
   }
   mesh.geometry.getAttribute('color').needsUpdate = true;
+}
+
+// ---- level of detail: a coarse copy of the big meshes drawn while the view moves ------------
+const LOD_ABOVE = 500000;  // triangles in view
+const LOD_BUDGET = 150000;
+const coarseGroup = new THREE.Group();
+view.scene.add(coarseGroup);
+let moving = null;
+
+async function loadCoarse() {
+  const meshes = [...groups.itms.children, ...groups.world.children, ...groups.terrain.children].filter((m) => !m.userData.coarse);
+  const total = meshes.reduce((n, m) => n + m.userData.faces, 0);
+  if (total < LOD_ABOVE) return;
+  for (const m of meshes) {
+    const budget = Math.max(2000, Math.ceil((m.userData.faces * LOD_BUDGET) / total));
+    const res = await fetch(`api/mesh?file=${encodeURIComponent(m.userData.file)}&max_faces=${budget}`);
+    if (!res.ok) continue;
+    const coarse = faceMesh(decodeMesh(await res.arrayBuffer()), m.material, m.userData.file);
+    coarse.position.copy(m.position);
+    coarse.visible = false;
+    coarse.renderOrder = m.renderOrder;
+    m.userData.coarse = coarse;
+    coarseGroup.add(coarse);
+    if (m.parent === groups.terrain) coarse.geometry.getAttribute('color').array.fill(0.8);
+    else colourMesh(m, state.colour, state.range || [0, 40]);
+  }
+}
+
+function startMoving() {
+  const fine = [...groups.itms.children, ...groups.world.children, ...groups.terrain.children].filter((m) => m.userData.coarse);
+  if (!fine.length || moving) return;
+  moving = fine.map((m) => [m, m.visible]);
+  for (const [m, visible] of moving) {
+    m.userData.coarse.visible = visible && m.parent.visible;
+    m.visible = false;
+  }
+  view.renderer.setPixelRatio(0.5 * (window.devicePixelRatio || 1));
+}
+
+function stopMoving() {
+  if (!moving) return;
+  for (const [m, visible] of moving) {
+    m.visible = visible;
+    m.userData.coarse.visible = false;
+  }
+  moving = null;
+  view.renderer.setPixelRatio(window.devicePixelRatio || 1);
+  view.invalidate();
+}
+for (const c of [view.controls, view.topControls]) {
+  c.addEventListener('start', startMoving);
+  c.addEventListener('end', stopMoving);
 }
 
 // ---- colouring --------------------------------------------------------------------------
@@ -162,6 +225,7 @@ async function setColour(name) {
   const arrays = meshes.map((m) => m.userData.attributes[name]).filter(Boolean);
   const range = valueRange(name, arrays);
   for (const m of meshes) colourMesh(m, name, range);
+  state.range = range;
   drawLegend($('legend'), name, range, true);
   $('legend').title = LABELS[name] || name;
   $('colour').value = name;
@@ -313,6 +377,7 @@ async function loadMission(path) {
   updateCounts();
   if (state.folder.kind !== 'world' || !state.fitted) fitAll();
   state.loadedAt = performance.now() - t0;
+  loadCoarse().catch((e) => status(e.message, true));
   status(m.done ? `${m.legs_total} legs loaded in ${(state.loadedAt / 1000).toFixed(2)} s` : `live: ${m.legs_total} legs so far`);
   if (!m.done) startPolling();
   state.loaded = true;
@@ -542,6 +607,7 @@ async function main() {
     fitAll();
     showStartGoal(state.start, null);
     status('pick a goal on the map');
+    loadCoarse().catch((e) => status(e.message, true));
   }
   const sel = $('missions');
   for (const m of folder.missions) sel.add(new Option(m.path || '(this folder)', m.path));
@@ -571,6 +637,14 @@ window.itmnavConsole = {
   },
   worldScreenPosition: (x, y) => view.toScreen(new THREE.Vector3(x - state.origin.x, y - state.origin.y, surfaceZ([x, y]) - state.origin.z)),
   measureFps: (ms) => view.measureFps(ms),
+  /// The frame rate while the view moves (coarse copies, half resolution), once they are loaded.
+  measureMovingFps: async (ms) => {
+    for (let k = 0; k < 200 && !coarseGroup.children.length; ++k) await new Promise((r) => setTimeout(r, 100));
+    startMoving();
+    const fps = await view.measureFps(ms);
+    stopMoving();
+    return { fps, coarse_triangles: coarseGroup.children.reduce((n, m) => n + m.userData.faces, 0) };
+  },
   /// Top-down, centred on a cell, `across` metres wide (a click then hits it).
   focusCell: (file, face, across = 0.5) => {
     const m = groups.itms.children.find((x) => x.userData.file === file);

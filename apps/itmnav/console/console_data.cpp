@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstring>
 #include <fstream>
+#include <map>
 #include <limits>
 #include <set>
 
@@ -96,6 +97,51 @@ TriangleMesh demDisplayMesh(const Dem& dem, int step) {
   for (int r = 0; r < coarse.rows; ++r)
     for (int c = 0; c < coarse.cols; ++c) coarse.at(r, c) = dem.at(r * step, c * step);
   return terrain::demToMesh(coarse);
+}
+
+TriangleMesh displayLod(const TriangleMesh& mesh, std::size_t max_faces,
+                        std::vector<std::pair<std::string, std::vector<float>>>& face_attributes) {
+  if (mesh.triangles.size() <= max_faces || max_faces == 0) return mesh;
+  Bounds b;
+  for (const Point& p : mesh.vertices) b.add(p);
+  const double area = std::max(1e-9, (b.max.x() - b.min.x()) * (b.max.y() - b.min.y()));
+  // A full grid of cells of side c holds about 2 area / c^2 triangles.
+  const double c = std::sqrt(2 * area / static_cast<double>(max_faces));
+  const auto cols = static_cast<long long>(std::floor((b.max.x() - b.min.x()) / c)) + 1;
+  std::map<long long, int> cluster_of_cell;
+  std::vector<int> cluster(mesh.vertices.size());
+  std::vector<Point> sum;
+  std::vector<int> count;
+  for (std::size_t v = 0; v < mesh.vertices.size(); ++v) {
+    const Point& p = mesh.vertices[v];
+    const long long key = static_cast<long long>(std::floor((p.y() - b.min.y()) / c)) * cols + static_cast<long long>(std::floor((p.x() - b.min.x()) / c));
+    const auto [it, fresh] = cluster_of_cell.emplace(key, static_cast<int>(sum.size()));
+    if (fresh) sum.push_back(Point::Zero()), count.push_back(0);
+    cluster[v] = it->second;
+    sum[static_cast<std::size_t>(it->second)] += p;
+    ++count[static_cast<std::size_t>(it->second)];
+  }
+  TriangleMesh out;
+  out.vertices.resize(sum.size());
+  for (std::size_t k = 0; k < sum.size(); ++k) out.vertices[k] = sum[k] / count[k];
+  std::set<std::array<int, 3>> seen;
+  std::vector<std::size_t> source;
+  for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
+    const Triangle& tri = mesh.triangles[t];
+    const int a = cluster[static_cast<std::size_t>(tri[0])], b2 = cluster[static_cast<std::size_t>(tri[1])], c2 = cluster[static_cast<std::size_t>(tri[2])];
+    if (a == b2 || b2 == c2 || a == c2) continue;
+    std::array<int, 3> k{a, b2, c2};
+    std::sort(k.begin(), k.end());
+    if (!seen.insert(k).second) continue;
+    out.triangles.emplace_back(a, b2, c2);
+    source.push_back(t);
+  }
+  for (auto& [name, values] : face_attributes) {
+    std::vector<float> kept(source.size());
+    for (std::size_t k = 0; k < source.size(); ++k) kept[k] = values[source[k]];
+    values = std::move(kept);
+  }
+  return out;
 }
 
 TriangleMesh scanPoints(const PolarScan& scan) {

@@ -49,6 +49,12 @@ std::vector<std::pair<std::string, std::vector<float>>> displayAttributes(const 
 /// A DEM as a display mesh: every `step`-th post, holes left out.
 TriangleMesh demDisplayMesh(const Dem& dem, int step);
 
+/// A display copy of `mesh` with at most about `max_faces` triangles, for drawing while the view
+/// moves: vertices merged on an xy grid (each cluster at its vertices' mean), collapsed and
+/// repeated triangles dropped; each kept triangle takes the attributes of the first face that
+/// became it. The mesh itself when it is small enough.
+TriangleMesh displayLod(const TriangleMesh& mesh, std::size_t max_faces, std::vector<std::pair<std::string, std::vector<float>>>& face_attributes);
+
 /// The scan's returns in the world frame (its sensor pose applied), as mesh vertices.
 TriangleMesh scanPoints(const PolarScan& scan);
 /// The triangles of the scan's polar triangulation that the filters removed (paper §4), in the

@@ -442,7 +442,7 @@ void ConsoleServer::routes() {
     }
     sendJson(res, missionJson(path, static_cast<std::size_t>(integer(since, "since"))));
   }));
-  s.Get("/api/mesh", guarded([this, param](const httplib::Request& req, httplib::Response& res) {
+  s.Get("/api/mesh", guarded([this, param, integer](const httplib::Request& req, httplib::Response& res) {
     const std::string rel = param(req, "file");
     const fs::path p = resolve(rel);
     std::string body;
@@ -460,7 +460,16 @@ void ConsoleServer::routes() {
       const auto c = costs(rel);
       auto attributes = displayAttributes(c->itm().mesh, c->itm());
       if (req.has_param("cost") && req.get_param_value("cost") == "1") attributes.emplace_back("cost_per_m", c->costPerMetre());
-      body = encodeMesh(c->itm().mesh, attributes);
+      if (req.has_param("max_faces")) {
+        // The coarse copy the page draws while the view moves (its face ids are not the ITM's).
+        const int max_faces = integer(req.get_param_value("max_faces"), "max_faces");
+        std::vector<float> source(c->itm().cellCount());
+        for (std::size_t t = 0; t < source.size(); ++t) source[t] = static_cast<float>(t);
+        attributes.emplace_back("source_face", std::move(source));  // exact in float below 2^24 faces
+        body = encodeMesh(displayLod(c->itm().mesh, static_cast<std::size_t>(max_faces), attributes), attributes);
+      } else {
+        body = encodeMesh(c->itm().mesh, attributes);
+      }
     } else {
       throw RequestError(415, "'" + rel + "': a mesh is a .ply, a DEM a .tif, .asc or .img");
     }
