@@ -61,6 +61,7 @@ Campaign fillCampaign(const fs::path& dir, SplitExperimentArgs args, const std::
   Campaign c;
   c.dir = fs::absolute(dir);
   if (!args.dem.empty()) args.dem = fs::absolute(args.dem).string();
+  if (!args.missions_dir.empty()) args.missions_dir = fs::absolute(args.missions_dir).string();
   for (auto& r : args.real) r = fs::absolute(r).string();
   if (!args.rover.empty()) {
     fs::copy_file(args.rover, c.dir / "rover.yaml");

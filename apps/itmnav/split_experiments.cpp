@@ -3,9 +3,11 @@
 #include <fmt/core.h>
 
 #include <algorithm>
+#include <filesystem>
 
 #include "cli_util.h"
 #include "commands.h"
+#include "mission_output.h"
 #include "progress.h"
 #include "itmnav/core/errors.h"
 #include "itmnav/experiments/decimation_table.h"
@@ -14,6 +16,26 @@
 #include "itmnav/experiments/registration_experiment.h"
 
 namespace itmnav::cli {
+namespace {
+
+/// An experiment's mission written as `itmnav mission` writes one.
+class FolderRecorder final : public experiments::MissionRecorder {
+ public:
+  FolderRecorder(const std::string& out, const sim::World& world, const spatial::RayCaster& caster, const Point& from,
+                 const Point& to, const experiments::SimMissionOptions& o)
+      : folder_(out), world_(world), caster_(caster) {
+    folder_.begin(world, caster, from, to, navigation::localPlannerOptions(o.mission), o.mission.itm.filters);
+  }
+  void leg(const navigation::Leg& leg, const Pose& truth) override { folder_.appendLeg(leg, truth); }
+  void finish(const experiments::SimMissionResult& r) override { folder_.finish(world_, caster_, r); }
+
+ private:
+  MissionFolder folder_;
+  const sim::World& world_;
+  const spatial::RayCaster& caster_;
+};
+
+}  // namespace
 
 const std::vector<std::string>& splitExperimentNames() {
   static const std::vector<std::string> names = {"missions", "decimation", "planning", "registration"};
@@ -23,7 +45,7 @@ const std::vector<std::string>& splitExperimentNames() {
 std::vector<std::string> splitExperimentOptionNames(const std::string& e) {
   if (e == "decimation") return {"--seed", "--sick", "--ilris", "--bound"};
   if (e == "planning") return {"--seed", "--rover", "--scans", "--real", "--cost"};
-  if (e == "missions") return {"--seed", "--rover", "--count", "--dem", "--min-distance", "--localization"};
+  if (e == "missions") return {"--seed", "--rover", "--count", "--dem", "--min-distance", "--localization", "--missions-dir"};
   if (e == "registration") return {"--seed", "--pairs", "--baseline", "--init-error", "--init-error-deg"};
   throw InvalidArgument("unknown experiment '" + e + "' (expected missions, decimation, planning or registration)");
 }
@@ -52,6 +74,9 @@ void addSplitExperimentOptions(CLI::App* cmd, SplitExperimentArgs& a, const std:
     cmd->add_option("--localization", a.localization,
                     "missions: odometry (default; the paper's) or scans (each scan registered against the previous one)")
         ->check(CLI::IsMember({"odometry", "scans"}));
+    cmd->add_option("--missions-dir", a.missions_dir,
+                    "missions: also write each mission's folder (as `itmnav mission --out`, without the scans) into "
+                    "DIR/mission_NNNN, to look at with `itmnav view DIR`");
   }
   if (reg) {
     cmd->add_option("--pairs", a.pairs, "registration: scan pairs (default 50)")->check(wholeIn(1, 1000000));
@@ -66,7 +91,7 @@ nlohmann::json toJson(const SplitExperimentArgs& a) {
   return {{"experiment", a.experiment}, {"seed", a.seed}, {"rover", a.rover}, {"sick", a.sick}, {"ilris", a.ilris}, {"bound", a.bound},
           {"scans", a.scans}, {"real", a.real}, {"cost", a.cost}, {"count", a.count}, {"min_distance", a.min_distance},
           {"dem", a.dem}, {"localization", a.localization}, {"pairs", a.pairs}, {"baseline", a.baseline},
-          {"init_error", a.init_error}, {"init_error_deg", a.init_error_deg}};
+          {"init_error", a.init_error}, {"init_error_deg", a.init_error_deg}, {"missions_dir", a.missions_dir}};
 }
 
 namespace {
@@ -101,6 +126,7 @@ SplitExperimentArgs splitExperimentArgsFromJson(const nlohmann::json& j, const s
   field(j, "baseline", a.baseline, where);
   field(j, "init_error", a.init_error, where);
   field(j, "init_error_deg", a.init_error_deg, where);
+  if (j.contains("missions_dir")) field(j, "missions_dir", a.missions_dir, where);  // optional: manifests before it lack it
   const auto& names = splitExperimentNames();
   if (std::find(names.begin(), names.end(), a.experiment) == names.end())
     throw InvalidArgument(where + ": field 'experiment' is '" + a.experiment + "' (expected missions, decimation, planning or registration)");
@@ -139,6 +165,15 @@ std::unique_ptr<experiments::SplitExperiment> makeSplitExperiment(const SplitExp
     o.terrain = config.terrain;
     o.mission = simMissionOptions(config, a.rover, a.seed);
     o.mission.mission.localization = navigation::parseLocalization(a.localization);
+    if (!a.missions_dir.empty()) {
+      const std::string dir = a.missions_dir;
+      std::filesystem::create_directories(dir);
+      o.recorder = [dir](int unit, const sim::World& world, const spatial::RayCaster& caster, const Point& from, const Point& to,
+                         const experiments::SimMissionOptions& options) -> std::unique_ptr<experiments::MissionRecorder> {
+        return std::make_unique<FolderRecorder>((std::filesystem::path(dir) / fmt::format("mission_{:04d}", unit)).string(), world,
+                                                caster, from, to, options);
+      };
+    }
     return experiments::missionsExperiment(o);
   }
   if (a.experiment == "registration") {

@@ -29,6 +29,7 @@ struct SplitExperimentArgs {
   int count = 20;                 ///< missions
   double min_distance = 40;
   std::string dem, localization = "odometry";
+  std::string missions_dir;       ///< missions: also write each mission's folder here (empty: none)
   int pairs = 50;                 ///< registration
   double baseline = 5, init_error = 0.3, init_error_deg = 3;
 };

@@ -201,7 +201,17 @@ nlohmann::json MissionsExperiment::runUnit(int i) const {
   const auto& p = setup_now.pairs.at(static_cast<std::size_t>(i));
   nlohmann::json s;
   try {
-    s = runSimulatedMission(setup_now.world, *setup_now.caster, Point(p[0], p[1], NAN), Point(p[2], p[3], NAN), mo).summary;
+    const Point from(p[0], p[1], NAN), to(p[2], p[3], NAN);
+    std::unique_ptr<MissionRecorder> recorder;
+    if (o_.recorder) {
+      mo.mission.keep_itms = true;  // the recorder writes each leg's ITM
+      recorder = o_.recorder(i, setup_now.world, *setup_now.caster, from, to, mo);
+    }
+    std::function<void(const navigation::Leg&, const Pose&)> on_leg;
+    if (recorder) on_leg = [&recorder](const navigation::Leg& leg, const Pose& truth) { recorder->leg(leg, truth); };
+    const SimMissionResult r = runSimulatedMission(setup_now.world, *setup_now.caster, from, to, mo, on_leg);
+    if (recorder) recorder->finish(r);
+    s = r.summary;
     s["rover_seed"] = mo.rover.seed;  // itmnav mission --seed reproduces it
   } catch (const Error& e) {
     s = {{"reached", false}, {"outcome", std::string("error: ") + e.what()}, {"from", {p[0], p[1]}}, {"to", {p[2], p[3]}}};

@@ -29,6 +29,19 @@ struct OdometryExperimentOptions {
 nlohmann::json runOdometryExperiment(const OdometryExperimentOptions& options);
 std::string formatOdometryExperiment(const nlohmann::json& result);
 
+/// Receives one mission of the experiment while it runs (the CLI writes it into a mission folder).
+class MissionRecorder {
+ public:
+  virtual ~MissionRecorder() = default;
+  virtual void leg(const navigation::Leg& leg, const Pose& truth) = 0;
+  virtual void finish(const SimMissionResult& result) = 0;
+};
+/// Called as each unit starts, with its index, the world, start and goal and the mission's
+/// options (which keep each leg's ITM for the recorder); may return null (nothing recorded).
+using MissionRecorderFactory = std::function<std::unique_ptr<MissionRecorder>(
+    int unit, const sim::World& world, const spatial::RayCaster& caster, const Point& from, const Point& to,
+    const SimMissionOptions& options)>;
+
 struct MissionsExperimentOptions {
   int count = 20;
   std::uint64_t seed = 1;
@@ -36,6 +49,7 @@ struct MissionsExperimentOptions {
   std::string dem_file;        ///< empty: the emulated terrain (MET preset); else a world built from this DEM
   sim::TerrainOptions terrain;
   SimMissionOptions mission;
+  MissionRecorderFactory recorder;  ///< optional: every mission also goes to a recorder
 };
 
 /// One unit per mission (the world and every start/goal pair drawn once per process).
