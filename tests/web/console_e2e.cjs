@@ -227,6 +227,25 @@ async function serveChecks(browser, worldDir) {
   check(errors.length === 0, `no console errors on the live page${errors.length ? ': ' + errors.join(' | ') : ''}`);
 }
 
+// A folder of missions (an experiment's --missions-dir, a world's missions/): listed, the first shown.
+async function folderChecks(browser, dir) {
+  const { proc, url } = await serve(dir);
+  const errors = [];
+  try {
+    const folder = (await request(`${url}api/folder`)).json;
+    const { page } = await openPage(browser, url, errors);
+    const options = await page.$$eval('#missions option', (o) => o.map((x) => x.value));
+    check(folder.kind === 'folder' && options.length === folder.missions.length && options.length >= 1,
+      `folder of missions: ${options.length} listed (${options.join(', ')})`);
+    const counts = await page.evaluate(() => window.itmnavConsole.layerCounts());
+    check(counts.itms >= 1, `the first mission shown (${counts.itms} ITMs)`);
+    await page.close();
+  } finally {
+    proc.kill('SIGTERM');
+  }
+  check(errors.length === 0, `no console errors on the folder page${errors.length ? ': ' + errors.join(' | ') : ''}`);
+}
+
 (async () => {
   fs.mkdirSync(work, { recursive: true });
   let world = flag('--world'), mission = flag('--mission');
@@ -249,6 +268,7 @@ async function serveChecks(browser, worldDir) {
     await missionChecks(browser, mission);
     if (!process.argv.includes('--no-world')) await worldChecks(browser, world);
     if (!process.argv.includes('--no-serve')) await serveChecks(browser, world);
+    await folderChecks(browser, path.dirname(mission));
   } finally {
     await browser.close();
   }
