@@ -4,6 +4,7 @@
 #include <cmath>
 #include <random>
 
+#include "itmnav/core/errors.h"
 #include "itmnav/core/geometry.h"
 #include "itmnav/io/scan_io.h"
 #include "itmnav/sim/random.h"
@@ -90,6 +91,44 @@ PolarScan planeScan(int rows, int cols, double el_top_deg, double el_step_deg, d
     }
   }
   return s;
+}
+
+TEST(PolarTriangulation, ReturnsRuleChoosesAmongEchoesOfOneDirection) {
+  // An unorganized multi-echo scan: in every direction a weak near echo (grass, 4 m) and a
+  // strong far one (the ground, 6 m); in every third direction a third, middle echo that is
+  // the strongest of all.
+  PolarScan scan;
+  for (int r = 0; r < 12; ++r)
+    for (int c = 0; c < 30; ++c) {
+      const double az = c * 0.01, el = -0.3 + r * 0.01;
+      const bool third = (r * 30 + c) % 3 == 0;
+      scan.samples.push_back({az, el, 6.0, 50.f, -1, -1});
+      scan.samples.push_back({az, el, 4.0, 10.f, -1, -1});
+      if (third) scan.samples.push_back({az, el, 5.0, 90.f, -1, -1});
+    }
+  auto ranges = [&](const std::string& rule) {
+    terrain::TriangulationOptions o;
+    o.returns = rule;
+    o.method = "delaunay";
+    terrain::TriangulationStats st;
+    const terrain::PolarMesh m = terrain::triangulatePolar(scan, o, &st);
+    EXPECT_EQ(st.returns, rule);
+    EXPECT_EQ(st.duplicates_merged, scan.samples.size() - 360);
+    EXPECT_EQ(m.vertexCount(), 360u);
+    return m.range;
+  };
+  for (double r : ranges("all-nearest")) EXPECT_EQ(r, 4.0);
+  for (double r : ranges("first")) EXPECT_EQ(r, 4.0);
+  for (double r : ranges("last")) EXPECT_EQ(r, 6.0);
+  int fives = 0;
+  for (double r : ranges("strongest")) {
+    EXPECT_TRUE(r == 5.0 || r == 6.0) << r;
+    fives += r == 5.0;
+  }
+  EXPECT_EQ(fives, 120);
+  terrain::TriangulationOptions bad;
+  bad.returns = "second";
+  EXPECT_THROW(terrain::triangulatePolar(scan, bad), InvalidArgument);
 }
 
 TEST(PolarTriangulation, GridAndDelaunayAgreeAndNeverOverlap) {

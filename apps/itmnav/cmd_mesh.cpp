@@ -35,7 +35,7 @@ TriangleMesh meshForOutput(const terrain::PolarMesh& m, bool world) {
 
 void addMeshCommand(CLI::App& app, const GlobalOptions& global) {
   struct Args {
-    std::string scan, out, report, filtered_out, frame = "sensor", bound;
+    std::string scan, out, report, filtered_out, frame = "sensor", bound, returns;
     std::optional<double> max_error, target_ratio;
     bool verify = false;
     double verify_spacing = 0.05;
@@ -47,6 +47,10 @@ void addMeshCommand(CLI::App& app, const GlobalOptions& global) {
   cmd->add_option("--report", args->report, "JSON report: counts per stage, measured errors, timings");
   cmd->add_option("--max-error", args->max_error, "Decimation bound in metres (default 0.015)")->check(finiteIn(0, 10, true));
   cmd->add_option("--target-ratio", args->target_ratio, "Fraction of triangles to remove (default 0.95)")->check(finiteIn(0, 1, false, true));
+  cmd->add_option("--return", args->returns,
+                  "Of several returns in one direction keep: all-nearest (default) or first (the nearest), last (the "
+                  "farthest: the ground under grass or a canopy), strongest (the highest intensity)")
+      ->check(CLI::IsMember({"first", "last", "strongest", "all-nearest"}));
   cmd->add_option("--filtered-out", args->filtered_out, "Also write the mesh after the filters, before decimation");
   cmd->add_option("--frame", args->frame, "Frame of the written meshes")->check(CLI::IsMember({"sensor", "world"}));
   cmd->add_option("--bound", args->bound,
@@ -69,6 +73,7 @@ void addMeshCommand(CLI::App& app, const GlobalOptions& global) {
     if (args->max_error) options.decimation.max_error_m = *args->max_error;
     if (args->target_ratio) options.decimation.target_ratio = *args->target_ratio;
     if (!args->bound.empty()) options.decimation.along_line_of_sight = args->bound == "both";
+    if (!args->returns.empty()) options.triangulation.returns = args->returns;
     using Clock = std::chrono::steady_clock;
     auto msSince = [](Clock::time_point t) { return std::chrono::duration<double, std::milli>(Clock::now() - t).count(); };
     const auto t_read = Clock::now();  // the command's own timer starts here

@@ -133,6 +133,7 @@ void bind(SectionBinder& b, sim::LidarOptions& o) {
 void bind(SectionBinder& b, terrain::TriangulationOptions& o) {
   b.field("direction_quantum_rad", o.direction_quantum_rad, closed(0,0.1));
   b.field("method", o.method);
+  b.field("returns", o.returns);
   b.finish();
 }
 

@@ -21,7 +21,8 @@ nlohmann::json toJson(const terrain::ItmReport& r) {
   j["input_points"] = r.input_points;
   j["triangulation"] = {{"method", r.triangulation.method},
                         {"full_turn", r.triangulation.full_turn},
-                        {"duplicates_merged", r.triangulation.duplicates_merged}};
+                        {"duplicates_merged", r.triangulation.duplicates_merged},
+                        {"returns", r.triangulation.returns}};
   if (!r.triangulation.grid_rejected.empty()) j["triangulation"]["grid_rejected"] = r.triangulation.grid_rejected;
   if (!r.triangulation.grid_recovered.empty()) j["triangulation"]["grid_recovered"] = r.triangulation.grid_recovered;
   j["triangles_delaunay"] = r.triangles_delaunay;

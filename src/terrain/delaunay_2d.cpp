@@ -31,6 +31,19 @@ i64 orient(const P& a, const P& b, const P& c) { return (b.x - a.x) * (c.y - a.y
 /// rank are treated alike.
 bool inCircle(const P& a, const P& b, const P& c, const P& d, int ra, int rb, int rc, int rd) {
   const i64 adx = a.x - d.x, ady = a.y - d.y, bdx = b.x - d.x, bdy = b.y - d.y, cdx = c.x - d.x, cdy = c.y - d.y;
+  {
+    // Floating-point filter (Shewchuk's static bound for the in-circle determinant; the
+    // differences are exact integers below 2^30): a clear sign needs no 128-bit arithmetic.
+    const double fadx = double(adx), fady = double(ady), fbdx = double(bdx), fbdy = double(bdy), fcdx = double(cdx), fcdy = double(cdy);
+    const double bc = fbdx * fcdy - fbdy * fcdx, ca = fcdx * fady - fcdy * fadx, ab = fadx * fbdy - fady * fbdx;
+    const double alift = fadx * fadx + fady * fady, blift = fbdx * fbdx + fbdy * fbdy, clift = fcdx * fcdx + fcdy * fcdy;
+    const double det = alift * bc + blift * ca + clift * ab;
+    const double permanent = (std::abs(fbdx * fcdy) + std::abs(fbdy * fcdx)) * alift + (std::abs(fcdx * fady) + std::abs(fcdy * fadx)) * blift +
+                             (std::abs(fadx * fbdy) + std::abs(fady * fbdx)) * clift;
+    constexpr double kBound = (10.0 + 96.0 * 1.1102230246251565e-16) * 1.1102230246251565e-16;
+    if (det > kBound * permanent) return true;
+    if (-det > kBound * permanent) return false;
+  }
   const i128 al = i128(adx) * adx + i128(ady) * ady;
   const i128 bl = i128(bdx) * bdx + i128(bdy) * bdy;
   const i128 cl = i128(cdx) * cdx + i128(cdy) * cdy;
@@ -39,12 +52,12 @@ bool inCircle(const P& a, const P& b, const P& c, const P& d, int ra, int rb, in
   const i128 kc = i128(adx) * bdy - i128(ady) * bdx;
   const i128 det = al * ka + bl * kb + cl * kc;
   if (det != 0) return det > 0;
-  std::pair<int, i128> terms[4] = {{ra, ka}, {rb, kb}, {rc, kc}, {rd, -(ka + kb + kc)}};
-  std::sort(std::begin(terms), std::end(terms), [](const auto& x, const auto& y) { return x.first < y.first; });
-  for (const auto& [rank, k] : terms) {
-    if (k != 0) return k > 0;
-  }
-  return false;
+  // The lowest-ranked point with a non-zero coefficient decides.
+  const std::pair<int, i128> terms[4] = {{ra, ka}, {rb, kb}, {rc, kc}, {rd, -(ka + kb + kc)}};
+  int best = -1;
+  for (int k = 0; k < 4; ++k)
+    if (terms[k].second != 0 && (best < 0 || terms[k].first < terms[best].first)) best = k;
+  return best >= 0 && terms[best].second > 0;
 }
 
 using detail::kNone;
@@ -66,7 +79,7 @@ class Triangulator {
     for (int id : late) addInside(id);
     std::vector<Triangle> out;
     out.reserve(v_.size() / 3);
-    for (std::size_t t = 0; t < v_.size(); t += 3) out.emplace_back(v_[t], v_[t + 1], v_[t + 2]);
+    for (std::size_t t = 0; t < v_.size(); t += 3) out.emplace_back(original_[v_[t]], original_[v_[t + 1]], original_[v_[t + 2]]);
     return out;
   }
 
@@ -112,8 +125,26 @@ class Triangulator {
       keyed.emplace_back(dx * dx + dy * dy, i);
     }
     std::sort(keyed.begin(), keyed.end());
-    order_.reserve(keyed.size());
-    for (const auto& k : keyed) order_.push_back(k.second);
+    // Renumber the points in sweep order: the arrays below are then read nearly in sequence
+    // (a shuffled export would make every access a cache miss). Triangles are mapped back at the end.
+    original_.resize(keyed.size());
+    std::vector<P> p(keyed.size());
+    std::vector<int> rank(keyed.size());
+    int n0 = kNone, n1 = kNone, n2 = kNone;
+    for (std::size_t k = 0; k < keyed.size(); ++k) {
+      const int old = keyed[k].second;
+      original_[k] = old;
+      p[k] = p_[static_cast<std::size_t>(old)];
+      rank[k] = rank_[static_cast<std::size_t>(old)];
+      if (old == s0_) n0 = static_cast<int>(k);
+      if (old == s1_) n1 = static_cast<int>(k);
+      if (old == s2_) n2 = static_cast<int>(k);
+    }
+    p_ = std::move(p);
+    rank_ = std::move(rank);
+    s0_ = n0, s1_ = n1, s2_ = n2;
+    order_.resize(keyed.size());
+    std::iota(order_.begin(), order_.end(), 0);
 
     const std::size_t n = p_.size();
     hull_next_.assign(n, kNone);
@@ -173,6 +204,13 @@ class Triangulator {
   }
 
   bool visible(int e, int p) const { return orient(p_[e], p_[hull_next_[e]], p_[p]) < 0; }
+  /// Point p strictly inside segment ab.
+  bool onSegment(int a, int b, int p) const {
+    if (orient(p_[a], p_[b], p_[p]) != 0) return false;
+    const i64 dot = (p_[p].x - p_[a].x) * (p_[b].x - p_[a].x) + (p_[p].y - p_[a].y) * (p_[b].y - p_[a].y);
+    const i64 len = (p_[b].x - p_[a].x) * (p_[b].x - p_[a].x) + (p_[b].y - p_[a].y) * (p_[b].y - p_[a].y);
+    return dot > 0 && dot < len;
+  }
 
   /// Sweep step: `id` outside the current hull. Hull half-edges are kept in hull_tri_ before
   /// every legalize(), so flips can move them (see flip()).
@@ -189,7 +227,19 @@ class Triangulator {
     int e = start;
     while (!visible(e, id)) {
       e = hull_next_[e];
-      if (e == start) return false;  // inside the hull
+      if (e == start) {
+        // Seen by no hull edge: on one (lattice points collinear with a long hull edge are
+        // common on grids) or inside. An edge it lies on is split where it stands.
+        do {
+          if (onSegment(e, hull_next_[e], id)) {
+            splitEdge(hull_tri_[e], id);
+            hashInsert(id);
+            return true;
+          }
+          e = hull_next_[e];
+        } while (e != start);
+        return false;  // inside the hull
+      }
     }
     int t = addTriangle(e, id, hull_next_[e], kNone, kNone, hull_tri_[e]);
     hull_tri_[id] = t + 1;
@@ -327,6 +377,7 @@ class Triangulator {
 
   std::vector<P> p_;
   std::vector<int> rank_;
+  std::vector<int> original_;  // input index of each point, in sweep order
   std::vector<int> order_, v_, opp_, hull_next_, hull_prev_, hull_tri_, hash_, stack_;
   int s0_ = kNone, s1_ = kNone, s2_ = kNone, hull_start_ = kNone, hash_size_ = 1;
   P centre_{0, 0};

@@ -20,10 +20,30 @@ namespace {
 struct Direction {
   double az, el, range;
   int sample;
+  float intensity;
 };
 
-/// One return per direction: the nearest (see TriangulationOptions).
-std::vector<Direction> uniqueDirections(const PolarScan& scan, double quantum, std::size_t& merged) {
+enum class Returns { nearest, last, strongest };
+
+Returns parseReturns(const std::string& name) {
+  if (name == "all-nearest" || name == "first") return Returns::nearest;
+  if (name == "last") return Returns::last;
+  if (name == "strongest") return Returns::strongest;
+  throw InvalidArgument("triangulation.returns '" + name + "': expected first, last, strongest or all-nearest");
+}
+
+/// Whether return `s` replaces `d` in its direction.
+bool replaces(const PolarSample& s, const Direction& d, Returns rule) {
+  switch (rule) {
+    case Returns::nearest: return s.range < d.range;
+    case Returns::last: return s.range > d.range;
+    case Returns::strongest: return s.intensity > d.intensity || (s.intensity == d.intensity && s.range < d.range);
+  }
+  return false;
+}
+
+/// One return per direction, chosen by `rule` (see TriangulationOptions::returns).
+std::vector<Direction> uniqueDirections(const PolarScan& scan, double quantum, Returns rule, std::size_t& merged) {
   std::unordered_map<std::uint64_t, int> index;
   index.reserve(scan.samples.size() * 2);
   std::vector<Direction> out;
@@ -36,11 +56,11 @@ std::vector<Direction> uniqueDirections(const PolarScan& scan, double quantum, s
     const auto qe = static_cast<std::uint64_t>(std::llround((s.elevation + M_PI) / quantum));
     const auto [it, fresh] = index.emplace((qa << 32) ^ qe, static_cast<int>(out.size()));
     if (fresh) {
-      out.push_back({az, s.elevation, s.range, static_cast<int>(i)});
+      out.push_back({az, s.elevation, s.range, static_cast<int>(i), s.intensity});
     } else {
       ++merged;
       Direction& d = out[it->second];
-      if (s.range < d.range) d = {az, s.elevation, s.range, static_cast<int>(i)};
+      if (replaces(s, d, rule)) d = {az, s.elevation, s.range, static_cast<int>(i), s.intensity};
     }
   }
   return out;
@@ -381,7 +401,9 @@ PolarMesh triangulatePolar(const PolarScan& scan, const TriangulationOptions& op
   TriangulationStats local;
   TriangulationStats& st = stats ? *stats : local;
   st = {};
-  std::vector<Direction> dirs = uniqueDirections(scan, options.direction_quantum_rad, st.duplicates_merged);
+  const Returns rule = parseReturns(options.returns);
+  st.returns = options.returns;
+  std::vector<Direction> dirs = uniqueDirections(scan, options.direction_quantum_rad, rule, st.duplicates_merged);
   if (dirs.empty()) throw InvalidArgument("triangulatePolar: the scan has no returns");
   std::string why;
   // A point list taken on fixed steps: its grid recovered, then the grid path as for any
