@@ -95,8 +95,11 @@ int main(int argc, char** argv) {
         cgal_tris = dt.number_of_faces();
       });
       const double nlogn = double(pts.size()) * std::log2(double(pts.size()));
-      std::printf("%-9s %9zu %11.1f %11.1f %8.2fx %14.1f %11zu%s\n", jitter ? "jittered" : "grid", pts.size(), ours, cgal, cgal / ours,
-                  ours * 1e6 / nlogn, ours_tris, ours_tris == cgal_tris ? "" : "  (CGAL: other count)");
+      std::printf("%-9s %9zu %11.1f %11.1f %8.2fx %14.1f %11zu", jitter ? "jittered" : "grid", pts.size(), ours, cgal, cgal / ours,
+                  ours * 1e6 / nlogn, ours_tris);
+      // Ours snaps to a lattice (exact predicates): a nearly collinear hull point may change sides.
+      if (ours_tris != cgal_tris) std::printf("  (CGAL %zu)", cgal_tris);
+      std::printf("\n");
       std::fflush(stdout);
       out.push_back({{"input", jitter ? "jittered" : "grid"}, {"points", pts.size()}, {"ours_ms", ours}, {"cgal_ms", cgal},
                      {"cgal_over_ours", cgal / ours}, {"ours_ns_per_nlogn", ours * 1e6 / nlogn}, {"ours_triangles", ours_tris},
