@@ -5,7 +5,6 @@
 #include <cstdint>
 #include <limits>
 #include <numeric>
-#include <unordered_map>
 
 #include "half_edge.h"
 #include "itmnav/core/errors.h"
@@ -68,9 +67,13 @@ class Triangulator {
  public:
   Triangulator(std::vector<P> pts, std::vector<int> rank) : p_(std::move(pts)), rank_(std::move(rank)) {}
 
-  std::vector<Triangle> run(const std::vector<int>& ids) {
-    if (ids.size() < 3) return {};
-    if (!seed(ids)) return {};
+  /// Triangulates the points `ids`; points at the same lattice node as a lower-numbered one are
+  /// recorded in `duplicate_of` and left out.
+  std::vector<Triangle> run(const std::vector<int>& ids, std::vector<int>& duplicate_of) {
+    if (ids.size() < 3 || !seed(ids, duplicate_of)) {
+      markDuplicates(ids, duplicate_of);  // no triangles, but the duplicates are still reported
+      return {};
+    }
     std::vector<int> late;  // points that fell inside the hull (can only happen near the seed)
     for (int id : order_) {
       if (id == s0_ || id == s1_ || id == s2_) continue;
@@ -84,7 +87,18 @@ class Triangulator {
   }
 
  private:
-  bool seed(const std::vector<int>& ids) {
+  /// The duplicates by sorting on position (only where the sweep never ran).
+  void markDuplicates(std::vector<int> ids, std::vector<int>& duplicate_of) const {
+    std::sort(ids.begin(), ids.end(), [this](int a, int b) {
+      return p_[a].x != p_[b].x ? p_[a].x < p_[b].x : p_[a].y != p_[b].y ? p_[a].y < p_[b].y : a < b;
+    });
+    for (std::size_t k = 1; k < ids.size(); ++k) {
+      const int prev = duplicate_of[ids[k - 1]] >= 0 ? duplicate_of[ids[k - 1]] : ids[k - 1];
+      if (p_[ids[k]].x == p_[prev].x && p_[ids[k]].y == p_[prev].y) duplicate_of[ids[k]] = prev;
+    }
+  }
+
+  bool seed(const std::vector<int>& ids, std::vector<int>& duplicate_of) {
     i64 minx = std::numeric_limits<i64>::max(), miny = minx, maxx = std::numeric_limits<i64>::min(), maxy = maxx;
     for (int i : ids) {
       minx = std::min(minx, p_[i].x);
@@ -101,10 +115,10 @@ class Triangulator {
     }
     best = std::numeric_limits<double>::infinity();
     for (int i : ids) {
-      if (i == s0_) continue;
       const double d = d2(double(p_[i].x), double(p_[i].y), double(p_[s0_].x), double(p_[s0_].y));
-      if (d < best) best = d, s1_ = i;
+      if (d > 0 && d < best) best = d, s1_ = i;  // d = 0: s0 itself or a duplicate of it
     }
+    if (s1_ < 0) return false;  // a single distinct point
     best = std::numeric_limits<double>::infinity();
     double ccx = 0, ccy = 0;
     for (int i : ids) {
@@ -125,25 +139,50 @@ class Triangulator {
       keyed.emplace_back(dx * dx + dy * dy, i);
     }
     std::sort(keyed.begin(), keyed.end());
+    // Duplicates lie at the same distance: within each run of equal distances, points sorted by
+    // position then number, so the first of each position is kept (the lowest-numbered).
+    auto samePlace = [this](int a, int b) { return p_[a].x == p_[b].x && p_[a].y == p_[b].y; };
+    for (std::size_t a = 0; a < keyed.size();) {
+      std::size_t b = a + 1;
+      while (b < keyed.size() && keyed[b].first == keyed[a].first) ++b;
+      if (b - a > 1) {
+        std::sort(keyed.begin() + static_cast<long>(a), keyed.begin() + static_cast<long>(b), [this](const auto& u, const auto& v) {
+          const P &pu = p_[u.second], &pv = p_[v.second];
+          return pu.x != pv.x ? pu.x < pv.x : pu.y != pv.y ? pu.y < pv.y : u.second < v.second;
+        });
+        for (std::size_t k = a + 1; k < b; ++k) {
+          const int keep = duplicate_of[keyed[k - 1].second] >= 0 ? duplicate_of[keyed[k - 1].second] : keyed[k - 1].second;
+          if (samePlace(keyed[k].second, keep)) duplicate_of[keyed[k].second] = keep;
+        }
+      }
+      a = b;
+    }
+    auto kept = [&duplicate_of](int i) { return duplicate_of[i] >= 0 ? duplicate_of[i] : i; };
+    s0_ = kept(s0_), s1_ = kept(s1_), s2_ = kept(s2_);
     // Renumber the points in sweep order: the arrays below are then read nearly in sequence
     // (a shuffled export would make every access a cache miss). Triangles are mapped back at the end.
-    original_.resize(keyed.size());
-    std::vector<P> p(keyed.size());
-    std::vector<int> rank(keyed.size());
+    original_.clear();
+    original_.reserve(keyed.size());
+    std::vector<P> p;
+    std::vector<int> rank;
+    p.reserve(keyed.size());
+    rank.reserve(keyed.size());
     int n0 = kNone, n1 = kNone, n2 = kNone;
-    for (std::size_t k = 0; k < keyed.size(); ++k) {
-      const int old = keyed[k].second;
-      original_[k] = old;
-      p[k] = p_[static_cast<std::size_t>(old)];
-      rank[k] = rank_[static_cast<std::size_t>(old)];
-      if (old == s0_) n0 = static_cast<int>(k);
-      if (old == s1_) n1 = static_cast<int>(k);
-      if (old == s2_) n2 = static_cast<int>(k);
+    for (const auto& k : keyed) {
+      const int old = k.second;
+      if (duplicate_of[old] >= 0) continue;
+      const int now = static_cast<int>(original_.size());
+      original_.push_back(old);
+      p.push_back(p_[static_cast<std::size_t>(old)]);
+      rank.push_back(rank_[static_cast<std::size_t>(old)]);
+      if (old == s0_) n0 = now;
+      if (old == s1_) n1 = now;
+      if (old == s2_) n2 = now;
     }
     p_ = std::move(p);
     rank_ = std::move(rank);
     s0_ = n0, s1_ = n1, s2_ = n2;
-    order_.resize(keyed.size());
+    order_.resize(original_.size());
     std::iota(order_.begin(), order_.end(), 0);
 
     const std::size_t n = p_.size();
@@ -405,15 +444,8 @@ Delaunay2dResult delaunay2d(const std::vector<Eigen::Vector2d>& points, double q
     q[i] = {static_cast<i64>(std::llround((points[i].x() - lo.x()) / quantum)),
             static_cast<i64>(std::llround((points[i].y() - lo.y()) / quantum))};
   }
-  std::unordered_map<i64, int> seen;
-  seen.reserve(points.size() * 2);
-  std::vector<int> ids;
-  ids.reserve(points.size());
-  for (std::size_t i = 0; i < q.size(); ++i) {
-    const auto [it, inserted] = seen.emplace((q[i].x << 31) ^ q[i].y, static_cast<int>(i));
-    if (inserted) ids.push_back(static_cast<int>(i));
-    else result.duplicate_of[i] = it->second;
-  }
+  std::vector<int> ids(points.size());
+  std::iota(ids.begin(), ids.end(), 0);
   std::vector<int> rank = tie_rank;
   if (rank.empty()) {
     rank.resize(points.size());
@@ -422,7 +454,7 @@ Delaunay2dResult delaunay2d(const std::vector<Eigen::Vector2d>& points, double q
     throw InvalidArgument("delaunay2d: tie_rank must be empty or have one entry per point");
   }
   Triangulator t(std::move(q), std::move(rank));
-  result.triangles = t.run(ids);
+  result.triangles = t.run(ids, result.duplicate_of);
   return result;
 }
 
