@@ -25,22 +25,15 @@
 
 #include <nlohmann/json.hpp>
 
+#include "bench_timing.h"
+
 #include "itmnav/terrain/delaunay_2d.h"
 
 using namespace itmnav;
 
 namespace {
 
-double medianMs(int runs, const std::function<void()>& f) {
-  std::vector<double> t;
-  for (int i = 0; i < runs; ++i) {
-    const auto s = std::chrono::steady_clock::now();
-    f();
-    t.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - s).count());
-  }
-  std::sort(t.begin(), t.end());
-  return t[t.size() / 2];
-}
+using bench::medianMs;
 
 std::vector<Eigen::Vector2d> scanDirections(std::size_t n, bool jitter, double step) {
   const auto rows = static_cast<std::size_t>(std::max(2.0, std::round(std::sqrt(n / 4.0))));

@@ -28,6 +28,8 @@
 #include <fstream>
 #include <functional>
 #include <nlohmann/json.hpp>
+
+#include "bench_timing.h"
 #include <string>
 
 #include <tbb/global_control.h>
@@ -46,16 +48,7 @@ using namespace itmnav;
 
 namespace {
 
-double medianMs(int runs, const std::function<void()>& f) {
-  std::vector<double> t;
-  for (int i = 0; i < runs; ++i) {
-    const auto s = std::chrono::steady_clock::now();
-    f();
-    t.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - s).count());
-  }
-  std::sort(t.begin(), t.end());
-  return t[t.size() / 2];
-}
+using bench::medianMs;
 
 vtkNew<vtkPolyData> toVtk(const TriangleMesh& m) {
   vtkNew<vtkPoints> pts;

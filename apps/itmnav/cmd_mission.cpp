@@ -37,7 +37,7 @@ int runMissionCommand(const sim::World& world, const Point& from, const Point& t
   const auto also_stop = o.mission.stop_requested;  // a caller's own condition (the console's shutdown)
   o.mission.stop_requested = [also_stop] { return interruptRequested() || (also_stop && also_stop()); };
   o.mission.keep_scans = true;  // each leg's scan goes into the folder (the console shows it and its filtered triangles)
-  folder.begin(world, caster, from, to, navigation::localPlannerOptions(o.mission), o.mission.itm.filters);
+  folder.begin(world, caster, from, to, o);
   if (on_begin) on_begin(folder);
   const experiments::SimMissionResult r = experiments::runSimulatedMission(
       world, caster, from, to, o, [&](const navigation::Leg& leg, const Pose& truth) {

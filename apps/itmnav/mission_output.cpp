@@ -65,7 +65,7 @@ std::filesystem::path MissionFolder::currentPath() const {
 }
 
 void MissionFolder::begin(const sim::World& world, const spatial::RayCaster& caster, const Point& from, const Point& to,
-                          const planning::PlannerOptions& local_planner, const terrain::FilterOptions& filters) {
+                          const experiments::SimMissionOptions& options) {
   const double cell = std::max(0.1, std::max(world.width_m, world.depth_m) / 400);
   io::writeDemGeoTiff((folder_.path() / "terrain.tif").string(), surfaceGrid(world, caster, cell));
   io::writeDemGeoTiff((folder_.path() / "global_dem.tif").string(), world.global_dem);
@@ -73,8 +73,8 @@ void MissionFolder::begin(const sim::World& world, const spatial::RayCaster& cas
                             {"to", {to.x(), to.y()}},
                             {"world_width_m", world.width_m},
                             {"world_depth_m", world.depth_m},
-                            {"local_planner", report::costOptionsToJson(local_planner)},
-                            {"filters", report::toJson(filters)}};
+                            {"local_planner", report::costOptionsToJson(navigation::localPlannerOptions(options.mission))},
+                            {"filters", report::toJson(options.mission.itm.filters)}};
   io::AtomicFile f((folder_.path() / "planner.json").string(), false);
   f.stream() << j.dump(2) << "\n";
   f.commit();

@@ -24,8 +24,9 @@ class MissionFolder {
   /// cost options and the scan filters), terrain.tif (the true surface on a display grid) and
   /// global_dem.tif (the mission's global map). Each leg then also writes its scan
   /// (scan_NNN.pscan) when the mission keeps scans.
+  /// The cost options are the local planner's as the executive uses them, the filters the mission's.
   void begin(const sim::World& world, const spatial::RayCaster& caster, const Point& from, const Point& to,
-             const planning::PlannerOptions& local_planner, const terrain::FilterOptions& filters);
+             const experiments::SimMissionOptions& options);
   /// Appends the leg to legs.jsonl (with the true position) and writes its ITM.
   void appendLeg(const navigation::Leg& leg, const Pose& truth);
   /// Writes mission.json and map.png and puts the folder in place; returns mission.json.

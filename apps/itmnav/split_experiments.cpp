@@ -24,7 +24,7 @@ class FolderRecorder final : public experiments::MissionRecorder {
   FolderRecorder(const std::string& out, const sim::World& world, const spatial::RayCaster& caster, const Point& from,
                  const Point& to, const experiments::SimMissionOptions& o)
       : folder_(out), world_(world), caster_(caster) {
-    folder_.begin(world, caster, from, to, navigation::localPlannerOptions(o.mission), o.mission.itm.filters);
+    folder_.begin(world, caster, from, to, o);
   }
   void leg(const navigation::Leg& leg, const Pose& truth) override { folder_.appendLeg(leg, truth); }
   void finish(const experiments::SimMissionResult& r) override { folder_.finish(world_, caster_, r); }

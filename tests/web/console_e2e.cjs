@@ -139,22 +139,7 @@ async function missionChecks(browser, missionDir) {
     await page.screenshot({ path: shot });
     // The saved file itself, decoded by the browser: its pixels must show the scene.
     const png = fs.readFileSync(shot).toString('base64');
-    const overview = await page.evaluate(async (b64) => {
-      const img = new Image();
-      img.src = `data:image/png;base64,${b64}`;
-      await img.decode();
-      const c = document.createElement('canvas');
-      c.width = img.width; c.height = img.height;
-      const g = c.getContext('2d');
-      g.drawImage(img, 0, 0);
-      const d = g.getImageData(0, 0, c.width, c.height).data, colours = new Set();
-      let scene = 0;
-      for (let i = 0; i < d.length; i += 4) {
-        if (colours.size < 4096) colours.add((d[i] << 16) | (d[i + 1] << 8) | d[i + 2]);
-        if (Math.abs(d[i] - 0xdf) + Math.abs(d[i + 1] - 0xe3) + Math.abs(d[i + 2] - 0xe6) > 12 && Math.abs(d[i] - 0xfb) > 6) scene++;
-      }
-      return { width: c.width, distinct: colours.size, not_background: scene / (d.length / 4) };
-    }, png);
+    const overview = await page.evaluate((b64) => window.itmnavConsole.pixelStats(b64), png);
     check(overview.width === 1280 && overview.distinct > 200 && overview.not_background > 0.1,
       `screenshot ${shot} not blank: ${overview.distinct} colours, ${(100 * overview.not_background).toFixed(0)} % of its pixels neither background nor panel`);
     check(pixels.distinct > 20, `zoomed cell view not blank (${pixels.distinct} colours)`);

@@ -656,9 +656,16 @@ window.itmnavConsole = {
     $('topdown').click();
     return true;
   },
-  /// Pixels of the 3D view: distinct colours (up to 4096 counted) and the share unlike the background.
-  pixelStats: () => {
-    const src = view.renderer.domElement, c = document.createElement('canvas');
+  /// Pixels of the 3D view, or of a PNG (base64) such as a saved screenshot: its width, the
+  /// distinct colours (up to 4096 counted) and the share unlike the view's background and the panel.
+  pixelStats: async (pngBase64) => {
+    let src = view.renderer.domElement;
+    if (pngBase64) {
+      src = new Image();
+      src.src = `data:image/png;base64,${pngBase64}`;
+      await src.decode();
+    }
+    const c = document.createElement('canvas');
     c.width = src.width; c.height = src.height;
     const g = c.getContext('2d');
     g.drawImage(src, 0, 0);
@@ -666,9 +673,9 @@ window.itmnavConsole = {
     let other = 0;
     for (let i = 0; i < d.length; i += 4) {
       if (colours.size < 4096) colours.add((d[i] << 16) | (d[i + 1] << 8) | d[i + 2]);
-      if (Math.abs(d[i] - 0xdf) + Math.abs(d[i + 1] - 0xe3) + Math.abs(d[i + 2] - 0xe6) > 12) other++;
+      if (Math.abs(d[i] - 0xdf) + Math.abs(d[i + 1] - 0xe3) + Math.abs(d[i + 2] - 0xe6) > 12 && Math.abs(d[i] - 0xfb) > 6) other++;
     }
-    return { distinct: colours.size, not_background: other / (d.length / 4) };
+    return { width: c.width, distinct: colours.size, not_background: other / (d.length / 4) };
   },
   triangles: () => colourables().reduce((s, m) => s + m.userData.faces, 0) + groups.terrain.children.reduce((s, m) => s + m.userData.faces, 0),
   fitAll,
