@@ -81,7 +81,8 @@ int main(int argc, char** argv) {
     covering_ms.push_back(msSince(t));
   }
   std::vector<double> cold_ms, cold_longest_ms;
-  for (int k = 0; k < 7; ++k) {
+  constexpr int kColdRuns = 21;
+  for (int k = 0; k < kColdRuns; ++k) {
     const long long a = ids[pick(rng)], b = ids[pick(rng)];
     auto t_cold = Clock::now();
     const atlas::Atlas fresh = atlas::Atlas::open(path, true);
@@ -120,8 +121,8 @@ int main(int argc, char** argv) {
   std::printf("chain right after a new relation: median %.3f ms over %zu writes (the graph updated in place)\n", median(after_write_ms),
               after_write_ms.size());
   std::printf("first chain on a fresh connection (open + load the graph + search + read the chain's relations): median %.1f ms "
-              "(random pairs), %.1f ms (the first map to the last), 7 each\n",
-              median(cold_ms), median(cold_longest_ms));
+              "(random pairs), %.1f ms (the first map to the last), %d each\n",
+              median(cold_ms), median(cold_longest_ms), kColdRuns);
 #ifdef ITMNAV_CLI
   auto wall = [](const std::string& command) {
     std::vector<double> ms;

@@ -26,9 +26,28 @@ target_compile_definitions(itmnav_core PUBLIC ITMNAV_VERSION="${PROJECT_VERSION}
 
 itmnav_module(io
   SOURCES io/atomic_file.cpp io/text_parsing.cpp io/ply.cpp io/scan_io.cpp io/scan_csv.cpp
-          io/scan_binary.cpp io/dem_io.cpp io/file_info.cpp io/top_down_map.cpp io/bitmap_font.cpp
+          io/scan_binary.cpp io/dem_io.cpp io/gdal_runtime.cpp io/file_info.cpp io/top_down_map.cpp io/bitmap_font.cpp
   PUBLIC itmnav::core nlohmann_json::nlohmann_json
-  PRIVATE GDAL::GDAL fmt::fmt)
+  PRIVATE fmt::fmt ${CMAKE_DL_LIBS})
+# GDAL is opened with dlopen on first use (src/io/gdal_runtime.h): only its headers are used here,
+# and its SONAME, read from the library found at configure time.
+target_include_directories(itmnav_io PRIVATE $<TARGET_PROPERTY:GDAL::GDAL,INTERFACE_INCLUDE_DIRECTORIES>)
+get_target_property(itmnav_gdal_library GDAL::GDAL IMPORTED_LOCATION)
+if(NOT itmnav_gdal_library)
+  get_target_property(itmnav_gdal_library GDAL::GDAL LOCATION)
+endif()
+set(itmnav_gdal_soname "")
+find_program(ITMNAV_OBJDUMP NAMES objdump)
+if(itmnav_gdal_library AND ITMNAV_OBJDUMP)
+  execute_process(COMMAND ${ITMNAV_OBJDUMP} -p ${itmnav_gdal_library} OUTPUT_VARIABLE itmnav_gdal_dynamic ERROR_QUIET)
+  string(REGEX MATCH "SONAME +([^\n ]+)" itmnav_gdal_match "${itmnav_gdal_dynamic}")
+  set(itmnav_gdal_soname "${CMAKE_MATCH_1}")
+endif()
+if(NOT itmnav_gdal_soname)
+  message(FATAL_ERROR "cannot read the SONAME of GDAL's library (${itmnav_gdal_library}); is binutils' objdump installed?")
+endif()
+message(STATUS "GDAL is loaded at run time as ${itmnav_gdal_soname}")
+target_compile_definitions(itmnav_io PRIVATE ITMNAV_GDAL_SONAME="${itmnav_gdal_soname}")
 
 # Embree-backed queries on triangle meshes: ray casts and closest points.
 itmnav_module(spatial

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <sqlite3.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -83,6 +84,66 @@ TEST(AtlasChains, DijkstraAgreesWithBruteForceOnRandomGraphs) {
     EXPECT_EQ(chain->maps.front(), 0);
     EXPECT_EQ(chain->maps.back(), n - 1);
   }
+}
+
+TEST(AtlasChains, AnyMapIdsAndBulkLoadingGiveTheSameChains) {
+  // The graph indexes small ids directly and hashes the rest: the same random graph under dense
+  // ids, under negative and huge ones, loaded edge by edge or in one go, gives the same chains.
+  std::mt19937 rng(11);
+  const int n = 300;
+  std::vector<RelationGraph::KeyedEdge> dense;
+  for (int a = 0; a < n; ++a)
+    for (int k = 0; k < 3; ++k) {
+      const int b = std::uniform_int_distribution<>(0, n - 1)(rng);
+      if (b != a) dense.push_back({a, b, std::uniform_real_distribution<>(0.01, 1)(rng), static_cast<long long>(dense.size())});
+    }
+  const auto sparse_id = [](long long id) { return id % 3 == 0 ? -1000003 * id - 7 : id * 1000000007LL + (1LL << 50); };
+  std::vector<RelationGraph::KeyedEdge> sparse = dense, mixed = dense;
+  for (auto& e : sparse) e.from = sparse_id(e.from), e.to = sparse_id(e.to);
+  const auto mixedId = [&](long long id) { return id % 2 ? sparse_id(id) : id; };
+  for (auto& e : mixed) e.from = mixedId(e.from), e.to = mixedId(e.to);
+  RelationGraph bulk_dense, bulk_sparse, bulk_mixed, one_by_one;
+  bulk_dense.setEdgesByKey(dense);
+  bulk_sparse.setEdgesByKey(sparse);
+  bulk_mixed.setEdgesByKey(mixed);
+  for (const auto& e : sparse) one_by_one.setEdgeByKey(e.from, e.to, e.cost, e.key);
+  const auto relation_of = [](long long key) { return relation(1 + 0.001 * key, 0, 0.01, 0.1); };
+  for (int q = 0; q < 200; ++q) {
+    const long long a = std::uniform_int_distribution<>(0, n - 1)(rng), b = std::uniform_int_distribution<>(0, n - 1)(rng);
+    const auto reference = bulk_dense.chain(a, b, relation_of);
+    for (const auto& [graph, id] : {std::pair<const RelationGraph*, std::function<long long(long long)>>{&bulk_sparse, sparse_id},
+                                    {&bulk_mixed, mixedId}, {&one_by_one, sparse_id}}) {
+      const auto other = graph->chain(id(a), id(b), relation_of);
+      ASSERT_EQ(reference.has_value(), other.has_value()) << a << " -> " << b;
+      if (!reference) continue;
+      EXPECT_EQ(reference->cost, other->cost);
+      ASSERT_EQ(reference->maps.size(), other->maps.size());
+      for (std::size_t i = 0; i < reference->maps.size(); ++i) EXPECT_EQ(id(reference->maps[i]), other->maps[i]);
+    }
+  }
+  EXPECT_FALSE(bulk_dense.chain(0, n + 5, relation_of));  // an id the graph does not hold
+  EXPECT_FALSE(bulk_sparse.chain(sparse_id(0), 12345, relation_of));
+}
+
+TEST(AtlasChains, TheFlatIndexFindsWhatItHoldsAndNothingElse) {
+  FlatIndex<long long> index;
+  std::mt19937_64 rng(3);
+  std::vector<long long> keys;
+  for (int i = 0; i < 50000; ++i) keys.push_back(static_cast<long long>(rng()) >> (i % 40));
+  std::sort(keys.begin(), keys.end());
+  keys.erase(std::unique(keys.begin(), keys.end()), keys.end());
+  for (std::size_t i = 0; i < keys.size(); ++i) EXPECT_TRUE(index.emplace(keys[i], static_cast<int>(i)).second);
+  EXPECT_EQ(index.size(), keys.size());
+  for (std::size_t i = 0; i < keys.size(); ++i) {
+    EXPECT_EQ(index.find(keys[i]), static_cast<int>(i));
+    EXPECT_EQ(index.emplace(keys[i], 7).first, static_cast<int>(i));  // already there: kept
+  }
+  int strays = 0;
+  for (int i = 0; i < 20000; ++i) {
+    const long long probe = static_cast<long long>(rng());
+    if (!std::binary_search(keys.begin(), keys.end(), probe) && index.find(probe) != -1) ++strays;
+  }
+  EXPECT_EQ(strays, 0);
 }
 
 TEST(AtlasStore, PosesAndCovariancesRoundTripBitForBit) {

@@ -80,6 +80,19 @@ struct Atlas::Impl {
     bool done_ = false;
   };
 
+  /// A read of several statements from one snapshot (BEGIN DEFERRED ... COMMIT), or nothing
+  /// when a transaction is already open. Besides consistency, SQLite then takes its file lock
+  /// once, not around every statement (a 1,000-relation chain made 2,000 fcntl calls).
+  class ReadTransaction {
+   public:
+    explicit ReadTransaction(const Impl& atlas);
+    ~ReadTransaction();
+
+   private:
+    const Impl& atlas_;
+    bool open_ = false;
+  };
+
   int pragmaInt(const char* sql) const;
   void configure(bool read_only);
   void migrate();

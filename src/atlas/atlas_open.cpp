@@ -156,6 +156,17 @@ void Atlas::Impl::Transaction::commit() {
   done_ = true;
 }
 
+Atlas::Impl::ReadTransaction::ReadTransaction(const Impl& atlas) : atlas_(atlas) {
+  if (sqlite3_get_autocommit(atlas.db)) {
+    atlas.exec("BEGIN DEFERRED", "cannot start a read");
+    open_ = true;
+  }
+}
+
+Atlas::Impl::ReadTransaction::~ReadTransaction() {
+  if (open_) sqlite3_exec(atlas_.db, "COMMIT", nullptr, nullptr, nullptr);  // a read: nothing to lose
+}
+
 int Atlas::Impl::pragmaInt(const char* sql) const {
   Statement s(*this, sql);
   return s.step() ? static_cast<int>(s.integer(0)) : 0;

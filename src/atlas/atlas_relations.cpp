@@ -264,7 +264,9 @@ const RelationGraph& Atlas::Impl::fusedGraph(CachedGraph& g, long long revision)
     g.graph = std::make_unique<RelationGraph>();
     pair_edge_rows.rows.clear();
     Statement s(*this, "SELECT a, b, cost, id FROM pair_edges INDEXED BY pair_edges_graph");
-    while (s.step()) edgeOf(s);
+    std::vector<RelationGraph::KeyedEdge> edges;
+    while (s.step()) edges.push_back({s.integer(0), s.integer(1), s.real(2), s.integer(3)});
+    g.graph->setEdgesByKey(edges);
     g.status_revision = revision;
   } else if (last != g.last_relation) {  // the pairs that new relations touched
     Statement fresh(*this,
@@ -334,6 +336,7 @@ std::optional<PoseWithCovariance> Atlas::bestRelation(long long a, long long b, 
 }
 
 std::optional<Chain> Atlas::chain(long long a, long long b, const RelationPolicy& policy) const {
+  const Impl::ReadTransaction snapshot(*impl_);  // the graph and the chain's relations as of one moment
   const RelationGraph& graph = impl_->graph(policy);
   if (policy.prefer.empty() && !policy.newest) return graph.chain(a, b, [this](long long id) { return impl_->cachedRow(impl_->pair_edge_rows, id); });
   return graph.chain(a, b, [this](long long id) { return impl_->cachedRow(impl_->relation_rows, id); });

@@ -82,23 +82,34 @@ RelationGraph::RelationGraph(std::vector<GraphEdge> edges, double rotation_weigh
 }
 
 int RelationGraph::node(long long map) const {
-  const auto it = node_of_map_.find(map);
-  return it == node_of_map_.end() ? -1 : it->second;
+  if (map >= 0 && map < static_cast<long long>(node_of_dense_map_.size()) && node_of_dense_map_[static_cast<std::size_t>(map)] >= 0) {
+    return node_of_dense_map_[static_cast<std::size_t>(map)];
+  }
+  return node_of_sparse_map_.find(map);
 }
 
 int RelationGraph::addNode(long long map) {
-  const auto [it, added] = node_of_map_.emplace(map, static_cast<int>(map_of_node_.size()));
-  if (added) {
-    map_of_node_.push_back(map);
-    adjacent_.emplace_back();
+  if (const int n = node(map); n >= 0) return n;
+  const int n = static_cast<int>(map_of_node_.size());
+  map_of_node_.push_back(map);
+  adjacent_.emplace_back();
+  // Directly indexed while the ids stay within 4 slots per node (plus a start): 16 bytes per node at most.
+  const long long dense_limit = 4 * (static_cast<long long>(map_of_node_.size()) + 4096);
+  if (map >= 0 && map < dense_limit) {
+    if (map >= static_cast<long long>(node_of_dense_map_.size())) {
+      node_of_dense_map_.resize(std::max<std::size_t>(static_cast<std::size_t>(map) + 1, 2 * node_of_dense_map_.size()), -1);
+    }
+    node_of_dense_map_[static_cast<std::size_t>(map)] = n;
+  } else {
+    node_of_sparse_map_.emplace(map, n);
   }
-  return it->second;
+  return n;
 }
 
 void RelationGraph::setEdge(const GraphEdge& e) {
-  const auto it = edge_of_pair_.find({std::min(e.from, e.to), std::max(e.from, e.to)});
-  if (it != edge_of_pair_.end() && edges_[static_cast<std::size_t>(it->second)].key < 0) {  // its storage is reused
-    const long long key = edges_[static_cast<std::size_t>(it->second)].key;
+  const int existing = edge_of_pair_.find({std::min(e.from, e.to), std::max(e.from, e.to)});
+  if (existing >= 0 && edges_[static_cast<std::size_t>(existing)].key < 0) {  // its storage is reused
+    const long long key = edges_[static_cast<std::size_t>(existing)].key;
     stored_[static_cast<std::size_t>(-1 - key)] = e.relation;
     put(e.from, e.to, edgeCost(e.relation.covariance, rotation_weight_m2_), key);
     return;
@@ -112,12 +123,32 @@ void RelationGraph::setEdgeByKey(long long from, long long to, double cost, long
   put(from, to, cost, key);
 }
 
+void RelationGraph::setEdgesByKey(const std::vector<KeyedEdge>& edges) {
+  edges_.reserve(edges_.size() + edges.size());
+  edge_of_pair_.reserve(edge_of_pair_.size() + edges.size());
+  std::vector<std::pair<int, int>> nodes;  // each edge's two, found once
+  nodes.reserve(edges.size());
+  std::vector<int> degree;
+  for (const KeyedEdge& e : edges) {
+    if (e.key < 0) throw InvalidArgument("relation graph: an edge's key is >= 0");
+    if (e.from == e.to) throw InvalidArgument("relation graph: an edge links two different maps");
+    nodes.emplace_back(addNode(e.from), addNode(e.to));
+    degree.resize(adjacent_.size(), 0);
+    ++degree[static_cast<std::size_t>(nodes.back().first)];
+    ++degree[static_cast<std::size_t>(nodes.back().second)];
+  }
+  for (std::size_t n = 0; n < degree.size(); ++n) adjacent_[n].reserve(adjacent_[n].size() + degree[n]);
+  for (std::size_t i = 0; i < edges.size(); ++i) link(nodes[i].first, nodes[i].second, edges[i].from, edges[i].to, edges[i].cost, edges[i].key);
+}
+
 void RelationGraph::put(long long from, long long to, double cost, long long key) {
   if (from == to) throw InvalidArgument("relation graph: an edge links two different maps");
-  const int a = addNode(from), b = addNode(to);
-  const auto [found, added] = edge_of_pair_.try_emplace({std::min(from, to), std::max(from, to)}, static_cast<int>(edges_.size()));
+  link(addNode(from), addNode(to), from, to, cost, key);
+}
+
+void RelationGraph::link(int a, int b, long long from, long long to, double cost, long long key) {
+  const auto [k, added] = edge_of_pair_.emplace({std::min(from, to), std::max(from, to)}, static_cast<int>(edges_.size()));
   if (!added) {  // replaced: both directions' steps carry the new cost and orientation
-    const int k = found->second;
     const int old_a = node(edges_[static_cast<std::size_t>(k)].from);
     edges_[static_cast<std::size_t>(k)] = {from, to, key};
     for (int n : {a, b})
@@ -128,8 +159,7 @@ void RelationGraph::put(long long from, long long to, double cost, long long key
         }
     return;
   }
-  const int k = static_cast<int>(edges_.size());
-  edges_.push_back({from, to, key});
+  edges_.push_back({from, to, key});  // k is its index
   adjacent_[static_cast<std::size_t>(a)].push_back({b, k, true, cost});
   adjacent_[static_cast<std::size_t>(b)].push_back({a, k, false, cost});
 }

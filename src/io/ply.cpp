@@ -488,23 +488,32 @@ std::string plyBytes(const TriangleMesh& mesh, const PlyWriteOptions& options, c
   // Each column's canonical type, resolved once (per value it was most of the write's time).
   struct Column {
     std::string type;
+    bool binary_float;
     const std::vector<double>* values;
   };
-  auto columns = [](const std::map<std::string, Attribute>& attributes) {
+  auto columns = [bin](const std::map<std::string, Attribute>& attributes) {
     std::vector<Column> c;
-    for (const auto& [name, attr] : attributes) c.push_back({canonicalType(attr.type), &attr.values});
+    for (const auto& [name, attr] : attributes) {
+      const std::string type = canonicalType(attr.type);
+      c.push_back({type, bin && type == "float", &attr.values});
+    }
     return c;
   };
   // Binary float columns (all that itmnav writes) go straight in; the rest through putScalar.
   auto put = [&](const Column& column, std::size_t i) {
-    if (bin && column.type == "float") putBinary(out, static_cast<float>((*column.values)[i]));
+    if (column.binary_float) putBinary(out, static_cast<float>((*column.values)[i]));
     else putScalar(out, column.type, (*column.values)[i], bin);
   };
   const std::vector<Column> vertex_columns = columns(mesh.vertex_attributes), face_columns = columns(mesh.face_attributes);
   for (std::size_t v = 0; v < mesh.vertices.size(); ++v) {
     for (int c = 0; c < 3; ++c) {
-      if (!bin && c) out += ' ';
-      putScalar(out, coord, mesh.vertices[v][c], bin);
+      const double x = mesh.vertices[v][c];
+      if (bin && options.double_coordinates) putBinary(out, x);
+      else if (bin) putBinary(out, static_cast<float>(x));
+      else {
+        if (c) out += ' ';
+        putScalar(out, coord, x, bin);
+      }
     }
     for (const Column& column : vertex_columns) {
       if (!bin) out += ' ';

@@ -152,6 +152,8 @@ PolarScan readScanCsvText(const std::string& path, const std::string& text) {
   std::int32_t max_row = -1, max_col = -1;
   std::vector<int> velodyne_lasers;  // laser id per sample, mapped to rows at the end
   std::vector<std::string_view> fields;
+  // One sample per line at most: reserved once (growing by doubling touched twice the memory).
+  scan.samples.reserve(static_cast<std::size_t>(std::count(text.begin(), text.end(), '\n')) + 1);
   while (lines.next(line)) {
     line = trim(line);
     if (line.empty()) continue;

@@ -1,6 +1,5 @@
 #include "itmnav/io/top_down_map.h"
 
-#include <gdal_priv.h>
 
 #include <algorithm>
 #include <cmath>
@@ -9,6 +8,7 @@
 #include "itmnav/core/errors.h"
 #include "itmnav/io/atomic_file.h"
 #include "bitmap_font.h"
+#include "gdal_runtime.h"
 
 namespace itmnav::io {
 namespace {
@@ -155,22 +155,23 @@ void writeTopDownPng(const std::string& path, const Dem& dem, double ppm, const 
     cv.label(x, static_cast<int>(p.y() - 3.5 * s), m.label, s);
   }
   decorate(cv, ppm, lines, markers);
-  GDALAllRegister();
-  GDALDriver* mem = GetGDALDriverManager()->GetDriverByName("MEM");
-  GDALDriver* png = GetGDALDriverManager()->GetDriverByName("PNG");
+  const GdalApi& g = gdal();
+  GDALDriverH mem = g.GDALGetDriverByName("MEM");
+  GDALDriverH png = g.GDALGetDriverByName("PNG");
   if (!mem || !png) throw FileError(path, "GDAL lacks the MEM or PNG driver");
-  GDALDataset* ds = mem->Create("", cv.w, cv.h, 3, GDT_Byte, nullptr);
+  GDALDatasetH ds = g.GDALCreate(mem, "", cv.w, cv.h, 3, GDT_Byte, nullptr);
   if (!ds) throw FileError(path, "cannot create an in-memory image");
-  const CPLErr err = ds->RasterIO(GF_Write, 0, 0, cv.w, cv.h, cv.rgb.data(), cv.w, cv.h, GDT_Byte, 3, nullptr, 3, 3 * cv.w, 1);
+  const CPLErr err =
+      g.GDALDatasetRasterIO(ds, GF_Write, 0, 0, cv.w, cv.h, cv.rgb.data(), cv.w, cv.h, GDT_Byte, 3, nullptr, 3, 3 * cv.w, 1);
   const auto tmp = temporarySibling(path);
-  GDALDataset* out = err == CE_None ? png->CreateCopy(tmp.c_str(), ds, FALSE, nullptr, nullptr, nullptr) : nullptr;
-  GDALClose(ds);
+  GDALDatasetH out = err == CE_None ? g.GDALCreateCopy(png, tmp.c_str(), ds, FALSE, nullptr, nullptr, nullptr) : nullptr;
+  g.GDALClose(ds);
   if (!out) {
     std::error_code ec;
     std::filesystem::remove(tmp, ec);
     throw FileError(path, "cannot write PNG");
   }
-  GDALClose(out);
+  g.GDALClose(out);
   std::error_code ec;
   std::filesystem::remove(tmp.string() + ".aux.xml", ec);
   commitTemporary(tmp, path);

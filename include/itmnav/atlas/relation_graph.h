@@ -10,9 +10,9 @@
 #include <functional>
 #include <optional>
 #include <string>
-#include <unordered_map>
 #include <vector>
 
+#include "itmnav/atlas/flat_index.h"
 #include "itmnav/core/se3.h"
 
 namespace itmnav::atlas {
@@ -82,6 +82,14 @@ class RelationGraph {
   /// The same for an edge known by its cost (edgeCost of its covariance) and a key >= 0; the
   /// relation from `from` to `to` is asked of `relation_of(key)` when a chain uses it.
   void setEdgeByKey(long long from, long long to, double cost, long long key);
+  struct KeyedEdge {
+    long long from, to;
+    double cost;
+    long long key;
+  };
+  /// setEdgeByKey for each edge, in order, with the graph's storage sized for them first (a
+  /// site's whole graph loads in one go: growing the indexes edge by edge was most of its time).
+  void setEdgesByKey(const std::vector<KeyedEdge>& edges);
   /// Dijkstra over the edges (each usable both ways: backwards as the inverse relation) from map
   /// `from` to map `to`. Empty when they are not linked. Deterministic for a given edge order.
   /// `relation_of` fetches the relations of edges set by key (needed only when there are any).
@@ -105,16 +113,15 @@ class RelationGraph {
   double rotation_weight_m2_;
   std::vector<long long> map_of_node_;
   std::vector<std::vector<Step>> adjacent_;
-  std::unordered_map<long long, int> node_of_map_;
-  struct PairHash {
-    std::size_t operator()(const std::pair<long long, long long>& p) const {
-      return std::hash<long long>()(p.first * 0x9e3779b97f4a7c15LL ^ p.second);
-    }
-  };
-  std::unordered_map<std::pair<long long, long long>, int, PairHash> edge_of_pair_;  ///< (smaller id, larger) -> edge
+  // Map -> node. Map ids are a database's row ids, mostly dense from 1: those below a bound that
+  // grows with the graph are indexed directly, the others hashed (node() looks in both).
+  std::vector<int> node_of_dense_map_;
+  FlatIndex<long long> node_of_sparse_map_;
+  FlatIndex<std::pair<long long, long long>> edge_of_pair_;  ///< (smaller id, larger) -> edge
   int node(long long map) const;
   int addNode(long long map);
   void put(long long from, long long to, double cost, long long key);
+  void link(int a, int b, long long from, long long to, double cost, long long key);  ///< put, nodes a and b found
 };
 
 /// One search on a graph built for it (RelationGraph for many).
