@@ -81,7 +81,7 @@ int main(int argc, char** argv) {
       terrain::ItmPipelineOptions p;
       p.decimation.target_ratio = s.target;
       p.decimation.max_error_m = s.error;
-      p.decimation.along_line_of_sight = s.both;
+      p.decimation.bound = s.both ? terrain::DecimationBound::both : terrain::DecimationBound::points;
       const auto r = terrain::buildItmFromScan(scan, p);
       cases.push_back({s.name, terrain::buildItm(terrain::worldFrameMesh(r.decimated)), Point(at[0], at[1], NAN)});
     }

@@ -219,7 +219,7 @@ int run(int argc, char** argv) {
   report("ours (bound both ways), 1 thread", ours_1, ours.mesh);
   terrain::PolarMesh ours_points;
   terrain::DecimationOptions op = o;
-  op.along_line_of_sight = false;
+  op.bound = terrain::DecimationBound::points;
   report("ours (points-to-mesh bound)", medianMs(runs, [&] { ours_points = terrain::decimate(filtered, op); }), ours_points.mesh);
   // vtkDecimatePro twice: to the target alone, and the paper's way (§4: "ensuring that the
   // distance from the original points to the resulting mesh never exceeds a selected

@@ -12,7 +12,7 @@ TEST(Experiments, DecimationTableRunsAndIsConsistent) {
   o.sick_scans = 1;
   o.ilris_scans = 1;
   o.terrain.cell_m = 0.2;  // a coarse world keeps the test quick
-  o.pipeline.decimation.along_line_of_sight = false;
+  o.pipeline.decimation.bound = terrain::DecimationBound::points;
   const auto r = experiments::runDecimationExperiment(o);
   ASSERT_TRUE(r.contains("sick360"));
   ASSERT_TRUE(r.contains("ilris3d"));
@@ -61,7 +61,7 @@ TEST(Experiments, GridVsItmMeasuresBoth) {
   o.scans = 1;
   o.terrain.cell_m = 0.1;
   o.effective_range_m = 8;
-  o.pipeline.decimation.along_line_of_sight = false;
+  o.pipeline.decimation.bound = terrain::DecimationBound::points;
   const auto r = experiments::runGridVsItm(o);
   EXPECT_GT(r["itm_coverage"].get<double>(), 0.3);
   EXPECT_GT(r["grid_cells_mean"].get<double>(), 100);

@@ -5,11 +5,18 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
 #include <random>
+#include <string>
+#include <vector>
 
 #include "itmnav/core/distance.h"
 #include "itmnav/terrain/artifact_filters.h"
 #include "itmnav/terrain/decimation.h"
+#include "itmnav/io/scan_io.h"
+#include "itmnav/sim/lidar.h"
+#include "itmnav/sim/terrain.h"
+#include "itmnav/spatial/ray_caster.h"
 #include "itmnav/terrain/polar_triangulation.h"
 #include "test_util.h"
 
@@ -23,6 +30,9 @@
 
 namespace itmnav {
 namespace {
+
+/// Samples per triangle side in the reverse check: fewer under the sanitizers (slower by 10x).
+constexpr int kSanitizedSamples = test::kSanitizedBuild ? 2 : 5;
 
 #ifdef ITMNAV_HAVE_CGAL
 using Exact = CGAL::Exact_predicates_exact_constructions_kernel;
@@ -77,6 +87,69 @@ TEST(OracleCgal, DecimationBoundHoldsByCgalsAabbTree) {
   EXPECT_LE(worst, o.max_error_m + 1e-9) << filtered.vertexCount() << " points";
   EXPECT_LE(worst, st.max_assigned_error_m + 1e-9);  // the report's max_error_m is a true bound
   EXPECT_GT(worst, 0.2 * o.max_error_m);              // and the check is not vacuous
+#endif
+}
+
+#ifdef ITMNAV_HAVE_CGAL
+using Fast = CGAL::Simple_cartesian<double>;
+using FastTree = CGAL::AABB_tree<CGAL::AABB_traits<Fast, CGAL::AABB_triangle_primitive<Fast, std::vector<Fast::Triangle_3>::iterator>>>;
+
+/// The largest distance, by CGAL's AABB tree, from the points of `from` (its vertices and, in
+/// each triangle, a barycentric grid of `k` steps a side) to the surface of `to`.
+double hausdorffOneWay(const TriangleMesh& from, const TriangleMesh& to, int k) {
+  auto q = [](const Point& x) { return Fast::Point_3(x.x(), x.y(), x.z()); };
+  std::vector<Fast::Triangle_3> triangles;
+  for (const auto& t : to.triangles) triangles.emplace_back(q(to.vertices[t[0]]), q(to.vertices[t[1]]), q(to.vertices[t[2]]));
+  FastTree tree(triangles.begin(), triangles.end());
+  tree.accelerate_distance_queries();
+  double worst = 0;
+  for (const auto& t : from.triangles)
+    for (int i = 0; i <= k; ++i)
+      for (int j = 0; i + j <= k; ++j) {
+        const double a = double(i) / k, b = double(j) / k;
+        const Point p = (1 - a - b) * from.vertices[t[0]] + a * from.vertices[t[1]] + b * from.vertices[t[2]];
+        worst = std::max(worst, std::sqrt(tree.squared_distance(q(p))));
+      }
+  return worst;
+}
+#endif
+
+/// The default bound, Euclidean both ways, checked by CGAL on a sampled ITM: every filtered
+/// point within the bound of the ITM, every sampled point of the ITM within it of the filtered
+/// mesh. On a box, on a grazing sick360 scan of the MET terrain and on the real OS0-128 frame.
+TEST(OracleCgal, TheEuclideanBoundHoldsBothWaysByCgalsAabbTree) {
+#ifndef ITMNAV_HAVE_CGAL
+  GTEST_SKIP() << "CGAL not found at configure time (scripts/install-deps.sh installs it)";
+#else
+  std::vector<std::pair<std::string, PolarScan>> scans;
+  scans.emplace_back("box", test::boxScan(0.005, 1.0));
+  {
+    sim::TerrainOptions t;
+    t.cell_m = 0.1;
+    const sim::World w = sim::makeMetWorld(1, t);
+    const spatial::RayCaster caster(w.mesh);
+    scans.emplace_back("sick360 on MET", sim::simulateScan(caster, sim::sensorPoseAt(caster, 30, 15, 0, 0.8), sim::sensorPreset("sick360")));
+  }
+  const std::string os0 = test::sharedData("ouster-sdk-range-images/OS-0-128-U1_v2.3.0_1024x10.polar.csv");
+  if (std::filesystem::exists(os0)) scans.emplace_back("OS0-128", io::readScan(os0));
+  for (const auto& [name, scan] : scans) {
+    const auto filtered = terrain::filterArtifacts(terrain::triangulatePolar(scan));
+    terrain::DecimationOptions o;
+    ASSERT_EQ(o.bound, terrain::DecimationBound::both);  // the default
+    terrain::DecimationStats st;
+    const auto dec = terrain::decimate(filtered, o, &st);
+    ASSERT_LT(dec.triangleCount(), 0.7 * filtered.triangleCount()) << name;  // OS0-128: noise near the bound
+    // Forward: the filtered points to the ITM; reverse: the ITM, sampled, to the filtered mesh.
+    TriangleMesh points = filtered.mesh;
+    points.triangles.clear();
+    for (int v = 0; v < static_cast<int>(points.vertices.size()); ++v) points.triangles.push_back({v, v, v});
+    const double forward = hausdorffOneWay(points, dec.mesh, 1);
+    const double reverse = hausdorffOneWay(dec.mesh, filtered.mesh, kSanitizedSamples);
+    EXPECT_LE(forward, o.max_error_m + 1e-9) << name;
+    EXPECT_LE(reverse, o.max_error_m + 1e-9) << name << ", " << dec.triangleCount() << " triangles";
+    EXPECT_GT(reverse, 0.3 * o.max_error_m) << name;  // not vacuous
+  }
+  if (!std::filesystem::exists(os0)) GTEST_SKIP() << "checked the box and sick360 scans; the OS0-128 frame is absent: " << os0;
 #endif
 }
 

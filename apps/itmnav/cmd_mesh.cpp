@@ -54,9 +54,10 @@ void addMeshCommand(CLI::App& app, const GlobalOptions& global) {
   cmd->add_option("--filtered-out", args->filtered_out, "Also write the mesh after the filters, before decimation");
   cmd->add_option("--frame", args->frame, "Frame of the written meshes")->check(CLI::IsMember({"sensor", "world"}));
   cmd->add_option("--bound", args->bound,
-                  "both (default): every point of the ITM within --max-error of a measured point on its own line of sight, "
-                  "and every measured point within it of the ITM; points: only the latter (the paper's sense, decimates grazing terrain further)")
-      ->check(CLI::IsMember({"both", "points"}));
+                  "both (default): every filtered point within --max-error of the ITM and every point of the ITM within it of the "
+                  "filtered mesh (Euclidean distances); line-of-sight: both ways, each distance taken along the sensor's rays "
+                  "(stricter at grazing incidence: larger ITMs); points: filtered points to the ITM only (the paper's sense)")
+      ->check(CLI::IsMember({"both", "line-of-sight", "points"}));
   cmd->add_flag("--verify", args->verify,
                 "Also measure the bound independently, both ways (every filtered point to the ITM; samples of the ITM "
                 "to the filtered mesh): verified_max_error_m / verified_max_error_reverse_m in the report. Slow");
@@ -72,7 +73,7 @@ void addMeshCommand(CLI::App& app, const GlobalOptions& global) {
     terrain::ItmPipelineOptions options = config.itm;
     if (args->max_error) options.decimation.max_error_m = *args->max_error;
     if (args->target_ratio) options.decimation.target_ratio = *args->target_ratio;
-    if (!args->bound.empty()) options.decimation.along_line_of_sight = args->bound == "both";
+    if (!args->bound.empty()) terrain::parseDecimationBound(args->bound, options.decimation.bound);
     if (!args->returns.empty()) options.triangulation.returns = args->returns;
     using Clock = std::chrono::steady_clock;
     auto msSince = [](Clock::time_point t) { return std::chrono::duration<double, std::milli>(Clock::now() - t).count(); };
@@ -118,7 +119,7 @@ void addMeshCommand(CLI::App& app, const GlobalOptions& global) {
                "max error {:.4f} m (bound {:.4f}, {}){}; {:.0f} ms -> {}\n",
                r.input_points, r.triangles_delaunay, r.triangulation.method, r.triangles_filtered, r.vertices_out,
                r.triangles_out, 100 * r.decimation_ratio_triangles, r.max_error_m, r.max_error_bound_m,
-               r.bound_both_ways ? "both ways" : "points to ITM", verified, r.timings_ms.total, args->out);
+               r.bound == terrain::DecimationBound::both ? "both ways" : r.bound_both_ways ? "both ways along the rays" : "points to ITM", verified, r.timings_ms.total, args->out);
   });
 }
 

@@ -70,6 +70,7 @@ class SectionBinder {
       fail(section_ + "." + key, e.what());
     }
   }
+  bool has(const char* key) const { return node_ && !node_.IsNull() && node_[key]; }
   void finish() const {
     if (!node_ || node_.IsNull()) return;
     for (const auto& kv : node_) {
@@ -144,10 +145,22 @@ void bind(SectionBinder& b, terrain::FilterOptions& o) {
   b.finish();
 }
 
+terrain::DecimationBound decimationBoundFrom(const std::string& name) {
+  terrain::DecimationBound bound;
+  if (!terrain::parseDecimationBound(name, bound)) throw InvalidArgument("both, line-of-sight or points, got '" + name + "'");
+  return bound;
+}
+
 void bind(SectionBinder& b, terrain::DecimationOptions& o) {
   b.field("max_error_m", o.max_error_m, positive(10));
   b.field("target_ratio", o.target_ratio, Range{0,1,false,true});
-  b.field("along_line_of_sight", o.along_line_of_sight);
+  // Configs written before `bound`: true was today's line-of-sight bound, false points only.
+  bool along_line_of_sight = o.bound != terrain::DecimationBound::points;
+  b.field("along_line_of_sight", along_line_of_sight);
+  if (b.has("along_line_of_sight")) {
+    o.bound = along_line_of_sight ? terrain::DecimationBound::line_of_sight : terrain::DecimationBound::points;
+  }
+  b.choice("bound", o.bound, decimationBoundFrom);
   b.finish();
 }
 

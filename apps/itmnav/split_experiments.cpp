@@ -58,7 +58,8 @@ void addSplitExperimentOptions(CLI::App* cmd, SplitExperimentArgs& a, const std:
   if (dec) {
     cmd->add_option("--sick", a.sick, "decimation: sick360 scans (default 100)")->check(wholeIn(0, 100000));
     cmd->add_option("--ilris", a.ilris, "decimation: ilris3d scans (default 90)")->check(wholeIn(0, 100000));
-    cmd->add_option("--bound", a.bound, "decimation: both (default) or points (the paper's sense)")->check(CLI::IsMember({"both", "points"}));
+    cmd->add_option("--bound", a.bound, "decimation: both (default; Euclidean), line-of-sight (both ways along the rays) or points (the paper's sense)")
+        ->check(CLI::IsMember({"both", "line-of-sight", "points"}));
   }
   if (pla) {
     cmd->add_option("--scans", a.scans, "planning: simulated sick360 scans across the emulated terrain (default 94)")->check(wholeIn(0, 100000));
@@ -141,7 +142,7 @@ std::unique_ptr<experiments::SplitExperiment> makeSplitExperiment(const SplitExp
     o.seed = a.seed;
     o.terrain = config.terrain;
     o.pipeline = config.itm;
-    if (!a.bound.empty()) o.pipeline.decimation.along_line_of_sight = a.bound == "both";
+    if (!a.bound.empty()) terrain::parseDecimationBound(a.bound, o.pipeline.decimation.bound);
     return experiments::decimationExperiment(o);
   }
   if (a.experiment == "planning") {

@@ -96,8 +96,8 @@ ItmObject mesh(const py::object& scan_or_path, const py::kwargs& kwargs) {
   terrain::ItmPipelineOptions options = config.itm;
   if (kwargs.contains("bound")) {
     const std::string bound = kwargs["bound"].cast<std::string>();
-    if (bound != "both" && bound != "points") throw py::value_error("mesh(): bound must be 'both' or 'points', got '" + bound + "'");
-    options.decimation.along_line_of_sight = bound == "both";
+    if (!terrain::parseDecimationBound(bound, options.decimation.bound))
+      throw py::value_error("mesh(): bound must be 'both', 'line-of-sight' or 'points', got '" + bound + "'");
   }
   const Scan scan = py::isinstance<py::str>(scan_or_path) ? readScan(scan_or_path.cast<std::string>()) : scan_or_path.cast<Scan>();
   py::gil_scoped_release release;

@@ -132,6 +132,9 @@ struct Atlas::Impl {
     std::unordered_map<long long, PoseWithCovariance> rows;
   };
   PoseWithCovariance cachedRow(RowCache& cache, long long id) const;
+  /// Reads the rows of `ids` not cached yet, in the order of their ids (neighbouring rows share
+  /// pages: a chain's relations read in its own order jumped about the file).
+  void cacheRows(RowCache& cache, std::vector<long long> ids) const;
   /// Relations as stored (from_map -> to_map); a stored pose and covariance never change.
   mutable RowCache relation_rows{"SELECT id, from_map, to_map, pose, covariance FROM relations WHERE id = ?", "relation", {}, {}};
   /// Pair edges (a -> b); entries of changed pairs are dropped.

@@ -188,6 +188,13 @@ PoseWithCovariance Atlas::Impl::cachedRow(RowCache& cache, long long id) const {
   return r;
 }
 
+void Atlas::Impl::cacheRows(RowCache& cache, std::vector<long long> ids) const {
+  std::sort(ids.begin(), ids.end());
+  ids.erase(std::unique(ids.begin(), ids.end()), ids.end());
+  cache.rows.reserve(cache.rows.size() + ids.size());
+  for (long long id : ids) cachedRow(cache, id);
+}
+
 const RelationGraph& Atlas::Impl::graph(const RelationPolicy& policy) const {
   CachedGraph& g = graphs[policy.name()];
   const long long revision = statusRevision();
@@ -338,8 +345,9 @@ std::optional<PoseWithCovariance> Atlas::bestRelation(long long a, long long b, 
 std::optional<Chain> Atlas::chain(long long a, long long b, const RelationPolicy& policy) const {
   const Impl::ReadTransaction snapshot(*impl_);  // the graph and the chain's relations as of one moment
   const RelationGraph& graph = impl_->graph(policy);
-  if (policy.prefer.empty() && !policy.newest) return graph.chain(a, b, [this](long long id) { return impl_->cachedRow(impl_->pair_edge_rows, id); });
-  return graph.chain(a, b, [this](long long id) { return impl_->cachedRow(impl_->relation_rows, id); });
+  Impl::RowCache& rows = policy.prefer.empty() && !policy.newest ? impl_->pair_edge_rows : impl_->relation_rows;
+  return graph.chain(
+      a, b, [&](long long id) { return impl_->cachedRow(rows, id); }, [&](std::vector<long long> ids) { impl_->cacheRows(rows, std::move(ids)); });
 }
 
 long long Atlas::anchor() const {

@@ -165,7 +165,8 @@ void RelationGraph::link(int a, int b, long long from, long long to, double cost
 }
 
 std::optional<Chain> RelationGraph::chain(long long from, long long to,
-                                          const std::function<PoseWithCovariance(long long key)>& relation_of) const {
+                                          const std::function<PoseWithCovariance(long long key)>& relation_of,
+                                          const std::function<void(std::vector<long long> keys)>& prefetch) const {
   if (from == to) return Chain{{from}, {Pose::Identity(), Matrix6::Zero()}, 0};
   const int source = node(from), target = node(to);
   if (source < 0 || target < 0) return std::nullopt;
@@ -195,6 +196,12 @@ std::optional<Chain> RelationGraph::chain(long long from, long long to,
   if (best[target] == inf) return std::nullopt;
   std::vector<const Step*> steps;
   for (int n = target; n != source; n = via_node[n]) steps.push_back(&adjacent_[via_node[n]][via_step[n]]);
+  if (prefetch) {
+    std::vector<long long> keys;
+    for (const Step* s : steps)
+      if (edges_[static_cast<std::size_t>(s->edge)].key >= 0) keys.push_back(edges_[static_cast<std::size_t>(s->edge)].key);
+    if (!keys.empty()) prefetch(std::move(keys));
+  }
   Chain chain;
   chain.cost = best[target];
   chain.maps.push_back(from);

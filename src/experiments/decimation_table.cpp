@@ -92,7 +92,7 @@ nlohmann::json DecimationExperiment::runUnit(int i) const {
 
 nlohmann::json DecimationExperiment::merge(const std::vector<nlohmann::json>& units) const {
   nlohmann::json out = {{"seed", o_.seed}, {"max_error_m", o_.pipeline.decimation.max_error_m},
-                        {"bound", o_.pipeline.decimation.along_line_of_sight ? "both" : "points"},
+                        {"bound", terrain::decimationBoundName(o_.pipeline.decimation.bound)},
                         {"targets", o_.targets}, {"paper", kPaper}};
   for (const std::string sensor : {"sick360", "ilris3d"}) {
     std::vector<double> pin, tin, vin;

@@ -37,7 +37,7 @@ nlohmann::json toJson(const terrain::ItmReport& r) {
   j["decimation_ratio_triangles"] = r.decimation_ratio_triangles;
   j["target_ratio"] = r.target_ratio;
   j["reached_target"] = r.reached_target;
-  j["bound"] = r.bound_both_ways ? "both" : "points";
+  j["bound"] = terrain::decimationBoundName(r.bound);
   j["bound_covers"] = "filtered points (vertices_filtered: the returns the filters kept a triangle of)";
   j["max_error_bound_m"] = r.max_error_bound_m;
   j["max_error_m"] = r.max_error_m;

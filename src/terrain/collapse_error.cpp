@@ -150,13 +150,24 @@ double CollapseError::crossingError(const std::vector<FanTriangle>& tris, int w,
       const Point x = m_.mesh.vertices[p] + t * (m_.mesh.vertices[q] - m_.mesh.vertices[p]);
       // The new edge's point at the crossing lies on both triangles: its distance to x bounds
       // theirs from above (and is all the check needs, most of the time).
-      const double to_edge = (m_.mesh.vertices[e.a] + u * (m_.mesh.vertices[e.b] - m_.mesh.vertices[e.a]) - x).norm();
-      // The original surface at x bounds both triangles on the new edge: each one's region
-      // ends there, and linearity only holds with every corner of the overlay checked.
-      const double range = x.norm();
-      double dist = errorAgainst(x, range, tris[static_cast<std::size_t>(e.left)], bound, to_edge);
-      if (e.right != kNone && dist <= bound)
-        dist = std::max(dist, errorAgainst(x, range, tris[static_cast<std::size_t>(e.right)], bound, to_edge));
+      const Point y = m_.mesh.vertices[e.a] + u * (m_.mesh.vertices[e.b] - m_.mesh.vertices[e.a]);
+      const double to_edge = (y - x).norm();
+      const FanTriangle& left = tris[static_cast<std::size_t>(e.left)];
+      const FanTriangle* right = e.right != kNone ? &tris[static_cast<std::size_t>(e.right)] : nullptr;
+      double dist;
+      if (o_.bound == DecimationBound::both) {
+        // y bounds the cells of both fan triangles with both original triangles on p-q.
+        dist = to_edge <= bound ? to_edge : reverseOnEdge(p, q, y, bound);
+        const double range = x.norm();
+        for (const FanTriangle* side : {&left, right})
+          if (side && side->at_boundary && dist <= bound) dist = std::max(dist, onRay(x, range, *side));
+      } else {
+        // The original surface at x bounds both triangles on the new edge: each one's region
+        // ends there, and linearity only holds with every corner of the overlay checked.
+        const double range = x.norm();
+        dist = errorAgainst(x, range, left, bound, to_edge);
+        if (right && dist <= bound) dist = std::max(dist, errorAgainst(x, range, *right, bound, to_edge));
+      }
       worst = std::max(worst, dist);
       return worst <= bound;
     });
@@ -172,26 +183,56 @@ double CollapseError::crossingError(const std::vector<FanTriangle>& tris, int w,
 /// would leave the new triangle overhanging the measured surface (the reverse bound).
 /// Above `bound`, any value above it may be returned (the caller only refuses).
 /// `upper`, when given (>= 0), is x's distance to the point of t at x's own place in the
-/// parameter plane (same barycentric coordinates there). With the bound both ways it is the
-/// error, never the smaller distance to t: the reverse bound rests on it, as the distance
+/// parameter plane (same barycentric coordinates there). With the line-of-sight bound it is
+/// the error, never the smaller distance to t: the reverse bound rests on it, as the distance
 /// between the two surfaces at one place is linear within each cell of their overlay, so it
 /// peaks at a cell corner (an original point, a crossing or a new vertex). The distance to t
-/// alone let a decimated surface 1.52 cm from the OS0-128 capture through. With the
-/// points-to-mesh bound only, `upper` within the bound stands in for the point-to-triangle
-/// distance (an upper bound of it, so no collapse the exact check refuses is accepted).
+/// alone let a decimated surface 1.52 cm from the OS0-128 capture through. Otherwise `upper`
+/// within the bound stands in for the point-to-triangle distance (an upper bound of it, so no
+/// collapse the exact check refuses is accepted).
 double CollapseError::errorAgainst(const Point& x, double range, const FanTriangle& t, double bound, double upper) const {
   auto distance = [&] {
     if (upper >= 0 && upper <= bound) return upper;
     return pointTriangleDistance(x, m_.mesh.vertices[t.corners[0]], m_.mesh.vertices[t.corners[1]], m_.mesh.vertices[t.corners[2]]);
   };
-  if (!o_.along_line_of_sight && !t.at_boundary) return distance();
-  // The ray through x meets the triangle's plane at range * (n . a) / (n . x) from the sensor.
-  const double n_dot_x = t.normal.dot(x);
-  if (std::abs(n_dot_x) < 1e-12 * t.normal_norm * range) return kInfinity;  // grazing
-  const double on_ray = range * std::abs(t.normal_dot_a - n_dot_x) / std::abs(n_dot_x);
+  const bool line_of_sight = o_.bound == DecimationBound::line_of_sight;
+  if (!line_of_sight && !t.at_boundary) return distance();
+  const double on_ray = onRay(x, range, t);
   if (on_ray > bound) return on_ray;
-  if (o_.along_line_of_sight && upper >= 0) return std::max(upper, on_ray);
+  if (line_of_sight && upper >= 0) return std::max(upper, on_ray);
   return std::max(distance(), on_ray);
+}
+
+/// The distance along the ray through x (at `range` from the sensor) to t's plane, which it
+/// meets at range * (n . a) / (n . x) from the sensor; infinity when the ray grazes it.
+double CollapseError::onRay(const Point& x, double range, const FanTriangle& t) const {
+  const double n_dot_x = t.normal.dot(x);
+  if (std::abs(n_dot_x) < 1e-12 * t.normal_norm * range) return kInfinity;
+  return range * std::abs(t.normal_dot_a - n_dot_x) / std::abs(n_dot_x);
+}
+
+/// The reverse error (DecimationBound::both) at original vertex p, where the new surface is
+/// at y: the cells of the overlay that p is a corner of are those of the original triangles
+/// around p, and y's distance to each bounds the new surface's from the original over that
+/// cell near p (the distance to one triangle is convex, so it peaks at a cell corner).
+double CollapseError::reverseAtVertex(int p, const Point& y, double bound) const {
+  double worst = 0;
+  const Point& a = m_.mesh.vertices[p];
+  walk_.forEachTriangleAt(p, [&](int next, int prev) {
+    if (worst <= bound) worst = std::max(worst, pointTriangleDistance(y, a, m_.mesh.vertices[next], m_.mesh.vertices[prev]));
+  });
+  return worst;
+}
+
+/// The same where a new edge crosses original edge p-q at y: the cells are those of the
+/// original triangles on p-q.
+double CollapseError::reverseOnEdge(int p, int q, const Point& y, double bound) const {
+  double worst = 0;
+  const Point &a = m_.mesh.vertices[p], &b = m_.mesh.vertices[q];
+  walk_.forEachTriangleOnEdge(p, q, [&](int r) {
+    if (worst <= bound) worst = std::max(worst, pointTriangleDistance(y, a, b, m_.mesh.vertices[r]));
+  });
+  return worst;
 }
 
 /// Error of point p against the fan triangle covering it in the parameter plane, given its
@@ -209,7 +250,10 @@ double CollapseError::pointError(int p, const std::vector<FanTriangle>& tris, do
     if (l0 >= -1e-9 && l1 >= -1e-9 && l2 >= -1e-9) {
       if (which) *which = static_cast<int>(i);
       const Point here = l0 * m_.mesh.vertices[t.corners[0]] + l1 * m_.mesh.vertices[t.corners[1]] + l2 * m_.mesh.vertices[t.corners[2]];
-      return errorAgainst(x, range, tris[i], bound, (here - x).norm());
+      const double upper = (here - x).norm();
+      const double e = errorAgainst(x, range, tris[i], bound, upper);  // forward (+ along the ray at the boundary)
+      if (o_.bound != DecimationBound::both || upper <= bound || e > bound) return e;
+      return std::max(e, reverseAtVertex(p, here, bound));
     }
   }
   for (std::size_t i = 0; i < tris.size(); ++i) {

@@ -5,10 +5,12 @@
 // collapse is accepted only if the new surface stays within the bound of the original one).
 //
 // Forward: each original point assigned to v's star against the new fan triangle covering it
-// in the (azimuth, elevation) plane. Reverse: the points where original edges cross the new
-// edges (between them both surfaces are linear, so the distance peaks at such a corner). Next
-// to the boundary, and everywhere with the bound both ways, errors are also measured along the
-// line of sight. The plan it fills is what the collapse then applies.
+// in the (azimuth, elevation) plane. Reverse: at the corners of the overlay of the new fan with
+// the original mesh (those points, and where original edges cross the new edges; between them
+// both surfaces are linear, so the distance peaks at such a corner), the new surface against
+// the original triangles there (DecimationBound::both) or along the line of sight
+// (line_of_sight). Next to the boundary errors are always also measured along the line of
+// sight. The plan it fills is what the collapse then applies.
 #pragma once
 
 #include <array>
@@ -84,6 +86,9 @@ class CollapseError {
   double crossingError(const std::vector<FanTriangle>& tris, int w, double az, double bound, MeasureScratch& s) const;
   double errorAgainst(const Point& x, double range, const FanTriangle& t, double bound = std::numeric_limits<double>::infinity(),
                       double upper = -1) const;
+  double onRay(const Point& x, double range, const FanTriangle& t) const;
+  double reverseAtVertex(int p, const Point& y, double bound) const;
+  double reverseOnEdge(int p, int q, const Point& y, double bound) const;
   double pointError(int p, const std::vector<FanTriangle>& tris, double az, int* which,
                     double bound = std::numeric_limits<double>::infinity()) const;
   Eigen::Vector2d param(int v, double az_ref) const { return walk_.param(v, az_ref); }

@@ -342,6 +342,23 @@ class Decimator {
 
 }  // namespace
 
+const char* decimationBoundName(DecimationBound bound) {
+  switch (bound) {
+    case DecimationBound::both: return "both";
+    case DecimationBound::line_of_sight: return "line-of-sight";
+    case DecimationBound::points: return "points";
+  }
+  return "?";
+}
+
+bool parseDecimationBound(const std::string& name, DecimationBound& out) {
+  for (DecimationBound b : {DecimationBound::both, DecimationBound::line_of_sight, DecimationBound::points}) {
+    if (name == decimationBoundName(b)) return out = b, true;
+  }
+  if (name == "line_of_sight") return out = DecimationBound::line_of_sight, true;
+  return false;
+}
+
 PolarMesh decimate(const PolarMesh& in, const DecimationOptions& o, DecimationStats* stats) {
   if (!(o.max_error_m > 0 && std::isfinite(o.max_error_m))) {
     throw InvalidArgument("decimation.max_error_m must be a finite number > 0, got " + std::to_string(o.max_error_m));

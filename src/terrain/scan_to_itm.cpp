@@ -36,7 +36,8 @@ ItmPipelineResult buildItmFromScan(const PolarScan& scan, const ItmPipelineOptio
   rep.reached_target = ds.reached_target;
   rep.max_error_bound_m = o.decimation.max_error_m;
   rep.max_error_m = ds.max_assigned_error_m;
-  rep.bound_both_ways = o.decimation.along_line_of_sight;
+  rep.bound = o.decimation.bound;
+  rep.bound_both_ways = o.decimation.bound != DecimationBound::points;
   return r;
 }
 

@@ -126,6 +126,22 @@ class SegmentWalk {
     return false;
   }
 
+  /// Calls f(next, prev) for each original triangle (v, next, prev) around vertex v.
+  template <class F>
+  void forEachTriangleAt(int v, F&& f) const {
+    for (int c = first_[v]; c < first_[v + 1]; ++c) f(around_[static_cast<std::size_t>(c)].next, around_[static_cast<std::size_t>(c)].prev);
+  }
+
+  /// Calls f(r) for the third vertex r of each original triangle on the edge p-q (one or two).
+  template <class F>
+  void forEachTriangleOnEdge(int p, int q, F&& f) const {
+    for (int c = first_[p]; c < first_[p + 1]; ++c) {
+      const VertexCorners::Corner& corner = around_[static_cast<std::size_t>(c)];
+      if (corner.next == q) f(corner.prev);
+      else if (corner.prev == q) f(corner.next);
+    }
+  }
+
   /// Vertex v in the parameter plane, its azimuth unwrapped to within pi of az_ref (which lies
   /// in [0, 2 pi), as every azimuth does).
   Eigen::Vector2d param(int v, double az_ref) const {

@@ -93,8 +93,11 @@ class RelationGraph {
   /// Dijkstra over the edges (each usable both ways: backwards as the inverse relation) from map
   /// `from` to map `to`. Empty when they are not linked. Deterministic for a given edge order.
   /// `relation_of` fetches the relations of edges set by key (needed only when there are any).
+  /// `prefetch`, when given, is called once with the keys of the chain's edges set by key before
+  /// `relation_of` is asked for any (a store then reads them in one ordered pass).
   std::optional<Chain> chain(long long from, long long to,
-                             const std::function<PoseWithCovariance(long long key)>& relation_of = {}) const;
+                             const std::function<PoseWithCovariance(long long key)>& relation_of = {},
+                             const std::function<void(std::vector<long long> keys)>& prefetch = {}) const;
   std::size_t edgeCount() const { return edges_.size(); }
 
  private:

@@ -43,6 +43,7 @@ struct ItmReport {
   /// own checks measured it: by construction <= max_error_bound_m.
   double max_error_m = 0;
   bool bound_both_ways = true;
+  DecimationBound bound = DecimationBound::both;  ///< in which sense (both: Euclidean)
   ItmPipelineTimings timings_ms;
 };
 
