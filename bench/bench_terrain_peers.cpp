@@ -212,11 +212,16 @@ int run(int argc, char** argv) {
   terrain::PolarMesh ours;
   terrain::DecimationOptions o;
   o.target_ratio = target;
-  report("ours (bound both ways)", medianMs(runs, [&] { ours = terrain::decimate(filtered, o); }), ours.mesh);
+  const double ours_default = medianMs(runs, [&] { ours = terrain::decimate(filtered, o); });
   double ours_1 = 0;
   onOneThread([&] { ours_1 = medianMs(runs, [&] { ours = terrain::decimate(filtered, o); }); });
   ours_dec_1 = ours_1;
-  report("ours (bound both ways), 1 thread", ours_1, ours.mesh);
+  report("ours (Euclidean bound both ways)", ours_default, ours.mesh);
+  report("ours (Euclidean both ways), 1 thread", ours_1, ours.mesh);
+  terrain::PolarMesh ours_sight;
+  terrain::DecimationOptions os = o;
+  os.bound = terrain::DecimationBound::line_of_sight;
+  report("ours (line-of-sight bound)", medianMs(runs, [&] { ours_sight = terrain::decimate(filtered, os); }), ours_sight.mesh);
   terrain::PolarMesh ours_points;
   terrain::DecimationOptions op = o;
   op.bound = terrain::DecimationBound::points;
@@ -269,6 +274,12 @@ int run(int argc, char** argv) {
            d.decimate_to_faces(0, target_tris);
            om_out = fromOpenMesh(om);
          }), om_out);
+  if (!ours_only) {
+    const double vtk = dec["vtkDecimatePro"]["ms"].get<double>();
+    std::printf("goals: triangles both ways / OpenMesh's one way %.2fx (goal <= 1.5x); vtkDecimatePro / ours %.1fx at the default, "
+                "%.1fx at 1 thread (goal >= 3x)\n",
+                double(ours.mesh.triangles.size()) / double(std::max<std::size_t>(1, om_out.triangles.size())), vtk / ours_default, vtk / ours_1);
+  }
   out["decimation"] = dec;
   // The whole pipeline as `itmnav mesh` and the missions run it: triangulation, filters,
   // decimation to the target under the bound both ways, and the Itm the planner reads.
@@ -279,7 +290,9 @@ int run(int argc, char** argv) {
     const auto r = terrain::buildItmFromScan(scan, pipeline);
     itm_cells = terrain::buildItm(r.decimated.mesh).cellCount();
   });
-  std::printf("\nscan -> ITM (triangulate, filter, decimate, Itm): %.1f ms median, %zu cells (goal: under 500 ms)\n", scan_to_itm, itm_cells);
+  std::printf("\nscan -> ITM (triangulate, filter, decimate, Itm): %.1f ms median, %zu cells (goals: <= 100 ms for a sick360 scan, "
+              "<= 1,500 ms for a million-point scan)\n",
+              scan_to_itm, itm_cells);
   out["scan_to_itm_ms"] = scan_to_itm;
   if (!json_path.empty()) std::ofstream(json_path) << out.dump(2) << "\n";
   return 0;

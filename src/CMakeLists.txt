@@ -84,11 +84,11 @@ itmnav_module(atlas
   PUBLIC itmnav::core
   PRIVATE SQLite::SQLite3)
 
-# Scan matching: point-to-plane ICP over a nanoflann kd-tree.
+# Scan matching: point-to-plane ICP over a nanoflann kd-tree, point-to-triangle through Embree (spatial).
 itmnav_module(registration
   SOURCES registration/icp.cpp
   PUBLIC itmnav::core
-  PRIVATE TBB::tbb)
+  PRIVATE itmnav::spatial TBB::tbb)
 
 itmnav_module(navigation
   SOURCES navigation/path_follower.cpp navigation/segmentation.cpp navigation/map_store.cpp navigation/scan_localizer.cpp

@@ -50,6 +50,47 @@ TEST(Icp, RecoversAKnownMotionOnRollingGroundAndIsDeterministic) {
   EXPECT_TRUE((again.covariance.array() == r.covariance.array()).all());
 }
 
+TEST(Icp, PointToTriangleMatchesACoarseItmExactlyWhereItsVertexNormalsCannot) {
+  // A coarse ITM of rolling ground (1 m cells, 200 triangles), and a dense cloud lying on its
+  // triangles, seen from elsewhere: point to triangle finds the motion to round-off; the
+  // vertices' tangent planes, which the points between them do not lie on, miss it.
+  const auto z = [](double x, double y) { return 0.4 * std::sin(x) + 0.3 * std::cos(1.3 * y) + 0.05 * x * y; };
+  TriangleMesh itm;
+  const int n = 10;
+  for (int j = 0; j <= n; ++j)
+    for (int i = 0; i <= n; ++i) itm.vertices.emplace_back(i - 5.0, j - 5.0, z(i - 5.0, j - 5.0));
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i) {
+      const int a = j * (n + 1) + i;
+      itm.triangles.push_back({a, a + 1, a + n + 2});
+      itm.triangles.push_back({a, a + n + 2, a + n + 1});
+    }
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(0, 1);
+  std::vector<Point> on_mesh;
+  for (int k = 0; k < 20000; ++k) {
+    const Triangle& t = itm.triangles[static_cast<std::size_t>(k) % itm.triangles.size()];
+    double a = u(rng), b = u(rng);
+    if (a + b > 1) a = 1 - a, b = 1 - b;
+    on_mesh.push_back(itm.vertices[t[0]] + a * (itm.vertices[t[1]] - itm.vertices[t[0]]) + b * (itm.vertices[t[2]] - itm.vertices[t[0]]));
+  }
+  const Pose truth = makePose(Point(0.2, -0.15, 0.04), 3 * kDegree, 1 * kDegree);
+  const std::vector<Point> source = moved(on_mesh, truth.inverse());
+  const IcpResult r = pointToTriangleIcp(source, itm, Pose::Identity());
+  EXPECT_TRUE(r.converged);
+  EXPECT_FALSE(r.degenerate) << r.condition_number;
+  const double error = (r.transform.translation() - truth.translation()).norm();
+  EXPECT_LT(error, 1e-6);
+  EXPECT_LT(Eigen::AngleAxisd(r.transform.linear().transpose() * truth.linear()).angle(), 1e-6);
+  EXPECT_GT(r.fitness, 0.99);
+  EXPECT_LT(r.inlier_rmse_m, 1e-6);
+  const IcpResult again = pointToTriangleIcp(source, itm, Pose::Identity());
+  EXPECT_TRUE((again.transform.matrix().array() == r.transform.matrix().array()).all());  // deterministic
+  const IcpResult vertices = pointToPlaneIcp(source, meshCloud(itm), Pose::Identity());
+  EXPECT_GT((vertices.transform.translation() - truth.translation()).norm(), 100 * std::max(error, 1e-9));
+  EXPECT_GT(vertices.inlier_rmse_m, 1e-3);
+}
+
 TEST(Icp, APlaneIsDegenerateInTheThreeDirectionsItLeavesFree) {
   const auto plane = surface([](double, double) { return 0.0; });
   const OrientedCloud target = withNormals(plane, Point(0, 0, 5));
@@ -114,6 +155,19 @@ TEST(RegisterCli, TwoScansOfAMarsWorldThreeMetresApart) {
     EXPECT_TRUE(j.contains(field)) << field;
   EXPECT_FALSE(j["degenerate"].get<bool>());
   EXPECT_GT(j["fitness"].get<double>(), 0.5);
+  // Onto a's ITM as `itmnav mesh` writes it (faces, and each vertex's azimuth, elevation and
+  // range): an ITM, matched point to triangle, as close to the truth.
+  ASSERT_EQ(test::runCli("mesh " + dir.file("a.pscan") + " --out " + dir.file("a_itm.ply"), &out), 0) << out;
+  ASSERT_EQ(test::runCli("register " + dir.file("b.pscan") + " " + dir.file("a_itm.ply") + " --init 3.3,0.7,0,0,0,14 --out " + dir.file("ti.json"), &out), 0)
+      << out;
+  const auto ji = nlohmann::json::parse(test::readText(dir.file("ti.json")));
+  EXPECT_EQ(ji["target_kind"], "itm");
+  EXPECT_EQ(ji["target_model"], "triangles (point to triangle)");
+  Pose onto_itm = Pose::Identity();
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 4; ++c) onto_itm.matrix()(r, c) = ji["transform"][r][c].get<double>();
+  EXPECT_LT((onto_itm.translation() - truth.translation()).norm(), 0.02) << out;
+  EXPECT_LT(Eigen::AngleAxisd(onto_itm.linear().transpose() * truth.linear()).angle(), 0.1 * kDegree) << out;
 }
 
 }  // namespace

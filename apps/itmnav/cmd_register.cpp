@@ -1,6 +1,7 @@
 // itmnav register SOURCE TARGET [--init x,y,z,roll,pitch,yaw] [--max-distance M] --out T.json:
 // point-to-plane ICP of SOURCE's points onto TARGET (paper §8 Kd-ICP). Each is a scan (in its
-// sensor's frame), a point cloud (PLY x, y, z) or an ITM (PLY with faces: its vertex normals).
+// sensor's frame), a point cloud (PLY x, y, z) or an ITM (PLY with faces: point to triangle, or
+// its vertices and their normals with --itm-surface vertices).
 #include <fmt/core.h>
 #include <tbb/info.h>
 
@@ -21,7 +22,7 @@ namespace {
 
 struct Cloud {
   std::vector<Point> points;
-  std::optional<registration::OrientedCloud> mesh;  ///< an ITM: its own normals
+  std::optional<TriangleMesh> mesh;  ///< an ITM
   std::string kind;
 };
 
@@ -31,12 +32,14 @@ Cloud readCloud(const std::string& file) {
   for (auto& ch : ext) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
   if (ext == ".ply") {
     TriangleMesh m = io::readPly(file);
-    if (m.vertex_attributes.count("azimuth") || m.vertex_attributes.count("azimuth_rad")) {
-      // a scan stored as PLY: read as a scan below
+    // Faces make an ITM, even one that keeps each vertex's azimuth, elevation and range (as
+    // `itmnav mesh` writes them); points with those and no faces are a scan, read below.
+    if (m.triangles.empty() && (m.vertex_attributes.count("azimuth") || m.vertex_attributes.count("azimuth_rad"))) {
+      // a scan stored as PLY
     } else {
       c.points = m.vertices;
       c.kind = m.triangles.empty() ? "cloud" : "itm";
-      if (!m.triangles.empty()) c.mesh = registration::meshCloud(m);
+      if (!m.triangles.empty()) c.mesh = std::move(m);
       if (c.points.empty()) throw FileError(file, "no points to register");
       return c;
     }
@@ -66,6 +69,7 @@ void addRegisterCommand(CLI::App& app, const GlobalOptions&) {
     std::string source, target, init, out;
     double max_distance = 0.5, voxel = 0.1, max_condition = 1e3;
     int max_iterations = 30, neighbours = 12;
+    std::string itm_surface = "triangles";
   };
   auto a = std::make_shared<Args>();
   auto* cmd = app.add_subcommand("register", "Point-to-plane ICP: where SOURCE's frame lies in TARGET's, with a covariance and a degeneracy check");
@@ -77,6 +81,10 @@ void addRegisterCommand(CLI::App& app, const GlobalOptions&) {
   cmd->add_option("--voxel", a->voxel, "Source thinned to one point per voxel of this size (m, default 0.1; 0 keeps all)")->check(finiteIn(0, 100));
   cmd->add_option("--neighbours", a->neighbours, "Points per normal estimate on a point target (default 12)")->check(wholeIn(3, 200));
   cmd->add_option("--max-condition", a->max_condition, "Degenerate above this condition number of the Hessian (default 1000)")->check(finiteIn(1, 1e15));
+  cmd->add_option("--itm-surface", a->itm_surface,
+                  "An ITM target as: triangles (default: each point to its closest point on the mesh, along that triangle's "
+                  "normal) or vertices (its vertices with their normals, point to plane)")
+      ->check(CLI::IsMember({"triangles", "vertices"}));
   cmd->add_option("--out", a->out, "T.json")->required();
   cmd->callback([a] {
     refuseOverwritingInputs({{"--out", a->out}}, {a->source, a->target});
@@ -85,14 +93,22 @@ void addRegisterCommand(CLI::App& app, const GlobalOptions&) {
     const auto t0 = std::chrono::steady_clock::now();
     const Cloud source = readCloud(a->source);
     Cloud target = readCloud(a->target);
-    const registration::OrientedCloud oriented =
-        target.mesh ? *target.mesh : registration::withNormals(std::move(target.points), Point::Zero(), a->neighbours);
     registration::IcpOptions o;
     o.max_distance_m = a->max_distance;
     o.max_iterations = a->max_iterations;
     o.max_condition = a->max_condition;
     const std::vector<Point> thinned = registration::voxelDownsample(source.points, a->voxel);
-    const registration::IcpResult r = registration::pointToPlaneIcp(thinned, oriented, init, o);
+    const bool triangles = target.mesh && a->itm_surface == "triangles";
+    registration::IcpResult r;
+    std::size_t target_points = target.points.size();
+    if (triangles) {
+      r = registration::pointToTriangleIcp(thinned, *target.mesh, init, o);
+    } else {
+      const registration::OrientedCloud oriented =
+          target.mesh ? registration::meshCloud(*target.mesh) : registration::withNormals(std::move(target.points), Point::Zero(), a->neighbours);
+      target_points = oriented.points.size();
+      r = registration::pointToPlaneIcp(thinned, oriented, init, o);
+    }
     const double time_ms = elapsedMs(t0);
     nlohmann::json dirs = nlohmann::json::array();
     for (const auto& d : r.degenerate_directions) dirs.push_back({d(0), d(1), d(2), d(3), d(4), d(5)});
@@ -113,7 +129,10 @@ void addRegisterCommand(CLI::App& app, const GlobalOptions&) {
                               {"correspondences", r.correspondences},
                               {"source_points", source.points.size()},
                               {"source_points_used", thinned.size()},
-                              {"target_points", oriented.points.size()},
+                              {"target_points", target_points},
+                              {"target_triangles", target.mesh ? target.mesh->triangles.size() : 0},
+                              {"target_model", triangles ? "triangles (point to triangle)" : target.mesh ? "ITM vertices with their normals (point to plane)"
+                                                                                                         : "points with PCA normals (point to plane)"},
                               {"degenerate", r.degenerate},
                               {"degenerate_directions", dirs},
                               {"min_eigenvalue", r.min_eigenvalue},

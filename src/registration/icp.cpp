@@ -11,9 +11,11 @@
 #include <limits>
 #include <map>
 #include <memory>
+#include <functional>
 #include <tuple>
 
 #include "itmnav/core/errors.h"
+#include "itmnav/spatial/mesh_distance.h"
 
 namespace itmnav::registration {
 
@@ -119,17 +121,85 @@ std::vector<Point> voxelDownsample(const std::vector<Point>& points, double size
   return out;
 }
 
+namespace {
+
+/// A target's answer for one source point (in the target's frame): the point it is matched to
+/// and the unit normal of the plane there; false when none within `gate`.
+struct Correspondence {
+  Point point;
+  Vector normal;
+  double distance;
+};
+using Correspond = std::function<bool(const Point& p, double gate, Correspondence& out)>;
+
+IcpResult runIcp(const std::vector<Point>& source, const Correspond& correspond, const Pose& initial, const IcpOptions& o);
+
+}  // namespace
+
 IcpResult pointToPlaneIcp(const std::vector<Point>& source, const OrientedCloud& target, const Pose& initial, const IcpOptions& o) {
   if (target.points.size() != target.normals.size()) throw InvalidArgument("icp: the target needs one normal per point");
-  if (!(o.max_distance_m > 0) || !(o.min_gate_m > 0) || o.max_iterations < 1) throw InvalidArgument("icp: bad options");
-  IcpResult r;
-  r.transform = initial;
-  if (source.size() < 6 || target.points.size() < 6) {
+  if (target.points.size() < 6) {
+    IcpResult r;
+    r.transform = initial;
     r.degenerate = true;
     return r;
   }
   const CloudAdaptor cloud{target.points};
   const auto tree = buildTree(cloud);
+  return runIcp(
+      source,
+      [&](const Point& p, double gate, Correspondence& c) {
+        unsigned j = 0;
+        double d2 = 0;
+        if (tree->knnSearch(p.data(), 1, &j, &d2) != 1 || d2 > gate * gate) return false;
+        if (target.normals[j].squaredNorm() < 0.5) return false;
+        c = {target.points[j], target.normals[j], std::sqrt(d2)};
+        return true;
+      },
+      initial, o);
+}
+
+IcpResult pointToTriangleIcp(const std::vector<Point>& source, const TriangleMesh& target, const Pose& initial, const IcpOptions& o) {
+  if (target.triangles.size() < 2) {
+    IcpResult r;
+    r.transform = initial;
+    r.degenerate = true;
+    return r;
+  }
+  std::vector<Vector> normals(target.triangles.size());
+  for (std::size_t f = 0; f < normals.size(); ++f) {
+    const Triangle& t = target.triangles[f];
+    const Vector n = (target.vertices[t[1]] - target.vertices[t[0]]).cross(target.vertices[t[2]] - target.vertices[t[0]]);
+    normals[f] = n.norm() > 0 ? Vector(n.normalized()) : Vector::Zero();
+  }
+  // Coarse, then fine: closest points on the triangles slide along gently rolling ground more
+  // slowly than nearest vertices do (from 0.4 m and 4 degrees off, MET seed 1: 51 iterations
+  // against 15), so the vertices and their normals bring it close first.
+  const IcpResult coarse = pointToPlaneIcp(source, meshCloud(target), initial, o);
+  const spatial::MeshDistance mesh(target);
+  IcpResult fine = runIcp(
+      source,
+      [&](const Point& p, double gate, Correspondence& c) {
+        const spatial::MeshDistance::Closest q = mesh.closest(p, gate);
+        if (q.triangle < 0 || normals[static_cast<std::size_t>(q.triangle)].squaredNorm() < 0.5) return false;
+        c = {q.point, normals[static_cast<std::size_t>(q.triangle)], q.distance};
+        return true;
+      },
+      coarse.transform, o);
+  fine.iterations += coarse.iterations;
+  return fine;
+}
+
+namespace {
+
+IcpResult runIcp(const std::vector<Point>& source, const Correspond& correspond, const Pose& initial, const IcpOptions& o) {
+  if (!(o.max_distance_m > 0) || !(o.min_gate_m > 0) || o.max_iterations < 1) throw InvalidArgument("icp: bad options");
+  IcpResult r;
+  r.transform = initial;
+  if (source.size() < 6) {
+    r.degenerate = true;
+    return r;
+  }
   // The source's radius about its centroid: rotation in the Hessian scaled by it is in metres.
   Point centroid = Point::Zero();
   for (const Point& p : source) centroid += p;
@@ -146,15 +216,12 @@ IcpResult pointToPlaneIcp(const std::vector<Point>& source, const OrientedCloud&
         Match& m = matches[i];
         m.valid = false;
         const Point p = t * source[i];
-        unsigned j = 0;
-        double d2 = 0;
-        if (tree->knnSearch(p.data(), 1, &j, &d2) != 1 || d2 > gate * gate) continue;
-        const Vector& n = target.normals[j];
-        if (n.squaredNorm() < 0.5) continue;
+        Correspondence c;
+        if (!correspond(p, gate, c)) continue;
         m.valid = true;
-        m.distance = std::sqrt(d2);
-        m.residual = n.dot(p - target.points[j]);
-        m.jacobian << n, p.cross(n);
+        m.distance = c.distance;
+        m.residual = c.normal.dot(p - c.point);
+        m.jacobian << c.normal, p.cross(c.normal);
       }
     });
   };
@@ -242,5 +309,7 @@ IcpResult pointToPlaneIcp(const std::vector<Point>& source, const OrientedCloud&
   r.covariance = 0.5 * (r.covariance + r.covariance.transpose());
   return r;
 }
+
+}  // namespace
 
 }  // namespace itmnav::registration

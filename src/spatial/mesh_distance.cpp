@@ -24,6 +24,7 @@ struct QueryState {
   const TriangleMesh* mesh;
   Point p;
   double best;
+  int triangle = -1;
 };
 
 bool closestTriangle(RTCPointQueryFunctionArguments* args) {
@@ -32,6 +33,7 @@ bool closestTriangle(RTCPointQueryFunctionArguments* args) {
   const double d = pointTriangleDistance(st->p, st->mesh->vertices[t[0]], st->mesh->vertices[t[1]], st->mesh->vertices[t[2]]);
   if (d < st->best) {
     st->best = d;
+    st->triangle = static_cast<int>(args->primID);
     args->query->radius = static_cast<float>(d) * 1.0001f + 1e-6f;  // float BVH: never cut the true one
     return true;
   }
@@ -43,7 +45,9 @@ bool closestTriangle(RTCPointQueryFunctionArguments* args) {
 MeshDistance::MeshDistance(const TriangleMesh& mesh) : impl_(std::make_unique<Impl>(mesh)) {}
 MeshDistance::~MeshDistance() = default;
 
-double MeshDistance::distance(const Point& p, double max_radius) const {
+double MeshDistance::distance(const Point& p, double max_radius) const { return closest(p, max_radius).distance; }
+
+MeshDistance::Closest MeshDistance::closest(const Point& p, double max_radius) const {
   RTCPointQuery q;
   q.x = static_cast<float>(p.x());
   q.y = static_cast<float>(p.y());
@@ -54,7 +58,13 @@ double MeshDistance::distance(const Point& p, double max_radius) const {
   rtcInitPointQueryContext(&context);
   QueryState st{&impl_->mesh, p, std::numeric_limits<double>::infinity()};
   rtcPointQuery(impl_->embree.scene(), &q, &context, closestTriangle, &st);
-  return st.best;
+  Closest out;
+  if (st.triangle < 0 || !(st.best <= max_radius)) return out;
+  const Triangle& t = impl_->mesh.triangles[static_cast<std::size_t>(st.triangle)];
+  out.point = closestPointOnTriangle(p, impl_->mesh.vertices[t[0]], impl_->mesh.vertices[t[1]], impl_->mesh.vertices[t[2]]);
+  out.triangle = st.triangle;
+  out.distance = st.best;
+  return out;
 }
 
 namespace {

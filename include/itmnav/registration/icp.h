@@ -1,5 +1,5 @@
 // Scan matching (paper §8, Kd-ICP): point-to-plane ICP of a source cloud onto a target cloud
-// with normals, over a nanoflann kd-tree, with a robust (Huber) kernel and a correspondence gate
+// with normals, over a nanoflann kd-tree (or onto a triangle mesh, point to triangle), with a robust (Huber) kernel and a correspondence gate
 // that follows the residuals. Reports what a caller needs to trust or reject the answer: the
 // transform, a covariance, fitness, inlier RMSE, and whether the geometry constrains all six
 // degrees of freedom (degeneracy: a plane or a corridor is flagged in the directions it leaves
@@ -62,5 +62,13 @@ struct IcpResult {
 /// frame -> target frame). Deterministic for a given input.
 IcpResult pointToPlaneIcp(const std::vector<Point>& source, const OrientedCloud& target, const Pose& initial = Pose::Identity(),
                           const IcpOptions& options = {});
+
+/// The same against a triangle mesh (an ITM) as the surface it is: each source point is matched
+/// to its closest point on the mesh (Embree point queries) and the residual is taken along that
+/// triangle's normal. Exact for the mesh's surface, where the vertices' normals of a coarse
+/// decimated ITM are not: between its vertices the surface is its triangles. The vertices and
+/// their normals (pointToPlaneIcp on meshCloud) bring it close first; `iterations` counts both.
+IcpResult pointToTriangleIcp(const std::vector<Point>& source, const TriangleMesh& target, const Pose& initial = Pose::Identity(),
+                             const IcpOptions& options = {});
 
 }  // namespace itmnav::registration

@@ -1,6 +1,7 @@
 // Exact point-to-mesh distances (Embree BVH point queries), used to measure error bounds.
 #pragma once
 
+#include <limits>
 #include <memory>
 
 #include "itmnav/core/types.h"
@@ -16,6 +17,13 @@ class MeshDistance {
   /// Distance from p to the nearest point of the mesh, searched within `max_radius`
   /// (returns infinity when nothing is that close).
   double distance(const Point& p, double max_radius = std::numeric_limits<double>::infinity()) const;
+  struct Closest {
+    Point point = Point::Zero();
+    int triangle = -1;  ///< -1: nothing within the radius
+    double distance = std::numeric_limits<double>::infinity();
+  };
+  /// The nearest point of the mesh to p within `max_radius`, and its triangle.
+  Closest closest(const Point& p, double max_radius = std::numeric_limits<double>::infinity()) const;
 
  private:
   struct Impl;
