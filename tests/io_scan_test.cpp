@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "itmnav/core/errors.h"
@@ -109,6 +110,44 @@ TEST(ScanIo, MalformedNumberNamesLineAndField) {
   const ParseError e = expectParseError(dir.file("m.csv"));
   EXPECT_EQ(e.where().line, 4);
   EXPECT_EQ(e.field(), "range_m");
+  EXPECT_EQ(e.found(), "3.x");
+}
+
+TEST(ScanIo, ALargeCsvReadInStretchesIsTheWholeFileInOrderAndNamesTheFirstBadLine) {
+  // Over a megabyte, so the rows are parsed in stretches on several threads: every row in
+  // order, comments and blank lines between them skipped, and of two bad rows the first named,
+  // by its line in the whole file.
+  TempDir dir;
+  std::string text = std::string("# itmnav-scan 1\n") + kHeader;
+  std::vector<std::string> rows;
+  for (int i = 0; i < 60000; ++i) {
+    rows.push_back(std::to_string(0.0001 * i) + "," + std::to_string(-0.3 + 1e-6 * i) + "," + std::to_string(2.0 + 0.001 * (i % 977)) +
+                   ",0.5,-1,-1\n");
+    if (i % 20011 == 7) rows.push_back("# a comment between rows\n\n");
+  }
+  std::string all = text;
+  for (const auto& r : rows) all += r;
+  ASSERT_GT(all.size(), std::size_t{2} << 20);
+  test::writeText(dir.file("big.csv"), all);
+  const PolarScan scan = io::readScan(dir.file("big.csv"));
+  ASSERT_EQ(scan.samples.size(), 60000u);
+  for (int i = 0; i < 60000; i += 997) {
+    EXPECT_NEAR(scan.samples[static_cast<std::size_t>(i)].azimuth, 0.0001 * i, 1e-6) << i;
+    EXPECT_NEAR(scan.samples[static_cast<std::size_t>(i)].range, 2.0 + 0.001 * (i % 977), 1e-6) << i;
+  }
+  // Two bad rows, at three quarters and at one half of the file: the earlier is the error.
+  const std::size_t late = 3 * rows.size() / 4, early = rows.size() / 2;
+  rows[late] = "0.1,-0.2,bad,0,-1,-1\n";
+  rows[early] = "0.1,-0.2,3.x,0,-1,-1\n";
+  std::string broken = text;
+  std::int64_t early_line = 0;
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    broken += rows[i];
+    if (i + 1 == early) early_line = std::count(broken.begin(), broken.end(), '\n') + 1;
+  }
+  test::writeText(dir.file("broken.csv"), broken);
+  const ParseError e = expectParseError(dir.file("broken.csv"));
+  EXPECT_EQ(e.where().line, early_line);
   EXPECT_EQ(e.found(), "3.x");
 }
 

@@ -1,5 +1,6 @@
 // CSV scan readers (itmnav, Ouster, Velodyne layouts) and the itmnav CSV writer.
 #include <algorithm>
+#include <exception>
 #include <cmath>
 #include <map>
 #include <sstream>
@@ -10,6 +11,8 @@
 #include "itmnav/io/scan_io.h"
 #include "itmnav/io/text_parsing.h"
 #include "scan_format.h"
+
+#include <tbb/parallel_for.h>
 
 namespace itmnav::io {
 namespace detail {
@@ -143,38 +146,25 @@ std::string csvScanKind(const std::string& text) {
   return layoutName(c.layout);
 }
 
-PolarScan readScanCsvText(const std::string& path, const std::string& text) {
-  PolarScan scan;
-  LineReader lines(path, text);
-  std::string_view line;
-  Columns c;
-  bool have_header = false;
+namespace {
+
+/// The data rows of one stretch of the file (whole lines, the first numbered `first_line`),
+/// parsed into `samples`; the first bad row throws.
+struct RowChunk {
+  std::vector<PolarSample> samples;
   std::int32_t max_row = -1, max_col = -1;
-  std::vector<int> velodyne_lasers;  // laser id per sample, mapped to rows at the end
+  int lasers = 0;  ///< Velodyne: one more than the largest laser id
+};
+
+void parseRows(const std::string& path, std::string_view text, std::int64_t first_line, const Columns& c, RowChunk& out) {
+  LineReader lines(path, text, first_line - 1);
+  std::string_view line;
   std::vector<std::string_view> fields;
-  // One sample per line at most: reserved once (growing by doubling touched twice the memory).
-  scan.samples.reserve(static_cast<std::size_t>(std::count(text.begin(), text.end(), '\n')) + 1);
+  out.samples.reserve(static_cast<std::size_t>(std::count(text.begin(), text.end(), '\n')) + 1);
   while (lines.next(line)) {
     line = trim(line);
-    if (line.empty()) continue;
-    if (line.front() == '#') {
-      if (!have_header) readComment(line, scan, lines);
-      continue;
-    }
+    if (line.empty() || line.front() == '#') continue;
     splitFields(line, ',', fields);
-    if (!have_header) {
-      if (!identify(fields, c)) {
-        throw ParseError(lines.location(), "header",
-                         std::string("a scan CSV header such as '") + kItmnavHeader +
-                             "' (Ouster: row,col,azimuth_deg,elevation_deg,range_m; Velodyne: packet,block,firing_seq,laser_id,"
-                             "elevation_deg,azimuth_deg,range_m)",
-                         std::string(line.substr(0, 80)));
-      }
-      have_header = true;
-      if (c.layout == Layout::Ouster && scan.sensor.empty()) scan.sensor = "ouster";
-      if (c.layout == Layout::Velodyne && scan.sensor.empty()) scan.sensor = "velodyne";
-      continue;
-    }
     if (fields.size() != c.count) {
       throw ParseError(lines.location(), "columns", std::to_string(c.count) + " comma-separated fields",
                        std::to_string(fields.size()) + " fields");
@@ -214,7 +204,7 @@ PolarScan readScanCsvText(const std::string& path, const std::string& text) {
       s.col = static_cast<std::int32_t>(column);
       const int laser = static_cast<int>(parseInt(fields[c.laser], at, "laser_id"));
       if (laser < 0 || laser > 255) throw ParseError(at.location(), "laser_id", "an id in [0, 255]", std::string(fields[c.laser]));
-      if (static_cast<int>(velodyne_lasers.size()) <= laser) velodyne_lasers.resize(laser + 1, 0);
+      out.lasers = std::max(out.lasers, laser + 1);
       if (range > 0) s.row = laser;  // remapped below
     } else if (c.row >= 0 && c.col >= 0) {
       const auto row = parseInt(fields[c.row], at, "row"), col = parseInt(fields[c.col], at, "col");
@@ -223,13 +213,86 @@ PolarScan readScanCsvText(const std::string& path, const std::string& text) {
       s.row = static_cast<std::int32_t>(row);
       s.col = static_cast<std::int32_t>(col);
     }
-    max_row = std::max(max_row, s.row);
-    max_col = std::max(max_col, s.col);
+    out.max_row = std::max(out.max_row, s.row);
+    out.max_col = std::max(out.max_col, s.col);
     if (range == 0) continue;  // no-return
-    scan.samples.push_back(s);
+    out.samples.push_back(s);
+  }
+}
+
+/// Files this large are parsed in stretches on several threads (smaller ones gain nothing).
+constexpr std::size_t kParallelBytes = 1 << 20;
+
+}  // namespace
+
+PolarScan readScanCsvText(const std::string& path, const std::string& text) {
+  PolarScan scan;
+  LineReader lines(path, text);
+  std::string_view line;
+  Columns c;
+  bool have_header = false;
+  // The comments and the header, in order; then the rows.
+  while (!have_header && lines.next(line)) {
+    line = trim(line);
+    if (line.empty()) continue;
+    if (line.front() == '#') {
+      readComment(line, scan, lines);
+      continue;
+    }
+    if (!identify(splitFields(line, ','), c)) {
+      throw ParseError(lines.location(), "header",
+                       std::string("a scan CSV header such as '") + kItmnavHeader +
+                           "' (Ouster: row,col,azimuth_deg,elevation_deg,range_m; Velodyne: packet,block,firing_seq,laser_id,"
+                           "elevation_deg,azimuth_deg,range_m)",
+                       std::string(line.substr(0, 80)));
+    }
+    have_header = true;
+    if (c.layout == Layout::Ouster && scan.sensor.empty()) scan.sensor = "ouster";
+    if (c.layout == Layout::Velodyne && scan.sensor.empty()) scan.sensor = "velodyne";
   }
   if (!have_header) {
     throw ParseError(lines.location(), "header", std::string("a CSV header line such as '") + kItmnavHeader + "'", "no header");
+  }
+  // The rows in stretches of whole lines, each numbered from its first line, parsed in
+  // parallel and joined in order; of the stretches that fail, the first one's error is the
+  // file's first.
+  const std::string_view rows = std::string_view(text).substr(std::min(lines.offset(), text.size()));
+  const std::size_t parts = rows.size() < kParallelBytes ? 1 : std::min<std::size_t>(16, rows.size() / (kParallelBytes / 2));
+  std::vector<std::string_view> stretch;
+  std::vector<std::int64_t> first_line;
+  std::int64_t line_no = lines.lineNumber() + 1;
+  for (std::size_t begin = 0; begin < rows.size();) {
+    std::size_t end = stretch.size() + 1 == parts ? rows.size() : std::min(rows.size(), begin + rows.size() / parts);
+    if (end < rows.size()) {
+      const std::size_t newline = rows.find('\n', end);
+      end = newline == std::string_view::npos ? rows.size() : newline + 1;
+    }
+    stretch.push_back(rows.substr(begin, end - begin));
+    first_line.push_back(line_no);
+    line_no += std::count(rows.begin() + static_cast<std::ptrdiff_t>(begin), rows.begin() + static_cast<std::ptrdiff_t>(end), '\n');
+    begin = end;
+  }
+  std::vector<RowChunk> chunks(stretch.size());
+  std::vector<std::exception_ptr> failed(stretch.size());
+  tbb::parallel_for(std::size_t{0}, stretch.size(), [&](std::size_t i) {
+    try {
+      parseRows(path, stretch[i], first_line[i], c, chunks[i]);
+    } catch (...) {
+      failed[i] = std::current_exception();
+    }
+  });
+  for (const auto& e : failed)
+    if (e) std::rethrow_exception(e);
+  std::int32_t max_row = -1, max_col = -1;
+  int lasers = 0;
+  std::size_t total = 0;
+  for (const RowChunk& k : chunks) total += k.samples.size();
+  scan.samples.reserve(total);
+  for (RowChunk& k : chunks) {
+    scan.samples.insert(scan.samples.end(), k.samples.begin(), k.samples.end());
+    max_row = std::max(max_row, k.max_row);
+    max_col = std::max(max_col, k.max_col);
+    lasers = std::max(lasers, k.lasers);
   }
   if (c.layout == Layout::Velodyne) {
     // Rows: lasers ordered by elevation, top beam first (as Ouster's row 0).
@@ -241,7 +304,7 @@ PolarScan readScanCsvText(const std::string& path, const std::string& text) {
     std::map<int, int> row_of;
     for (std::size_t r = 0; r < order.size(); ++r) row_of[order[r].second] = static_cast<int>(r);
     for (auto& s : scan.samples) s.row = row_of[s.row];
-    scan.rows = static_cast<std::int32_t>(velodyne_lasers.size());
+    scan.rows = static_cast<std::int32_t>(lasers);
     scan.cols = max_col + 1;
   } else if (!scan.organized() && max_row >= 0 && max_col >= 0) {
     scan.rows = max_row + 1;

@@ -23,6 +23,10 @@ class LineReader {
   LineReader(std::string path, std::string_view text) : path_(std::move(path)), text_(text) {
     if (text_.substr(0, 3) == "\xEF\xBB\xBF") pos_ = 3;
   }
+  /// A stretch of a file from the start of a line (no byte-order mark there), the line before
+  /// it numbered `lines_before`.
+  LineReader(std::string path, std::string_view text, std::int64_t lines_before)
+      : path_(std::move(path)), text_(text), line_(lines_before) {}
   /// Next line without its terminator ("\n" or "\r\n"); false at the end.
   bool next(std::string_view& line);
   std::int64_t lineNumber() const { return line_; }
