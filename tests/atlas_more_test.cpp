@@ -51,6 +51,32 @@ TEST(AtlasPolicy, PreferredSourcesAloneThenNewestOrFused) {
   EXPECT_EQ(RelationPolicy{}.name(), "fuse");
 }
 
+TEST(AtlasPolicy, AReaderSeesWhatAnotherConnectionWroteAfterItsLastChain) {
+  // Each chain reads from one snapshot, which ends with it: a reader kept open sees relations
+  // and maps another connection commits afterwards, under every policy.
+  test::TempDir dir;
+  Atlas writer = Atlas::create(dir.file("a.db"));
+  const long long a = writer.addMap(box(0, 0)), b = writer.addMap(box(5, 0)), c = writer.addMap(box(10, 0));
+  writer.addRelation(makeRelation(a, b, relation(1, 0.1), "odometry", 10));
+  const Atlas reader = Atlas::open(dir.file("a.db"), true);
+  RelationPolicy newest;
+  newest.newest = true;
+  for (const RelationPolicy& policy : {RelationPolicy{}, newest}) {
+    ASSERT_TRUE(reader.chain(a, b, policy)) << policy.name();
+    EXPECT_FALSE(reader.chain(a, c, policy)) << policy.name();
+  }
+  writer.addRelation(makeRelation(b, c, relation(2, 0.1), "icp", 20));
+  for (const RelationPolicy& policy : {RelationPolicy{}, newest}) {
+    const auto chain = reader.chain(a, c, policy);
+    ASSERT_TRUE(chain) << policy.name();
+    EXPECT_NEAR(chain->relation.pose.translation().x(), 3, 1e-12) << policy.name();
+  }
+  const long long d = writer.addMap(box(15, 0));
+  writer.addRelation(makeRelation(c, d, relation(4, 0.1), "icp", 30));
+  ASSERT_TRUE(reader.chain(a, d));
+  EXPECT_NEAR(reader.chain(a, d)->relation.pose.translation().x(), 7, 1e-12);
+}
+
 TEST(AtlasPolicy, TheGraphKeptUpToDateAgreesWithOneBuiltAfresh) {
   test::TempDir dir;
   Atlas atlas = Atlas::create(dir.file("a.db"));

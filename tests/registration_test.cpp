@@ -6,11 +6,14 @@
 #include <nlohmann/json.hpp>
 
 #include <cmath>
+#include <functional>
 #include <fstream>
 #include <random>
 
 #include "itmnav/core/geometry.h"
 #include "itmnav/experiments/registration_experiment.h"
+#include "itmnav/navigation/mission.h"
+#include "itmnav/navigation/scan_localizer.h"
 #include "itmnav/registration/icp.h"
 #include "test_util.h"
 
@@ -89,6 +92,56 @@ TEST(Icp, PointToTriangleMatchesACoarseItmExactlyWhereItsVertexNormalsCannot) {
   const IcpResult vertices = pointToPlaneIcp(source, meshCloud(itm), Pose::Identity());
   EXPECT_GT((vertices.transform.translation() - truth.translation()).norm(), 100 * std::max(error, 1e-9));
   EXPECT_GT(vertices.inlier_rmse_m, 1e-3);
+}
+
+TEST(ScanLocalization, AGlobalMapWithReliefPlacesTheScanAndAFlatOneIsRefused) {
+  // matchGlobal registers a scan (sensor frame) onto a global map in the world frame, point to
+  // triangle, from the estimate: on ground with relief at the map's own scale it finds the
+  // sensor's true pose; on a plane it leaves x, y and yaw free and is refused, odometry standing.
+  auto grid = [](const std::function<double(double, double)>& z) {
+    TriangleMesh m;
+    const int n = 30;  // 1 m cells over 30 m
+    for (int j = 0; j <= n; ++j)
+      for (int i = 0; i <= n; ++i) m.vertices.emplace_back(i, j, z(i, j));
+    for (int j = 0; j < n; ++j)
+      for (int i = 0; i < n; ++i) {
+        const int a = j * (n + 1) + i;
+        m.triangles.push_back({a, a + 1, a + n + 2});
+        m.triangles.push_back({a, a + n + 2, a + n + 1});
+      }
+    return m;
+  };
+  const Pose sensor = makePose(Point(15, 14, 1.2), 20 * kDegree);
+  PoseWithCovariance guess{sensor * makePose(Point(0.3, -0.2, 0.05), 2 * kDegree), Matrix6::Identity() * 0.05};
+  for (const bool relief : {true, false}) {
+    const auto z = [relief](double x, double y) { return relief ? 1.5 * std::sin(0.4 * x) + 1.2 * std::cos(0.5 * y) + 0.04 * x * y : 0.0; };
+    const TriangleMesh world = grid(z);
+    std::vector<Point> points;  // the ground within 10 m, as the sensor sees it
+    for (double x = 5.2; x < 25; x += 0.11)
+      for (double y = 4.3; y < 24; y += 0.13) points.push_back(sensor.inverse() * Point(x, y, 0));
+    for (Point& p : points) {  // onto the map's surface: its own triangles
+      Point w = sensor * p;
+      const double fx = w.x() - std::floor(w.x()), fy = w.y() - std::floor(w.y());
+      const double x0 = std::floor(w.x()), y0 = std::floor(w.y());
+      const double z00 = z(x0, y0), z10 = z(x0 + 1, y0), z01 = z(x0, y0 + 1), z11 = z(x0 + 1, y0 + 1);
+      w.z() = fx >= fy ? z00 + fx * (z10 - z00) + fy * (z11 - z10) : z00 + fy * (z01 - z00) + fx * (z11 - z01);
+      p = sensor.inverse() * w;
+    }
+    navigation::ScanLocalizer localizer;
+    EXPECT_FALSE(localizer.matchGlobal(points, guess).tried);  // no global map yet
+    localizer.setGlobalMap(world);
+    const navigation::ScanMatch m = localizer.matchGlobal(points, guess);
+    ASSERT_TRUE(m.tried);
+    if (relief) {
+      EXPECT_TRUE(m.accepted) << m.verdict;
+      EXPECT_LT((m.relative.pose.translation() - sensor.translation()).norm(), 1e-4) << m.verdict;
+    } else {
+      EXPECT_FALSE(m.accepted);
+      EXPECT_NE(m.verdict.find("degenerate"), std::string::npos) << m.verdict;
+    }
+  }
+  EXPECT_EQ(navigation::parseLocalization("scans+global"), navigation::Localization::scans_global);
+  EXPECT_STREQ(navigation::localizationName(navigation::Localization::scans_global), "scans+global");
 }
 
 TEST(Icp, APlaneIsDegenerateInTheThreeDirectionsItLeavesFree) {

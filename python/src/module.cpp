@@ -224,7 +224,7 @@ PYBIND11_MODULE(_itmnav, m) {
   m.def("mesh", &mesh, py::arg("scan"),
         "Scan (or a scan's path) -> ITM: polar Delaunay, shadow/frontier filters, bounded decimation. Keyword arguments: every field "
         "of the triangulation, filters and decimation options (max_error=0.015, target_ratio=0.95, ...), frame='sensor'|'world', "
-        "bound='both'|'points'");
+        "bound='both'|'line-of-sight'|'points'");
   m.def("dem_itm", &demItm, py::arg("path"),
         "A DEM (GeoTIFF, ESRI ASCII, PDS) as an ITM of two triangles per cell, in the DEM's frame: the global map a mission plans on");
   m.def("plan", &plan, py::arg("itm"), py::arg("start"), py::arg("goal"), py::arg("cost") = "footprint", py::arg("rover") = py::none(),

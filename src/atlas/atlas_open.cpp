@@ -164,7 +164,9 @@ Atlas::Impl::ReadTransaction::ReadTransaction(const Impl& atlas) : atlas_(atlas)
 }
 
 Atlas::Impl::ReadTransaction::~ReadTransaction() {
-  if (open_) sqlite3_exec(atlas_.db, "COMMIT", nullptr, nullptr, nullptr);  // a read: nothing to lose
+  // A read: nothing to lose. Ended whatever happens, or later reads would keep this snapshot.
+  if (open_ && sqlite3_exec(atlas_.db, "COMMIT", nullptr, nullptr, nullptr) != SQLITE_OK)
+    sqlite3_exec(atlas_.db, "ROLLBACK", nullptr, nullptr, nullptr);
 }
 
 int Atlas::Impl::pragmaInt(const char* sql) const {

@@ -56,6 +56,22 @@ SimMissionResult runSimulatedMission(const sim::World& world, const spatial::Ray
   return r;
 }
 
+namespace {
+/// A scan match as a leg records it (null when none was tried).
+nlohmann::json matchJson(const navigation::ScanMatch& m) {
+  if (!m.tried) return nullptr;
+  return {{"verdict", m.verdict},
+          {"accepted", m.accepted},
+          {"fitness", m.icp.fitness},
+          {"inlier_rmse_m", m.icp.inlier_rmse_m},
+          {"iterations", m.icp.iterations},
+          {"degenerate", m.icp.degenerate},
+          {"condition_number", std::isfinite(m.icp.condition_number) ? m.icp.condition_number : -1.0},
+          {"disagreement", m.disagreement},
+          {"ms", m.ms}};
+}
+}  // namespace
+
 nlohmann::json legJson(const navigation::Leg& leg) {
   const auto& c = leg.choice;
   return {{"index", leg.index},
@@ -80,16 +96,8 @@ nlohmann::json legJson(const navigation::Leg& leg) {
           {"outcome", leg.outcome},
           {"outcome_code", navigation::outcomeName(leg.status)},
           {"map_id", leg.map_id},
-          {"localization", leg.match.tried ? nlohmann::json{{"verdict", leg.match.verdict},
-                                                             {"accepted", leg.match.accepted},
-                                                             {"fitness", leg.match.icp.fitness},
-                                                             {"inlier_rmse_m", leg.match.icp.inlier_rmse_m},
-                                                             {"iterations", leg.match.icp.iterations},
-                                                             {"degenerate", leg.match.icp.degenerate},
-                                                             {"condition_number", std::isfinite(leg.match.icp.condition_number) ? leg.match.icp.condition_number : -1.0},
-                                                             {"disagreement", leg.match.disagreement},
-                                                             {"ms", leg.match.ms}}
-                                           : nlohmann::json(nullptr)},
+          {"localization", matchJson(leg.match)},
+          {"global_localization", matchJson(leg.global_match)},
           {"located_estimate", {leg.located.pose.translation().x(), leg.located.pose.translation().y(), leg.located.pose.translation().z()}}};
 }
 

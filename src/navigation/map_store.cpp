@@ -157,6 +157,11 @@ void AtlasMapStore::relate(int from, int to, const PoseWithCovariance& relative,
   ++relations_;
 }
 
+void AtlasMapStore::placeInSite(int id, const PoseWithCovariance& sensor_in_site, const std::string& source) {
+  atlas_.addRelation(atlas::makeRelation(site_, atlasId(id), sensor_in_site, source, options_.time));
+  ++relations_;
+}
+
 PoseWithCovariance AtlasMapStore::estimate(int id) const {
   const auto derived = atlas_.pose(atlasId(id));
   if (!derived) throw InvalidArgument("map store: map " + std::to_string(id) + " is not linked to the site");

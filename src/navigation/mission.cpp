@@ -45,12 +45,15 @@ const char* outcomeName(MissionOutcome o) {
   return "?";
 }
 
-const char* localizationName(Localization l) { return l == Localization::scans ? "scans" : "odometry"; }
+const char* localizationName(Localization l) {
+  return l == Localization::scans_global ? "scans+global" : l == Localization::scans ? "scans" : "odometry";
+}
 
 Localization parseLocalization(const std::string& name) {
   if (name == "odometry") return Localization::odometry;
   if (name == "scans") return Localization::scans;
-  throw InvalidArgument("localization: expected odometry or scans, got '" + name + "'");
+  if (name == "scans+global") return Localization::scans_global;
+  throw InvalidArgument("localization: expected odometry, scans or scans+global, got '" + name + "'");
 }
 
 planning::PlannerOptions localPlannerOptions(const MissionOptions& o) {
@@ -188,7 +191,7 @@ class MissionRun {
     leg.map_id = maps_.add(std::move(built.decimated.mesh), {built.decimated.sensor_pose, sensor_estimate.covariance}, &scan);
     leg.itm_triangles = maps_.worldItm(leg.map_id).cellCount();
     leg.itm_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-    if (o_.localization == Localization::scans) relocalize(leg, scan, sensor_estimate);  // its own time: leg.match.ms
+    if (o_.localization != Localization::odometry) relocalize(leg, scan, sensor_estimate);  // its own time: leg.match.ms
     leg.located = pose_.estimate();
     if (o_.keep_itms) leg.map = maps_.map(leg.map_id);
   }
@@ -202,9 +205,24 @@ class MissionRun {
     leg.match = localizer_.match(points, sensor_estimate);
     const int previous = previous_scan_map_;
     previous_scan_map_ = leg.map_id;
-    if (!leg.match.accepted || previous < 0) return;
-    maps_.relate(previous, leg.map_id, leg.match.relative, "icp");
-    const PoseWithCovariance sensor = maps_.estimate(leg.map_id);
+    if (leg.match.accepted && previous >= 0) {
+      maps_.relate(previous, leg.map_id, leg.match.relative, "icp");
+      correctFromStore(leg.map_id);
+    }
+    if (o_.localization != Localization::scans_global) return;
+    // Then against the global map, from the estimate as corrected so far: an accepted match
+    // places the map in the site directly, and the chain through it wins where it is the
+    // less uncertain one.
+    if (!localizer_.hasGlobalMap()) localizer_.setGlobalMap(terrain::demToMesh(global_map_));
+    leg.global_match = localizer_.matchGlobal(points, maps_.estimate(leg.map_id));
+    if (!leg.global_match.accepted) return;
+    maps_.placeInSite(leg.map_id, leg.global_match.relative, "icp-global");
+    correctFromStore(leg.map_id);
+  }
+
+  /// The pose source, the store and the localizer follow the pose the store derives now.
+  void correctFromStore(int map_id) {
+    const PoseWithCovariance sensor = maps_.estimate(map_id);
     pose_.correct(compose(sensor, {rover_.sensorMount().inverse(), Matrix6::Zero()}));
     maps_.correctedTo(sensor);
     localizer_.corrected(sensor);

@@ -27,25 +27,40 @@ ScanMatch ScanLocalizer::match(const std::vector<Point>& points, const PoseWithC
     // understate what it can be off by.
     const PoseWithCovariance odometry = between(previous_estimate_, sensor_estimate);
     m.icp = registration::pointToPlaneIcp(thinned, *previous_, odometry.pose, o_.icp);
-    const Tangent6 e = se3Log(odometry.pose.inverse() * m.icp.transform);
-    const Eigen::LDLT<Matrix6> joint(odometry.covariance + m.icp.covariance);
-    m.disagreement = e.dot(joint.solve(e));
-    if (m.icp.degenerate) {
-      m.verdict = "rejected: degenerate (condition number " + std::to_string(m.icp.condition_number) + ")";
-    } else if (m.icp.fitness < o_.min_fitness) {
-      m.verdict = "rejected: fitness " + std::to_string(m.icp.fitness) + " below " + std::to_string(o_.min_fitness);
-    } else if (!(m.disagreement <= o_.max_disagreement)) {
-      m.verdict = "rejected: disagrees with odometry (squared Mahalanobis distance " + std::to_string(m.disagreement) + ")";
-    } else {
-      m.accepted = true;
-      m.verdict = "accepted";
-      m.relative = {m.icp.transform, m.icp.covariance};
-    }
+    judge(m, odometry);
   }
   previous_ = registration::withNormals(std::move(thinned), Point::Zero());
   previous_estimate_ = sensor_estimate;
   m.ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   return m;
+}
+
+ScanMatch ScanLocalizer::matchGlobal(const std::vector<Point>& points, const PoseWithCovariance& sensor_estimate) const {
+  const auto t0 = std::chrono::steady_clock::now();
+  ScanMatch m;
+  if (!global_) return m;
+  m.tried = true;
+  m.icp = registration::pointToTriangleIcp(registration::voxelDownsample(points, o_.voxel_m), *global_, sensor_estimate.pose, o_.icp);
+  judge(m, sensor_estimate);
+  m.ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  return m;
+}
+
+void ScanLocalizer::judge(ScanMatch& m, const PoseWithCovariance& guess) const {
+  const Tangent6 e = se3Log(guess.pose.inverse() * m.icp.transform);
+  const Eigen::LDLT<Matrix6> joint(guess.covariance + m.icp.covariance);
+  m.disagreement = e.dot(joint.solve(e));
+  if (m.icp.degenerate) {
+    m.verdict = "rejected: degenerate (condition number " + std::to_string(m.icp.condition_number) + ")";
+  } else if (m.icp.fitness < o_.min_fitness) {
+    m.verdict = "rejected: fitness " + std::to_string(m.icp.fitness) + " below " + std::to_string(o_.min_fitness);
+  } else if (!(m.disagreement <= o_.max_disagreement)) {
+    m.verdict = "rejected: disagrees with odometry (squared Mahalanobis distance " + std::to_string(m.disagreement) + ")";
+  } else {
+    m.accepted = true;
+    m.verdict = "accepted";
+    m.relative = {m.icp.transform, m.icp.covariance};
+  }
 }
 
 }  // namespace itmnav::navigation

@@ -46,6 +46,9 @@ class MapStore {
   /// Adds a relation between two maps (where `to`'s sensor frame lies in `from`'s): a scan
   /// match, an operator's word. Every pose derived through it follows.
   virtual void relate(int from, int to, const PoseWithCovariance& relative, const std::string& source) = 0;
+  /// Adds a relation from the site (the world frame) to the map: where its sensor frame lies in
+  /// the world, by a match against the global map, say.
+  virtual void placeInSite(int id, const PoseWithCovariance& sensor_in_site, const std::string& source) = 0;
   /// The pose source was corrected to `sensor_estimate` at the newest map: the next map's
   /// odometry relation starts from it.
   virtual void correctedTo(const PoseWithCovariance& sensor_estimate) = 0;
@@ -76,6 +79,7 @@ class AtlasMapStore : public MapStore {
   std::vector<int> mapsCovering(double x, double y, double radius = 0) const override;
   PoseWithCovariance estimate(int id) const override;
   void relate(int from, int to, const PoseWithCovariance& relative, const std::string& source) override;
+  void placeInSite(int id, const PoseWithCovariance& sensor_in_site, const std::string& source) override;
   void correctedTo(const PoseWithCovariance& sensor_estimate) override { previous_estimate_ = sensor_estimate; }
   /// The map's id in the Atlas (its ITM), and its scan's when kept.
   long long atlasId(int id) const;

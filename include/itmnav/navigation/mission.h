@@ -19,11 +19,13 @@
 
 namespace itmnav::navigation {
 
-/// Where the executive's pose comes from between legs: odometry alone (the paper's rover), or
-/// odometry corrected by registering each scan against the previous one (ScanLocalizer).
-enum class Localization { odometry, scans };
+/// Where the executive's pose comes from between legs: odometry alone (the paper's rover),
+/// odometry corrected by registering each scan against the previous one (ScanLocalizer), or that
+/// and each scan registered against the global map too (scans_global: the drift scan-to-scan
+/// matching cannot remove).
+enum class Localization { odometry, scans, scans_global };
 const char* localizationName(Localization localization);
-/// "odometry" or "scans"; InvalidArgument otherwise.
+/// "odometry", "scans" or "scans+global"; InvalidArgument otherwise.
 Localization parseLocalization(const std::string& name);
 
 struct MissionOptions {
@@ -84,6 +86,7 @@ struct Leg {
   PolarScan scan;                      ///< the scan (sensor frame, its pose the estimate), only while on_leg runs and keep_scans
   PoseWithCovariance scan_estimate;    ///< the body's estimate with its covariance when it scanned
   ScanMatch match;                     ///< the scan registered against the previous one (Localization::scans)
+  ScanMatch global_match;              ///< ... and against the global map (Localization::scans_global; relative: in the world)
   PoseWithCovariance located;          ///< the body's estimate after the leg's re-localization (= scan_estimate without one)
   std::vector<Point> driven_estimate;  ///< odometry during the leg
   LegOutcome status = LegOutcome::timeout;

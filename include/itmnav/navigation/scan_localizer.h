@@ -43,8 +43,20 @@ class ScanLocalizer {
   /// The previous scan's sensor estimate after a correction (the next guess starts from it).
   void corrected(const PoseWithCovariance& sensor_estimate) { previous_estimate_ = sensor_estimate; }
 
+  /// The global map (a mesh in the world frame, such as the 1 m DEM's) that matchGlobal
+  /// registers against, point to triangle.
+  void setGlobalMap(TriangleMesh world_mesh) { global_ = std::move(world_mesh); }
+  bool hasGlobalMap() const { return global_.has_value(); }
+  /// Registers `points` (sensor frame) against the global map from `sensor_estimate` (the
+  /// sensor in the world), accepted by the same rules as a scan match, the estimate's own
+  /// covariance standing for odometry's. `relative` is then the sensor's pose in the world.
+  ScanMatch matchGlobal(const std::vector<Point>& points, const PoseWithCovariance& sensor_estimate) const;
+
  private:
+  /// Accepts or rejects a match against a guess with the guess's covariance.
+  void judge(ScanMatch& m, const PoseWithCovariance& guess) const;
   ScanLocalizerOptions o_;
+  std::optional<TriangleMesh> global_;
   std::optional<registration::OrientedCloud> previous_;
   PoseWithCovariance previous_estimate_;
 };
