@@ -59,7 +59,7 @@ itmnav_module(terrain
   SOURCES terrain/delaunay_2d.cpp terrain/polar_mesh.cpp terrain/polar_triangulation.cpp terrain/grid_recovery.cpp
           terrain/artifact_filters.cpp terrain/decimation.cpp terrain/collapse_topology.cpp terrain/collapse_error.cpp
           terrain/azimuth_order.cpp
-          terrain/itm.cpp terrain/dem_mesh.cpp terrain/scan_to_itm.cpp
+          terrain/itm.cpp terrain/dem_mesh.cpp terrain/scan_to_itm.cpp terrain/xy_coverage.cpp terrain/scan_merge.cpp
   PUBLIC itmnav::core
   PRIVATE TBB::tbb)
 
@@ -110,7 +110,7 @@ itmnav_module(experiments
   SOURCES experiments/decimation_table.cpp experiments/filter_quality.cpp experiments/grid_vs_itm.cpp
           experiments/planning_table.cpp experiments/cost_functions.cpp experiments/sim_mission.cpp
           experiments/navigation_experiments.cpp experiments/split_experiment.cpp
-          experiments/registration_experiment.cpp
+          experiments/registration_experiment.cpp experiments/merging_experiment.cpp experiments/scan_pairs.cpp
   PUBLIC itmnav::core itmnav::io itmnav::spatial itmnav::sim itmnav::terrain itmnav::planning
          itmnav::estimation itmnav::navigation itmnav::registration itmnav::report nlohmann_json::nlohmann_json
   PRIVATE TBB::tbb fmt::fmt)

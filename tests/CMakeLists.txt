@@ -18,6 +18,7 @@ add_executable(itmnav_tests
   terrain_triangulation_test.cpp
   terrain_filters_decimation_test.cpp
   terrain_decimation_refusals_test.cpp
+  terrain_merge_test.cpp
   experiments_test.cpp
   planning_mesh.cpp
   planning_test.cpp
@@ -30,6 +31,7 @@ add_executable(itmnav_tests
   atlas_test.cpp
   atlas_more_test.cpp
   atlas_cli_test.cpp
+  atlas_merge_cli_test.cpp
   atlas_reliability_test.cpp
   registration_test.cpp
   estimation_odometry_test.cpp

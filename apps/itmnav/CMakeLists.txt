@@ -25,6 +25,7 @@ add_executable(itmnav
   cmd_plan.cpp
   cmd_mission.cpp
   cmd_atlas.cpp
+  cmd_atlas_merge.cpp
   cmd_register.cpp
   mission_output.cpp
   cmd_experiment_planning.cpp

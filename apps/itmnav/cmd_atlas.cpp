@@ -1,4 +1,4 @@
-// itmnav atlas init|add|relate|query|chain|pose|export|check|show: the map database from the command
+// itmnav atlas init|add|relate|query|chain|pose|export|check|show (merge: cmd_atlas_merge.cpp): the map database from the command
 // line. Every answer is JSON on stdout; a map is an object with its `id`.
 #include <Eigen/Eigenvalues>
 #include <fmt/core.h>
@@ -10,6 +10,7 @@
 #include <iostream>
 #include <sstream>
 
+#include "atlas_cli.h"
 #include "commands.h"
 #include "interrupts.h"
 #include "itmnav/atlas/atlas.h"
@@ -45,6 +46,8 @@ Matrix6 parseCovariance(const std::string& text) {
   return c;
 }
 
+}  // namespace
+
 json poseJson(const PoseWithCovariance& p) {
   const Point t = p.pose.translation();
   const Vector rpy = rollPitchYaw(p.pose.linear());
@@ -56,6 +59,8 @@ json poseJson(const PoseWithCovariance& p) {
           {"covariance", cov},
           {"sigma_xy_m", std::sqrt(p.covariance(0, 0) + p.covariance(1, 1))}};
 }
+
+namespace {
 
 json mapJson(const atlas::MapRecord& m) {
   json j = {{"id", m.id},        {"kind", m.kind},   {"sensor", m.sensor},
@@ -78,7 +83,11 @@ json relationJson(const atlas::Relation& r) {
 
 json chainJson(const atlas::Chain& c) { return {{"maps", c.maps}, {"relation", poseJson(c.relation)}, {"cost", c.cost}}; }
 
+}  // namespace
+
 void print(const json& j) { std::cout << j.dump(2) << "\n"; }
+
+namespace {
 
 /// Where a map lies in the site: its bounds, and for a mesh or a DEM the footprint of the
 /// ground it covers. The content is in its own frame, placed by `pose` (a scan's own frame is its
@@ -119,7 +128,8 @@ Placement placementOf(const std::string& file, const std::string& kind, std::opt
   return out;
 }
 
-/// --prefer SRC,... and --select fuse|newest.
+}  // namespace
+
 atlas::RelationPolicy policyOf(const std::string& prefer, const std::string& select) {
   atlas::RelationPolicy p;
   std::stringstream list(prefer);
@@ -133,6 +143,8 @@ void addPolicyOptions(CLI::App* cmd, std::string& prefer, std::string& select) {
   cmd->add_option("--prefer", prefer, "Sources in order of trust (e.g. operator,icp): between two maps, the relations of the first present are used alone");
   cmd->add_option("--select", select, "fuse (information-weighted, default) or newest")->check(CLI::IsMember({"fuse", "newest"}));
 }
+
+namespace {
 
 std::vector<Point> pathFromJson(const std::string& file) {
   const std::string text = io::readWholeFile(file);
@@ -152,7 +164,7 @@ std::vector<Point> pathFromJson(const std::string& file) {
 
 }  // namespace
 
-void addAtlasCommand(CLI::App& app, const GlobalOptions&) {
+void addAtlasCommand(CLI::App& app, const GlobalOptions& global) {
   auto* atlas_cmd = app.add_subcommand("atlas", "The Atlas: maps never fused, every relation between them, poses derived through chains");
   atlas_cmd->require_subcommand(1);
   struct Args {
@@ -333,6 +345,8 @@ void addAtlasCommand(CLI::App& app, const GlobalOptions&) {
     print({{"atlas", a->db}, {"schema_version", atlas::Atlas::kSchemaVersion}, {"integrity", verdict}, {"ok", verdict == "ok"}});
     if (verdict != "ok") throw CLI::RuntimeError(kExitBadInput);
   });
+
+  addAtlasMergeCommand(atlas_cmd, global);
 
   auto* show = atlas_cmd->add_subcommand("show", "Every map and relation");
   show->add_option("DB", a->db, "Database file")->required();

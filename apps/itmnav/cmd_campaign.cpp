@@ -1,4 +1,4 @@
-// itmnav campaign create --experiment missions|decimation|planning|registration [experiment options] --out DIR
+// itmnav campaign create --experiment missions|decimation|planning|registration|merging [experiment options] --out DIR
 // itmnav campaign run DIR [--task I | --shard I/N] [--threads T]
 // itmnav campaign status DIR [--json]
 // itmnav campaign merge DIR [--out FILE.json]
@@ -41,7 +41,7 @@ void addCreate(CLI::App* cmd, const GlobalOptions& global) {
   auto args = std::make_shared<SplitExperimentArgs>();
   auto out = std::make_shared<std::string>();
   auto* c = cmd->add_subcommand("create", "Split an experiment into independent units in a new campaign folder");
-  c->add_option("--experiment", args->experiment, "missions | decimation (Table 1) | planning (Table 2) | registration")
+  c->add_option("--experiment", args->experiment, "missions | decimation (Table 1) | planning (Table 2) | registration | merging")
       ->required()
       ->check(CLI::IsMember(splitExperimentNames()));
   addSplitExperimentOptions(c, *args, "all");

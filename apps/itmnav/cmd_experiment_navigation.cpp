@@ -1,5 +1,6 @@
 // itmnav experiment odometry [--runs N] [--seed S] [--out FILE.json]
 // itmnav experiment registration [--pairs N] [--seed S] [--baseline M] [--init-error M] [--init-error-deg D] [--out FILE.json]
+// itmnav experiment merging [--pairs N] [--seed S] [--out FILE.json]
 // itmnav experiment missions [--count N] [--seed S] [--dem FILE] [--min-distance M] [--localization odometry|scans] [--out FILE.json]
 #include <fmt/core.h>
 
@@ -48,6 +49,14 @@ void addNavigationExperiments(CLI::App* cmd, const GlobalOptions& global) {
   addSplitExperimentOptions(re, *rargs, "registration");
   re->add_option("--out", a->out, "Write the results as JSON")->check(writableOutputFile());
   re->callback([a, rargs, &global] { runSplitExperimentCommand(*rargs, loadConfig(global.config_file), a->out); });
+
+  auto gargs = std::make_shared<SplitExperimentArgs>();
+  gargs->experiment = "merging";
+  gargs->pairs = 20;
+  auto* me = cmd->add_subcommand("merging", "Scan pairs 3-6 m apart registered and merged (paper Fig. 14): shadow area alone and merged, surface where no scan saw");
+  addSplitExperimentOptions(me, *gargs, "merging");
+  me->add_option("--out", a->out, "Write the results as JSON")->check(writableOutputFile());
+  me->callback([a, gargs, &global] { runSplitExperimentCommand(*gargs, loadConfig(global.config_file), a->out); });
 }
 
 }  // namespace itmnav::cli

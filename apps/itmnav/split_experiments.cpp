@@ -13,6 +13,7 @@
 #include "itmnav/experiments/decimation_table.h"
 #include "itmnav/experiments/navigation_experiments.h"
 #include "itmnav/experiments/planning_table.h"
+#include "itmnav/experiments/merging_experiment.h"
 #include "itmnav/experiments/registration_experiment.h"
 
 namespace itmnav::cli {
@@ -38,7 +39,7 @@ class FolderRecorder final : public experiments::MissionRecorder {
 }  // namespace
 
 const std::vector<std::string>& splitExperimentNames() {
-  static const std::vector<std::string> names = {"missions", "decimation", "planning", "registration"};
+  static const std::vector<std::string> names = {"missions", "decimation", "planning", "registration", "merging"};
   return names;
 }
 
@@ -47,12 +48,13 @@ std::vector<std::string> splitExperimentOptionNames(const std::string& e) {
   if (e == "planning") return {"--seed", "--rover", "--scans", "--real", "--cost"};
   if (e == "missions") return {"--seed", "--rover", "--count", "--dem", "--min-distance", "--localization", "--missions-dir"};
   if (e == "registration") return {"--seed", "--pairs", "--baseline", "--init-error", "--init-error-deg"};
-  throw InvalidArgument("unknown experiment '" + e + "' (expected missions, decimation, planning or registration)");
+  if (e == "merging") return {"--seed", "--pairs"};
+  throw InvalidArgument("unknown experiment '" + e + "' (expected missions, decimation, planning, registration or merging)");
 }
 
 void addSplitExperimentOptions(CLI::App* cmd, SplitExperimentArgs& a, const std::string& e) {
   const bool all = e == "all", dec = all || e == "decimation", pla = all || e == "planning", mis = all || e == "missions",
-             reg = all || e == "registration";
+             reg = all || e == "registration", mer = e == "merging";
   cmd->add_option("--seed", a.seed, "World seed; positions, noise, destinations and missions derive from it")->check(seedValue());
   if (pla || mis) cmd->add_option("--rover", a.rover, "Rover YAML (planning model)")->check(CLI::ExistingFile);
   if (dec) {
@@ -79,8 +81,9 @@ void addSplitExperimentOptions(CLI::App* cmd, SplitExperimentArgs& a, const std:
                     "missions: also write each mission's folder (as `itmnav mission --out`, without the scans) into "
                     "DIR/mission_NNNN, to look at with `itmnav view DIR`");
   }
+  if (mer) cmd->add_option("--pairs", a.pairs, "merging: scan pairs 3-6 m apart (default 20)")->check(wholeIn(1, 1000000));
   if (reg) {
-    cmd->add_option("--pairs", a.pairs, "registration: scan pairs (default 50)")->check(wholeIn(1, 1000000));
+    cmd->add_option("--pairs", a.pairs, "registration (and merging): scan pairs (default 50)")->check(wholeIn(1, 1000000));
     cmd->add_option("--baseline", a.baseline, "registration: metres between a pair's scans (default 5, a mission's leg)")->check(finiteIn(0, 100));
     cmd->add_option("--init-error", a.init_error, "registration: sigma of the initial guess's x, y error in metres (default 0.3)")
         ->check(finiteIn(0, 10));
@@ -130,7 +133,7 @@ SplitExperimentArgs splitExperimentArgsFromJson(const nlohmann::json& j, const s
   if (j.contains("missions_dir")) field(j, "missions_dir", a.missions_dir, where);  // optional: manifests before it lack it
   const auto& names = splitExperimentNames();
   if (std::find(names.begin(), names.end(), a.experiment) == names.end())
-    throw InvalidArgument(where + ": field 'experiment' is '" + a.experiment + "' (expected missions, decimation, planning or registration)");
+    throw InvalidArgument(where + ": field 'experiment' is '" + a.experiment + "' (expected missions, decimation, planning, registration or merging)");
   return a;
 }
 
@@ -189,12 +192,24 @@ std::unique_ptr<experiments::SplitExperiment> makeSplitExperiment(const SplitExp
     o.localizer = config.mission.localizer;
     return experiments::registrationExperiment(o);
   }
-  throw InvalidArgument("unknown experiment '" + a.experiment + "' (expected missions, decimation, planning or registration)");
+  if (a.experiment == "merging") {
+    experiments::MergingExperimentOptions o;
+    o.pairs = a.pairs;
+    o.seed = a.seed;
+    o.init_error_m = a.init_error;
+    o.init_error_deg = a.init_error_deg;
+    o.terrain = config.terrain;
+    o.lidar = lidarOptions(config, "sick360");
+    o.pipeline = config.itm;
+    o.localizer = config.mission.localizer;
+    return experiments::mergingExperiment(o);
+  }
+  throw InvalidArgument("unknown experiment '" + a.experiment + "' (expected missions, decimation, planning, registration or merging)");
 }
 
 std::string unitName(const std::string& experiment) {
   if (experiment == "missions") return "missions";
-  if (experiment == "registration") return "pairs";
+  if (experiment == "registration" || experiment == "merging") return "pairs";
   return "scans";
 }
 

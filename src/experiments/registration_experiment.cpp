@@ -12,19 +12,13 @@
 #include "itmnav/registration/icp.h"
 #include "itmnav/sim/random.h"
 #include "lazy_world.h"
+#include "scan_pairs.h"
 #include "summary.h"
 
 namespace itmnav::experiments {
 namespace {
 
 constexpr double kGoodTranslationM = 0.05, kGoodRotationDeg = 0.5;
-
-std::vector<Point> sensorPoints(const PolarScan& scan) {
-  std::vector<Point> p;
-  p.reserve(scan.samples.size());
-  for (const auto& s : scan.samples) p.push_back(polarToCartesian(s));
-  return p;
-}
 
 class RegistrationExperiment final : public SplitExperiment {
  public:
@@ -52,35 +46,15 @@ class RegistrationExperiment final : public SplitExperiment {
 };
 
 nlohmann::json RegistrationExperiment::runUnit(int i) const {
-  const sim::World& world = met_.world();
-  const spatial::RayCaster& caster = met_.caster();
   sim::Rng rng(sim::hashCombine(o_.seed, 0x4E61 + static_cast<std::uint64_t>(i)));
-  // Two positions `baseline` apart, both on the terrain, the second heading on from the first.
-  PolarScan a, b;
-  Pose pa, pb;
-  sim::LidarOptions lidar = o_.lidar;
-  for (int attempt = 0; attempt < 50 && (a.samples.size() < 2000 || b.samples.size() < 2000); ++attempt) {
-    const double x = rng.uniform(3, world.width_m - 3), y = rng.uniform(3, world.depth_m - 3), yaw = rng.uniform(0, 2 * M_PI);
-    const double xb = x + o_.baseline_m * std::cos(yaw), yb = y + o_.baseline_m * std::sin(yaw);
-    if (xb < 1 || yb < 1 || xb > world.width_m - 1 || yb > world.depth_m - 1 || !caster.heightAt(x, y) || !caster.heightAt(xb, yb)) continue;
-    pa = sim::sensorPoseAt(caster, x, y, yaw, lidar.mast_height_m);
-    pb = sim::sensorPoseAt(caster, xb, yb, yaw + rng.uniform(-0.3, 0.3), lidar.mast_height_m);
-    lidar.seed = rng.next();
-    a = sim::simulateScan(caster, pa, lidar);
-    lidar.seed = rng.next();
-    b = sim::simulateScan(caster, pb, lidar);
-  }
-  nlohmann::json u = {{"pair", i}, {"scanned", a.samples.size() >= 2000 && b.samples.size() >= 2000}};
-  if (!u["scanned"].get<bool>()) return u;
-  const Pose truth = pa.inverse() * pb;  // source (b) frame -> target (a) frame
-  Tangent6 off;
-  const double sm = o_.init_error_m, sr = o_.init_error_deg * kDegree;
-  off << sm * rng.normal(), sm * rng.normal(), sm / 3 * rng.normal(), sr / 3 * rng.normal(), sr / 3 * rng.normal(), sr * rng.normal();
-  const Pose initial = truth * se3Exp(off);
+  const ScanPair pair = simulateScanPair(met_.world(), met_.caster(), rng, o_.baseline_m, o_.lidar);
+  const PolarScan &a = pair.a, &b = pair.b;
+  nlohmann::json u = {{"pair", i}, {"scanned", pair.scanned}};
+  if (!pair.scanned) return u;
+  const Pose truth = pair.truth();  // source (b) frame -> target (a) frame
+  const Pose initial = perturbedGuess(truth, rng, o_.init_error_m, o_.init_error_deg);
   const auto t0 = std::chrono::steady_clock::now();
-  const registration::OrientedCloud target = registration::withNormals(registration::voxelDownsample(sensorPoints(a), o_.localizer.voxel_m), Point::Zero());
-  const registration::IcpResult r =
-      registration::pointToPlaneIcp(registration::voxelDownsample(sensorPoints(b), o_.localizer.voxel_m), target, initial, o_.localizer.icp);
+  const registration::IcpResult r = registerPair(a, b, initial, o_.localizer);
   const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   // Right perturbation, the covariance's convention: truth = estimate * exp(e).
   const Tangent6 e = se3Log(r.transform.inverse() * truth);

@@ -419,7 +419,10 @@ std::string canonicalType(const std::string& type) {
 }  // namespace
 
 TriangleMesh readPly(const std::string& path, std::vector<std::string>* comments) {
-  const std::string data = readWholeFile(path);
+  return plyFromBytes(readWholeFile(path), path, comments);
+}
+
+TriangleMesh plyFromBytes(const std::string& data, const std::string& path, std::vector<std::string>* comments) {
   const Header h = parseHeader(path, data, comments);
   BodyReader body(path, data, h);
   TriangleMesh mesh;

@@ -169,6 +169,10 @@ std::string detectScanFormat(const std::string& path) {
 PolarScan readScan(const std::string& path, const ScanReadOptions& options) {
   const std::string bytes = readWholeFile(path);
   if (startsWith(bytes, "ply")) return scanFromPly(path, options);
+  return scanFromBytes(bytes, path);
+}
+
+PolarScan scanFromBytes(const std::string& bytes, const std::string& path) {
   if (!detail::isBinaryScan(bytes) && looksBinary(bytes)) {
     throw ParseError({path, std::nullopt, 0}, "content", "a polar scan (itmnav CSV or binary, Ouster or Velodyne CSV, PLY)",
                      "not a scan: binary data beginning " + bytes.substr(0, 8));
