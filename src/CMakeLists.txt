@@ -91,7 +91,7 @@ itmnav_module(registration
   PRIVATE itmnav::spatial TBB::tbb)
 
 itmnav_module(navigation
-  SOURCES navigation/path_follower.cpp navigation/segmentation.cpp navigation/map_store.cpp navigation/scan_localizer.cpp
+  SOURCES navigation/path_follower.cpp navigation/segmentation.cpp navigation/map_store.cpp navigation/scan_localizer.cpp navigation/attitude_anchor.cpp
           navigation/mission.cpp
   PUBLIC itmnav::core itmnav::terrain itmnav::planning itmnav::estimation itmnav::atlas itmnav::registration
   PRIVATE itmnav::io)

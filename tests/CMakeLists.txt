@@ -26,6 +26,7 @@ add_executable(itmnav_tests
   planning_cli_test.cpp
   navigation_test.cpp
   navigation_executive_test.cpp
+  navigation_attitude_test.cpp
   hostile_input_test.cpp
   io_staged_output_test.cpp
   atlas_test.cpp

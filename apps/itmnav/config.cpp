@@ -268,6 +268,7 @@ void bind(SectionBinder& b, navigation::ScanLocalizerOptions& o) {  // all but i
   b.field("voxel_m", o.voxel_m, closed(0, 100));
   b.field("min_fitness", o.min_fitness, share());
   b.field("max_disagreement", o.max_disagreement, positive(1e12));
+  b.field("fuse_attitude", o.fuse_attitude);
   b.finish();
 }
 
@@ -283,6 +284,7 @@ void bind(SectionBinder& b, registration::IcpOptions& o) {
 
 void bind(SectionBinder& b, navigation::MissionOptions& o) {  // the executive's own scalars
   b.field("goal_tolerance_m", o.goal_tolerance_m, positive(1000));
+  b.field("goal_approach_tolerance_m", o.goal_approach_tolerance_m, positive(1000));
   b.field("near_goal_radius_m", o.near_goal_radius_m, closed(0,1000));
   b.field("max_legs", o.max_legs, closed(1,100000));
   b.field("control_dt_s", o.control_dt_s, closed(0.001,10));
@@ -291,6 +293,7 @@ void bind(SectionBinder& b, navigation::MissionOptions& o) {  // the executive's
   b.field("max_drive_m", o.max_drive_m, positive(1000));
   b.field("drift_margin_m", o.drift_margin_m, closed(0,100));
   b.field("keep_itms", o.keep_itms);
+  b.field("merge_when_snapped_m", o.merge_when_snapped_m, closed(0, 1000));
   b.finish();
 }
 

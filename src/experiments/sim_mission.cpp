@@ -91,6 +91,8 @@ nlohmann::json legJson(const navigation::Leg& leg) {
           {"local_path", report::pointsToJson(c.plan.waypoints)},
           {"spline", report::pointsToJson(c.plan.spline)},
           {"plan_map_id", c.map_id},
+          {"plan_merged_with_map", c.merged_with},
+          {"back_up_m", leg.back_up_m},
           {"plan_cells", c.plan.cells},
           {"plan_edge_costs", c.plan.edge_costs},
           {"outcome", leg.outcome},

@@ -162,6 +162,22 @@ void AtlasMapStore::placeInSite(int id, const PoseWithCovariance& sensor_in_site
   ++relations_;
 }
 
+void AtlasMapStore::turnAtItsOrigin(int id, const Vector& body_rotation, const Eigen::Matrix3d& rotation_covariance) {
+  const long long to = atlasId(id), from = id == 0 ? site_ : atlasId(id - 1);
+  for (const atlas::Relation& r : atlas_.relations(from, to)) {
+    if (r.status != atlas::RelationStatus::active || r.source != "odometry" || r.from != from) continue;
+    PoseWithCovariance turned = r.relative;
+    turned.pose = turned.pose * se3Exp((Tangent6() << Vector::Zero(), body_rotation).finished());
+    turned.covariance.topRightCorner<3, 3>().setZero();
+    turned.covariance.bottomLeftCorner<3, 3>().setZero();
+    turned.covariance.bottomRightCorner<3, 3>() = 0.5 * (rotation_covariance + rotation_covariance.transpose());
+    atlas_.supersedeRelation(r.id, atlas::makeRelation(from, to, turned, "odometry", options_.time));
+    ++relations_;
+    return;
+  }
+  throw InvalidArgument("map store: map " + std::to_string(id) + " has no active odometry relation placing it");
+}
+
 PoseWithCovariance AtlasMapStore::estimate(int id) const {
   const auto derived = atlas_.pose(atlasId(id));
   if (!derived) throw InvalidArgument("map store: map " + std::to_string(id) + " is not linked to the site");

@@ -1,5 +1,10 @@
 #include "itmnav/navigation/mission.h"
 
+#include <fmt/core.h>
+
+#include "itmnav/navigation/attitude_anchor.h"
+#include "itmnav/terrain/scan_merge.h"
+
 #include "itmnav/core/errors.h"
 #include "itmnav/core/geometry.h"
 
@@ -147,7 +152,9 @@ class MissionRun {
       finish(MissionOutcome::no_waypoint, "stopped: " + leg.choice.message);
       return record(std::move(leg), on_leg);
     }
+    const double driven_before = pose_.distance();
     drive(leg, est);
+    last_drive_m_ = pose_.distance() - driven_before;
     record(std::move(leg), on_leg);
     if (const auto why = rover_.halted()) finish(MissionOutcome::safety_stop, "safety stop: " + *why);
   }
@@ -205,9 +212,17 @@ class MissionRun {
     leg.match = localizer_.match(points, sensor_estimate);
     const int previous = previous_scan_map_;
     previous_scan_map_ = leg.map_id;
+    // The attitude read at rest (levelled, compass), independent at every scan.
+    const Eigen::Matrix3d attitude = sensor_estimate.pose.linear(), attitude_cov = sensor_estimate.covariance.bottomRightCorner<3, 3>();
     if (leg.match.accepted && previous >= 0) {
       maps_.relate(previous, leg.map_id, leg.match.relative, "icp");
+      if (o_.localizer.fuse_attitude) {
+        anchor_.extendRun(leg.map_id, attitude, attitude_cov);
+        anchor_.anchor(maps_);
+      }
       correctFromStore(leg.map_id);
+    } else {
+      anchor_.startRun(leg.map_id, attitude, attitude_cov);
     }
     if (o_.localization != Localization::scans_global) return;
     // Then against the global map, from the estimate as corrected so far: an accepted match
@@ -239,7 +254,10 @@ class MissionRun {
       planning::PlanningContext context(maps_.worldItm(leg.map_id), local_);
       leg.choice = chooseWaypoint(context, global_path_, est.translation(), goal_, o_.segmentation, &progress_, knowledge_);
       leg.choice.map_id = leg.map_id;
-      if (leg.choice.found) return;
+      if (leg.choice.found) {
+        replanOnMerged(leg, est, progress_before);
+        return;
+      }
     }
     for (int id : maps_.mapsCovering(est.translation().x(), est.translation().y(), local_.start_snap_radius_m)) {
       if (id == leg.map_id) continue;
@@ -256,21 +274,89 @@ class MissionRun {
     }
   }
 
+  /// A start snapped out of the blind spot under the mast is driven to blind. The newest
+  /// earlier map covering the rover saw that spot from afar: this scan's ITM merged with it
+  /// holds both, and a plan on it that starts nearer the rover replaces the first.
+  void replanOnMerged(Leg& leg, const Pose& est, std::size_t progress_before) {
+    const double snapped = xyDistance(est.translation(), leg.choice.plan.start);
+    // Maps placed by odometry alone disagree by centimetres where they meet: merged only once registered.
+    if (o_.localization == Localization::odometry || o_.merge_when_snapped_m <= 0 || snapped < o_.merge_when_snapped_m) return;
+    int earlier = -1;
+    for (int id : maps_.mapsCovering(est.translation().x(), est.translation().y()))
+      if (id != leg.map_id) {
+        earlier = id;
+        break;
+      }
+    if (earlier < 0) return;
+    const LocalMap &now = maps_.map(leg.map_id), &before = maps_.map(earlier);
+    terrain::MergeOptions mo;
+    mo.decimation = o_.itm.decimation;
+    const terrain::MergeResult merged = terrain::mergeScans({{now.mesh, now.pose}, {before.mesh, before.pose}}, mo);
+    const terrain::Itm itm = terrain::buildItm(terrain::worldFrameMesh(merged.merged));
+    planning::PlanningContext context(itm, local_);
+    std::size_t p = progress_before;
+    WaypointChoice again = chooseWaypoint(context, global_path_, est.translation(), goal_, o_.segmentation, &p, knowledge_);
+    if (!again.found || xyDistance(est.translation(), again.plan.start) >= snapped) return;
+    again.map_id = leg.map_id;
+    again.merged_with = earlier;
+    again.message = "planned on this scan's ITM merged with map " + std::to_string(earlier) + " (the rover's spot is in the scan's blind spot)";
+    leg.choice = std::move(again);
+    progress_ = p;
+    if (xyDistance(est.translation(), leg.choice.plan.start) >= o_.merge_when_snapped_m) backAwayFirst(leg, est, context, progress_before);
+  }
+
+  /// Even with the earlier map the rover's spot is unfit to stand on: it stopped beside an
+  /// obstacle, and turning on the spot towards the plan could sweep it. Backing straight up
+  /// the way it came (just driven, so clear) to where a plan starts under the rover avoids that.
+  void backAwayFirst(Leg& leg, const Pose& est, planning::PlanningContext& context, std::size_t progress_before) {
+    for (double back : {0.5, 1.0}) {
+      if (back > last_drive_m_ + 1e-9) break;
+      const Pose from = est * Eigen::Translation3d(-back, 0, 0);
+      std::size_t p = progress_before;
+      WaypointChoice again = chooseWaypoint(context, global_path_, from.translation(), goal_, o_.segmentation, &p, knowledge_);
+      if (!again.found || xyDistance(from.translation(), again.plan.start) > 0.1) continue;
+      again.map_id = leg.choice.map_id;
+      again.merged_with = leg.choice.merged_with;
+      again.message = leg.choice.message + "; backed up " + fmt::format("{:.1f}", back) + " m first (the rover's spot is unfit to turn on)";
+      leg.choice = std::move(again);
+      leg.back_up_m = back;
+      progress_ = p;
+      return;
+    }
+  }
+
   /// Drives the spline, open loop between scans (odometry only). A start snapped out of the
   /// blind spot is driven to first: following the spline from afar cuts the corner towards the
   /// look-ahead target, off the cells whose footprints the plan checked (a rover 0.9 m from its
   /// snapped start clipped a rock 0.5 m beside the path that way).
-  void drive(Leg& leg, const Pose& est) {
+  void drive(Leg& leg, Pose est) {
+    const double distance_at_start = pose_.distance();
+    if (leg.back_up_m > 0) {
+      const double speed = 0.5 * o_.controller.max_speed;
+      while (pose_.distance() - distance_at_start < leg.back_up_m) {
+        rover_.drive(-speed, 0, o_.control_dt_s);
+        pose_.update(rover_.read());
+        leg.driven_estimate.push_back(pose_.pose().translation());
+        m_.odometry_track.push_back(pose_.pose().translation());
+        if (const auto why = rover_.halted()) {
+          leg.status = LegOutcome::safety_stop;
+          leg.outcome = "safety stop: " + *why;
+          return;
+        }
+      }
+      est = pose_.pose();
+    }
     std::vector<Point> route = leg.choice.plan.spline;
     if (!route.empty() && xyDistance(est.translation(), route.front()) > 0.05) {
       const Point from = est.translation(), to = route.front();
       const int steps = static_cast<int>(std::ceil(xyDistance(from, to) / local_.spline_spacing_m));
       for (int k = steps - 1; k >= 0; --k) route.insert(route.begin(), from + (to - from) * (double(k) / steps));
     }
-    PathFollower follower(route, o_.controller);
+    ControllerOptions controller = o_.controller;
+    if (leg.choice.to_goal) controller.goal_tolerance_m = std::min(controller.goal_tolerance_m, o_.goal_approach_tolerance_m);
+    PathFollower follower(route, controller);
     leg.status = LegOutcome::timeout;
     leg.outcome = "timeout";
-    const double distance_at_start = pose_.distance();
     const double path_length = leg.choice.plan.stats.length_m;
     for (double t = 0; t < o_.max_leg_time_s; t += o_.control_dt_s) {
       const ControlCommand c = follower.update(pose_.pose());
@@ -313,6 +399,8 @@ class MissionRun {
   MissionResult m_;
   bool finished_ = false;
   ScanLocalizer localizer_{o_.localizer};
+  AttitudeAnchor anchor_;
+  double last_drive_m_ = 0;  ///< how far the last leg drove (the way back is known clear that far)  ///< the run of maps linked by accepted matches, and their attitudes read at rest
   int previous_scan_map_ = -1;  ///< the map of the scan the localizer holds as its target
 };
 

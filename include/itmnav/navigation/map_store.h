@@ -49,6 +49,11 @@ class MapStore {
   /// Adds a relation from the site (the world frame) to the map: where its sensor frame lies in
   /// the world, by a match against the global map, say.
   virtual void placeInSite(int id, const PoseWithCovariance& sensor_in_site, const std::string& source) = 0;
+  /// Turns map `id` about its own origin by exp(`body_rotation`) (its own frame), with
+  /// `rotation_covariance` as the rotation's uncertainty (its frame), by superseding the
+  /// odometry relation that places it (from the previous map, or from the site for the first):
+  /// every map placed through it turns with it.
+  virtual void turnAtItsOrigin(int id, const Vector& body_rotation, const Eigen::Matrix3d& rotation_covariance) = 0;
   /// The pose source was corrected to `sensor_estimate` at the newest map: the next map's
   /// odometry relation starts from it.
   virtual void correctedTo(const PoseWithCovariance& sensor_estimate) = 0;
@@ -80,6 +85,7 @@ class AtlasMapStore : public MapStore {
   PoseWithCovariance estimate(int id) const override;
   void relate(int from, int to, const PoseWithCovariance& relative, const std::string& source) override;
   void placeInSite(int id, const PoseWithCovariance& sensor_in_site, const std::string& source) override;
+  void turnAtItsOrigin(int id, const Vector& body_rotation, const Eigen::Matrix3d& rotation_covariance) override;
   void correctedTo(const PoseWithCovariance& sensor_estimate) override { previous_estimate_ = sensor_estimate; }
   /// The map's id in the Atlas (its ITM), and its scan's when kept.
   long long atlasId(int id) const;

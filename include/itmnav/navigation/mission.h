@@ -36,6 +36,10 @@ struct MissionOptions {
   ControllerOptions controller;
   estimation::OdometryOptions odometry;
   double goal_tolerance_m = 0.5;            ///< the executive stops when its estimate is this close
+  /// The path follower's tolerance on the leg that ends at the goal (other legs: the
+  /// controller's own, 0.15 m): with scan matching the estimate is good to a few centimetres,
+  /// and stopping 15 cm short was most of the final error.
+  double goal_approach_tolerance_m = 0.05;
   /// When no cell near the goal may be stood on (the goal on a rock, say), the executive stops
   /// once its estimate is this close: "arrived as close as is safe". The default is the
   /// way-point search radius (1.0 m) plus `goal_tolerance_m`.
@@ -56,6 +60,13 @@ struct MissionOptions {
   /// Keep each leg's scan in its Leg until `on_leg` has seen it, then drop it (the map store keeps its own).
   bool keep_scans = false;
   bool keep_itms = true;                    ///< keep each leg's map (sensor frame + pose) in the result
+  /// When the rover's own spot lies in the scan's blind spot (its plan starts this far off or
+  /// more), plan again on this scan's ITM merged with the newest earlier map covering the spot
+  /// (terrain/scan_merge.h), which saw it from afar, and keep that plan when it starts nearer
+  /// the rover. 0: never (the start is snapped and driven to blind). Only with scan matching
+  /// (Localization::scans, scans_global): maps placed by odometry alone disagree by centimetres
+  /// where they meet (merged, 20 MET missions had 2 collisions).
+  double merge_when_snapped_m = 0.25;
   Localization localization = Localization::odometry;
   ScanLocalizerOptions localizer;
 
@@ -89,6 +100,7 @@ struct Leg {
   ScanMatch global_match;              ///< ... and against the global map (Localization::scans_global; relative: in the world)
   PoseWithCovariance located;          ///< the body's estimate after the leg's re-localization (= scan_estimate without one)
   std::vector<Point> driven_estimate;  ///< odometry during the leg
+  double back_up_m = 0;                ///< backed straight up this far before following the plan (its spot unfit to turn on)
   LegOutcome status = LegOutcome::timeout;
   std::string outcome;                 ///< "goal reached", "way-point reached", "timeout", "re-scan after N m", or the halt reason
 };

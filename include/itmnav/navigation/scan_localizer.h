@@ -21,6 +21,11 @@ struct ScanLocalizerOptions {
   /// Squared Mahalanobis distance between ICP's and odometry's relative poses, under the sum of
   /// their covariances, above which ICP is rejected (chi-square, 6 degrees of freedom, 0.999).
   double max_disagreement = 22.46;
+  /// After an accepted match, the run of maps linked by matches is turned about its first map to
+  /// agree with the attitude every one of them read at rest (gravity, compass): the chain alone
+  /// keeps the first map's heading error, a lateral error growing with the distance
+  /// (navigation/attitude_anchor.h).
+  bool fuse_attitude = true;
   ScanLocalizerOptions();
 };
 

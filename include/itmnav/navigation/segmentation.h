@@ -61,6 +61,7 @@ struct WaypointChoice {
   int step_backs = 0;             ///< fall-back points tried before one was reachable
   planning::PlanResult plan;      ///< the local plan to the way-point
   int map_id = -1;                ///< the map (MapStore id) the plan was made on; set by the executive
+  int merged_with = -1;           ///< when the plan was made on map_id merged with an earlier map: that map
   std::string message;
 };
 
