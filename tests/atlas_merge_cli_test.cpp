@@ -8,8 +8,6 @@
 
 #include "itmnav/io/ply.h"
 #include "itmnav/io/scan_io.h"
-#include "itmnav/sim/lidar.h"
-#include "itmnav/spatial/ray_caster.h"
 #include "test_util.h"
 
 namespace itmnav {
@@ -22,16 +20,9 @@ nlohmann::json lastJson(const std::string& out) { return nlohmann::json::parse(o
 /// Two scans of a 1 m box on flat ground from 4 m either side, written as A.pscan and B.pscan,
 /// and an Atlas holding them (maps 1 and 2) related by their true relative pose.
 void makeAtlas(const test::TempDir& dir) {
-  TriangleMesh world = test::makePlane(20, 40, 0);
-  test::appendBox(world, Point(-0.5, -0.5, 0), Point(0.5, 0.5, 1.0));
-  const spatial::RayCaster caster(world);
-  sim::LidarOptions lidar = sim::sensorPreset("sick360");
-  lidar.azimuth_step_deg = 1.0;
-  lidar.elevation_step_deg = 0.5;
-  lidar.max_range_m = 15;
-  io::writeScan(dir.file("A.pscan"), sim::simulateScan(caster, sim::sensorPoseAt(caster, -4, 0, 0, 0.8), lidar));
-  lidar.seed = 2;
-  io::writeScan(dir.file("B.pscan"), sim::simulateScan(caster, sim::sensorPoseAt(caster, 4, 0, M_PI, 0.8), lidar));
+  const test::BoxScanPair scans = test::boxScansFromEitherSide();
+  io::writeScan(dir.file("A.pscan"), scans.a);
+  io::writeScan(dir.file("B.pscan"), scans.b);
   const std::string db = dir.file("site.db");
   std::string out;
   ASSERT_EQ(runCli("atlas init " + db, &out), 0) << out;

@@ -63,6 +63,15 @@ std::string maskTimings(std::string table) {
     const std::size_t from = at + key.size(), to = table.find(" s", from);
     if (to != std::string::npos) table.replace(from, to - from, "T");
   }
+  // Every "<number> ms" is a time too (per-scan compute, ICP, merge times).
+  for (std::size_t at = table.find(" ms"); at != std::string::npos; at = table.find(" ms", at + 1)) {
+    std::size_t from = at;
+    while (from > 0 && (std::isdigit(static_cast<unsigned char>(table[from - 1])) || table[from - 1] == '.')) --from;
+    if (from < at) {
+      table.replace(from, at - from, "T");
+      at = from + 1;
+    }
+  }
   return table;
 }
 

@@ -5,9 +5,7 @@
 
 #include "itmnav/core/errors.h"
 #include "itmnav/core/geometry.h"
-#include "itmnav/sim/lidar.h"
 #include "itmnav/spatial/mesh_distance.h"
-#include "itmnav/spatial/ray_caster.h"
 #include "itmnav/terrain/scan_merge.h"
 #include "itmnav/terrain/scan_to_itm.h"
 #include "itmnav/terrain/xy_coverage.h"
@@ -71,18 +69,9 @@ TEST(XyCoverage, UncoveredAreaIsTheTrianglesAreaOutsideTheUnion) {
 TEST(ScanMerge, TwoScansOfARockFillEachOthersShadowAndCreateNoSurfaceNeitherSaw) {
   // A 1 m box on flat ground seen from 4 m either side: each scan's shadow behind the box is
   // open ground the other saw.
-  TriangleMesh world = test::makePlane(20, 40, 0);
-  test::appendBox(world, Point(-0.5, -0.5, 0), Point(0.5, 0.5, 1.0));
-  const spatial::RayCaster caster(world);
-  sim::LidarOptions lidar = sim::sensorPreset("sick360");
-  lidar.azimuth_step_deg = 1.0;
-  lidar.elevation_step_deg = 0.5;
-  lidar.max_range_m = 15;
-  const Pose pa = sim::sensorPoseAt(caster, -4, 0, 0, 0.8), pb = sim::sensorPoseAt(caster, 4, 0, M_PI, 0.8);
-  lidar.seed = 1;
-  const PolarScan sa = sim::simulateScan(caster, pa, lidar);
-  lidar.seed = 2;
-  const PolarScan sb = sim::simulateScan(caster, pb, lidar);
+  const test::BoxScanPair scans = test::boxScansFromEitherSide();
+  const PolarScan &sa = scans.a, &sb = scans.b;
+  const Pose &pa = scans.pa, &pb = scans.pb;
   const terrain::ItmPipelineResult ia = terrain::buildItmFromScan(sa), ib = terrain::buildItmFromScan(sb);
 
   const terrain::MergeResult m = terrain::mergeScans({{ia.filtered.mesh, pa}, {ib.filtered.mesh, pb}});

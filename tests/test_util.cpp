@@ -95,4 +95,22 @@ PolarScan boxScan(double range_noise_m, double azimuth_step_deg) {
   return sim::simulateScan(caster, sim::sensorPoseAt(caster, 0, 0, 0, 0.8), o);
 }
 
+BoxScanPair boxScansFromEitherSide() {
+  TriangleMesh world = makePlane(20, 40, 0);
+  appendBox(world, Point(-0.5, -0.5, 0), Point(0.5, 0.5, 1.0));
+  const spatial::RayCaster caster(world);
+  sim::LidarOptions lidar = sim::sensorPreset("sick360");
+  lidar.azimuth_step_deg = 1.0;
+  lidar.elevation_step_deg = 0.5;
+  lidar.max_range_m = 15;
+  BoxScanPair p;
+  p.pa = sim::sensorPoseAt(caster, -4, 0, 0, 0.8);
+  p.pb = sim::sensorPoseAt(caster, 4, 0, M_PI, 0.8);
+  lidar.seed = 1;
+  p.a = sim::simulateScan(caster, p.pa, lidar);
+  lidar.seed = 2;
+  p.b = sim::simulateScan(caster, p.pb, lidar);
+  return p;
+}
+
 }  // namespace itmnav::test

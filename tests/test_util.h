@@ -43,6 +43,15 @@ void appendBox(TriangleMesh& mesh, const Point& lo, const Point& hi);
 /// seen from 0.8 m: shadows, edges, grazing returns.
 PolarScan boxScan(double range_noise_m, double azimuth_step_deg = 2.0);
 
+/// Two sick360-like scans (1 degree by 0.5 degree, 15 m) of a 1 m box on flat ground, from
+/// 4 m either side of it (a at x = -4 heading +x, b at x = 4 heading -x, 0.8 m up): each one's
+/// shadow behind the box is open ground the other saw.
+struct BoxScanPair {
+  PolarScan a, b;
+  Pose pa = Pose::Identity(), pb = Pose::Identity();  ///< sensor poses in the world
+};
+BoxScanPair boxScansFromEitherSide();
+
 /// Runs the CLI with `args`, returns its exit code; stdout+stderr go to `output`.
 int runCli(const std::string& args, std::string* output = nullptr);
 

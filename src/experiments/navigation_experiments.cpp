@@ -221,7 +221,8 @@ nlohmann::json MissionsExperiment::runUnit(int i) const {
 
 nlohmann::json MissionsExperiment::merge(const std::vector<nlohmann::json>& results) const {
   int reached = 0, collisions = 0, tipovers = 0, within_0_5 = 0, within_1 = 0, within_2 = 0;
-  std::vector<double> err, ratio, wall, odo, heading;
+  std::vector<double> err, ratio, wall, odo, heading, compute;
+  double scans = 0, metres = 0, compute_max = 0;
   for (const auto& s : results) {
     reached += s.value("reached", false);
     within_0_5 += s.value("within_0_5_m", false);
@@ -234,6 +235,14 @@ nlohmann::json MissionsExperiment::merge(const std::vector<nlohmann::json>& resu
     if (s.contains("distance_travelled_m")) ratio.push_back(s["distance_travelled_m"].get<double>() / s["straight_line_m"].get<double>());
     if (s.contains("wall_time_s")) wall.push_back(s["wall_time_s"].get<double>());
     if (s.contains("odometry_error_pct")) odo.push_back(s["odometry_error_pct"].get<double>());
+    if (s.contains("scan_compute_time_ms_median")) {
+      compute.push_back(s["scan_compute_time_ms_median"].get<double>());
+      compute_max = std::max(compute_max, s["scan_compute_time_ms_max"].get<double>());
+    }
+    if (s.contains("n_scans") && s.contains("distance_travelled_m")) {
+      scans += s["n_scans"].get<double>();
+      metres += s["distance_travelled_m"].get<double>();
+    }
   }
   const double n = results.empty() ? 1.0 : double(results.size());
   return {{"seed", o_.seed}, {"world", o_.dem_file.empty() ? "met" : o_.dem_file}, {"count", results.size()},
@@ -245,7 +254,9 @@ nlohmann::json MissionsExperiment::merge(const std::vector<nlohmann::json>& resu
           {"final_error_m_max", err.empty() ? 0.0 : *std::max_element(err.begin(), err.end())},
           {"final_heading_error_deg_mean", stats(heading).mean}, {"final_heading_error_deg_p95", stats(heading).p95},
           {"travelled_over_straight_mean", stats(ratio).mean}, {"odometry_error_pct_mean", stats(odo).mean},
-          {"wall_time_s_median", stats(wall).median}, {"wall_time_s_mean", stats(wall).mean}, {"missions", results}};
+          {"wall_time_s_median", stats(wall).median}, {"wall_time_s_mean", stats(wall).mean},
+          {"scan_compute_time_ms_median", stats(compute).median}, {"scan_compute_time_ms_max", compute_max},
+          {"metres_per_scan", scans > 0 ? metres / scans : 0.0}, {"missions", results}};
 }
 
 }  // namespace
@@ -272,12 +283,14 @@ std::string formatMissionsExperiment(const nlohmann::json& r) {
   const int n = r["count"].get<int>();
   std::snprintf(line, sizeof line,
                 "  true final position within 0.5 m of the goal: %d/%d (%.0f %%); within 1 m: %d/%d (%.0f %%); within 2 m: %d/%d (%.0f %%)\n"
-                "  final error: mean %.2f m, median %.2f m, 95th percentile %.2f m, max %.2f m; heading error mean %.2f deg (p95 %.2f deg)\n",
+                "  final error: mean %.2f m, median %.2f m, 95th percentile %.2f m, max %.2f m; heading error mean %.2f deg (p95 %.2f deg)\n"
+                "  per scan (scan in hand to the leg chosen): median %.0f ms, at most %.0f ms; %.1f m travelled per scan\n",
                 r["within_0_5_m"].get<int>(), n, 100 * r["success_rate_0_5_m"].get<double>(), r["within_1_m"].get<int>(), n,
                 100 * r["success_rate_1_m"].get<double>(), r["within_2_m"].get<int>(), n, 100 * r["success_rate_2_m"].get<double>(),
                 r["final_error_m_mean"].get<double>(), r["final_error_m_median"].get<double>(), r["final_error_m_p95"].get<double>(),
                 r["final_error_m_max"].get<double>(), r["final_heading_error_deg_mean"].get<double>(),
-                r["final_heading_error_deg_p95"].get<double>());
+                r["final_heading_error_deg_p95"].get<double>(), r.value("scan_compute_time_ms_median", 0.0), r.value("scan_compute_time_ms_max", 0.0),
+                r.value("metres_per_scan", 0.0));
   s << line;
   for (const auto& m : r["missions"]) {
     if (m.value("reached", false)) continue;

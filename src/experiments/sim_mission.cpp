@@ -1,10 +1,12 @@
 #include "itmnav/experiments/sim_mission.h"
 
 #include <chrono>
+#include <algorithm>
 #include <cmath>
 
 #include "itmnav/core/geometry.h"
 #include "itmnav/report/json.h"
+#include "summary.h"
 
 namespace itmnav::experiments {
 SimMissionResult runSimulatedMission(const sim::World& world, const spatial::RayCaster& caster, const Point& from, const Point& to,
@@ -26,6 +28,10 @@ SimMissionResult runSimulatedMission(const sim::World& world, const spatial::Ray
   const Point est = r.mission.final_estimate.translation();
   const double odo_error = (est - truth).head<2>().norm();
   const double allowed = o.reach_tolerance_m + o.reach_drift_fraction * travelled;
+  std::vector<double> compute;
+  for (const auto& leg : r.mission.legs) compute.push_back(leg.compute_ms);
+  const Stats computeMs = stats(compute);
+  const double computeMax = compute.empty() ? 0.0 : *std::max_element(compute.begin(), compute.end());
   const bool reached = r.mission.arrived && final_error <= allowed;
   // Heading: the estimate's yaw against the true yaw, wrapped to [0, 180] degrees.
   const double yaw_true = rollPitchYaw(rover.truePose().linear()).z();
@@ -48,6 +54,8 @@ SimMissionResult runSimulatedMission(const sim::World& world, const spatial::Ray
                {"distance_travelled_m", travelled},
                {"straight_line_m", std::hypot(to.x() - from.x(), to.y() - from.y())},
                {"n_scans", r.mission.legs.size()},
+               {"scan_compute_time_ms_median", computeMs.median},
+               {"scan_compute_time_ms_max", computeMax},
                {"collisions", rover.collisions()},
                {"tipovers", rover.tipovers()},
                {"odometry_error_m", odo_error},
@@ -84,6 +92,7 @@ nlohmann::json legJson(const navigation::Leg& leg) {
           {"scan_returns", leg.scan_returns},
           {"itm_triangles", leg.itm_triangles},
           {"itm_ms", leg.itm_ms},
+          {"compute_time_ms", leg.compute_ms},
           {"plan_status", planning::statusName(c.plan.status)},
           {"plan_time_ms", c.plan.stats.time_ms},
           {"plan_length_m", c.plan.stats.length_m},

@@ -1,7 +1,5 @@
 #include "itmnav/navigation/mission.h"
 
-#include <fmt/core.h>
-
 #include "itmnav/navigation/attitude_anchor.h"
 #include "itmnav/terrain/scan_merge.h"
 
@@ -140,9 +138,11 @@ class MissionRun {
     Pose est = pose_.pose();
     leg.start_estimate = est.translation();
     if (checkArrival(est)) return;
+    const auto compute_start = std::chrono::steady_clock::now();
     scanAndMesh(leg, est);
     est = pose_.pose();  // re-localized by the scan, or as it was
     chooseLeg(leg, est);
+    leg.compute_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - compute_start).count();
     if (!leg.choice.found && xyDistance(est.translation(), goal_) <= o_.near_goal_radius_m) {
       return finish(MissionOutcome::arrived_as_close_as_safe, "arrived as close as is safe");  // nothing the rover may stand on lies closer
     }
@@ -228,7 +228,7 @@ class MissionRun {
     // Then against the global map, from the estimate as corrected so far: an accepted match
     // places the map in the site directly, and the chain through it wins where it is the
     // less uncertain one.
-    if (!localizer_.hasGlobalMap()) localizer_.setGlobalMap(terrain::demToMesh(global_map_));
+    if (!localizer_.hasGlobalMap()) localizer_.setGlobalMap(global_itm_.mesh);
     leg.global_match = localizer_.matchGlobal(points, maps_.estimate(leg.map_id));
     if (!leg.global_match.accepted) return;
     maps_.placeInSite(leg.map_id, leg.global_match.relative, "icp-global");
@@ -317,7 +317,7 @@ class MissionRun {
       if (!again.found || xyDistance(from.translation(), again.plan.start) > 0.1) continue;
       again.map_id = leg.choice.map_id;
       again.merged_with = leg.choice.merged_with;
-      again.message = leg.choice.message + "; backed up " + fmt::format("{:.1f}", back) + " m first (the rover's spot is unfit to turn on)";
+      again.message = leg.choice.message + "; backed up " + (back < 0.75 ? "0.5" : "1") + " m first (the rover's spot is unfit to turn on)";
       leg.choice = std::move(again);
       leg.back_up_m = back;
       progress_ = p;
@@ -333,17 +333,8 @@ class MissionRun {
     const double distance_at_start = pose_.distance();
     if (leg.back_up_m > 0) {
       const double speed = 0.5 * o_.controller.max_speed;
-      while (pose_.distance() - distance_at_start < leg.back_up_m) {
-        rover_.drive(-speed, 0, o_.control_dt_s);
-        pose_.update(rover_.read());
-        leg.driven_estimate.push_back(pose_.pose().translation());
-        m_.odometry_track.push_back(pose_.pose().translation());
-        if (const auto why = rover_.halted()) {
-          leg.status = LegOutcome::safety_stop;
-          leg.outcome = "safety stop: " + *why;
-          return;
-        }
-      }
+      while (pose_.distance() - distance_at_start < leg.back_up_m)
+        if (!step(leg, -speed, 0)) return;
       est = pose_.pose();
     }
     std::vector<Point> route = leg.choice.plan.spline;
@@ -371,16 +362,22 @@ class MissionRun {
         leg.outcome = "re-scan after " + std::to_string(static_cast<int>(o_.max_drive_m)) + " m";
         break;
       }
-      rover_.drive(c.v, c.omega, o_.control_dt_s);
-      pose_.update(rover_.read());
-      leg.driven_estimate.push_back(pose_.pose().translation());
-      m_.odometry_track.push_back(pose_.pose().translation());
-      if (const auto why = rover_.halted()) {
-        leg.status = LegOutcome::safety_stop;
-        leg.outcome = "safety stop: " + *why;
-        break;
-      }
+      if (!step(leg, c.v, c.omega)) break;
     }
+  }
+
+  /// One control step of the drive, odometry updated and recorded; false when the rover halted.
+  bool step(Leg& leg, double v, double omega) {
+    rover_.drive(v, omega, o_.control_dt_s);
+    pose_.update(rover_.read());
+    leg.driven_estimate.push_back(pose_.pose().translation());
+    m_.odometry_track.push_back(pose_.pose().translation());
+    if (const auto why = rover_.halted()) {
+      leg.status = LegOutcome::safety_stop;
+      leg.outcome = "safety stop: " + *why;
+      return false;
+    }
+    return true;
   }
 
   RoverInterface& rover_;

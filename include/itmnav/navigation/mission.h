@@ -92,6 +92,7 @@ struct Leg {
   WaypointChoice choice;
   std::size_t scan_returns = 0, itm_triangles = 0;
   double itm_ms = 0;
+  double compute_ms = 0;               ///< the scan in hand to the leg chosen: ITM, registration, merging, planning
   int map_id = -1;                     ///< this leg's map in the mission's MapStore
   LocalMap map;                        ///< a copy (sensor frame + pose), when kept
   PolarScan scan;                      ///< the scan (sensor frame, its pose the estimate), only while on_leg runs and keep_scans
