@@ -114,7 +114,7 @@ void splitEncroachedEdges(KeptPoints& kept, double quantum, std::size_t& inserte
   const std::vector<Point> original = kept.points;
   std::vector<std::array<int, 2>> out, stack(kept.outline.rbegin(), kept.outline.rend());
   while (!stack.empty()) {
-    const auto [a, b] = stack.back();
+    const int a = stack.back()[0], b = stack.back()[1];  // (no structured binding: lambdas below use them)
     stack.pop_back();
     const Point pa = kept.points[static_cast<std::size_t>(a)], pb = kept.points[static_cast<std::size_t>(b)];
     const Point centre = 0.5 * (pa + pb);
