@@ -34,6 +34,7 @@ include(cmake/ItmnavWarnings.cmake)
 
 include(cmake/ItmnavWeb.cmake)
 
+include(GNUInstallDirs)
 add_subdirectory(src)
 add_subdirectory(apps/itmnav)
 
@@ -56,7 +57,6 @@ if(ITMNAV_FUZZ)
   add_subdirectory(fuzz)
 endif()
 
-include(GNUInstallDirs)
 install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(TARGETS ${ITMNAV_MODULES} itmnav_all itmnav EXPORT itmnavTargets
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}

@@ -19,9 +19,33 @@ function(itmnav_module name)
   set(ITMNAV_MODULES ${ITMNAV_MODULES} ${target} CACHE INTERNAL "")
 endfunction()
 
+# The SONAME of an imported library (read from the file CMake found), for the dependencies that
+# are opened with dlopen on first use (include/itmnav/core/shared_library.h).
+find_program(ITMNAV_OBJDUMP NAMES objdump)
+function(itmnav_soname target out)
+  get_target_property(library ${target} IMPORTED_LOCATION)
+  if(NOT library)
+    get_target_property(library ${target} IMPORTED_LOCATION_RELEASE)
+  endif()
+  if(NOT library)
+    get_target_property(library ${target} LOCATION)
+  endif()
+  set(soname "")
+  if(library AND ITMNAV_OBJDUMP)
+    execute_process(COMMAND ${ITMNAV_OBJDUMP} -p ${library} OUTPUT_VARIABLE dynamic ERROR_QUIET)
+    string(REGEX MATCH "SONAME +([^\n ]+)" match "${dynamic}")
+    set(soname "${CMAKE_MATCH_1}")
+  endif()
+  if(NOT soname)
+    message(FATAL_ERROR "cannot read the SONAME of ${target}'s library (${library}); is binutils' objdump installed?")
+  endif()
+  set(${out} "${soname}" PARENT_SCOPE)
+endfunction()
+
 itmnav_module(core
-  SOURCES core/errors.cpp core/geometry.cpp core/dem.cpp core/distance.cpp core/se3.cpp
-  PUBLIC Eigen3::Eigen)
+  SOURCES core/errors.cpp core/geometry.cpp core/dem.cpp core/distance.cpp core/se3.cpp core/shared_library.cpp
+  PUBLIC Eigen3::Eigen
+  PRIVATE ${CMAKE_DL_LIBS})
 target_compile_definitions(itmnav_core PUBLIC ITMNAV_VERSION="${PROJECT_VERSION}")
 
 itmnav_module(io
@@ -32,28 +56,21 @@ itmnav_module(io
 # GDAL is opened with dlopen on first use (src/io/gdal_runtime.h): only its headers are used here,
 # and its SONAME, read from the library found at configure time.
 target_include_directories(itmnav_io PRIVATE $<TARGET_PROPERTY:GDAL::GDAL,INTERFACE_INCLUDE_DIRECTORIES>)
-get_target_property(itmnav_gdal_library GDAL::GDAL IMPORTED_LOCATION)
-if(NOT itmnav_gdal_library)
-  get_target_property(itmnav_gdal_library GDAL::GDAL LOCATION)
-endif()
-set(itmnav_gdal_soname "")
-find_program(ITMNAV_OBJDUMP NAMES objdump)
-if(itmnav_gdal_library AND ITMNAV_OBJDUMP)
-  execute_process(COMMAND ${ITMNAV_OBJDUMP} -p ${itmnav_gdal_library} OUTPUT_VARIABLE itmnav_gdal_dynamic ERROR_QUIET)
-  string(REGEX MATCH "SONAME +([^\n ]+)" itmnav_gdal_match "${itmnav_gdal_dynamic}")
-  set(itmnav_gdal_soname "${CMAKE_MATCH_1}")
-endif()
-if(NOT itmnav_gdal_soname)
-  message(FATAL_ERROR "cannot read the SONAME of GDAL's library (${itmnav_gdal_library}); is binutils' objdump installed?")
-endif()
+itmnav_soname(GDAL::GDAL itmnav_gdal_soname)
 message(STATUS "GDAL is loaded at run time as ${itmnav_gdal_soname}")
 target_compile_definitions(itmnav_io PRIVATE ITMNAV_GDAL_SONAME="${itmnav_gdal_soname}")
 
 # Embree-backed queries on triangle meshes: ray casts and closest points.
 itmnav_module(spatial
-  SOURCES spatial/embree_scene.cpp spatial/ray_caster.cpp spatial/mesh_distance.cpp
+  SOURCES spatial/embree_scene.cpp spatial/embree_runtime.cpp spatial/ray_caster.cpp spatial/mesh_distance.cpp
   PUBLIC itmnav::core
-  PRIVATE embree TBB::tbb)
+  PRIVATE TBB::tbb ${CMAKE_DL_LIBS})
+# Embree is opened with dlopen when the first scene is built (src/spatial/embree_runtime.h):
+# only its headers are used here, and its SONAME.
+target_include_directories(itmnav_spatial PRIVATE $<TARGET_PROPERTY:embree,INTERFACE_INCLUDE_DIRECTORIES>)
+itmnav_soname(embree itmnav_embree_soname)
+message(STATUS "Embree is loaded at run time as ${itmnav_embree_soname}")
+target_compile_definitions(itmnav_spatial PRIVATE ITMNAV_EMBREE_SONAME="${itmnav_embree_soname}")
 
 itmnav_module(terrain
   SOURCES terrain/delaunay_2d.cpp terrain/polar_mesh.cpp terrain/polar_triangulation.cpp terrain/grid_recovery.cpp

@@ -1,12 +1,16 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
+#include <cstring>
+#include <random>
 
 #include "itmnav/core/errors.h"
 #include "itmnav/core/geometry.h"
 #include "itmnav/io/ply.h"
 #include "itmnav/io/scan_io.h"
+#include "itmnav/io/text_parsing.h"
 #include "test_util.h"
 
 namespace itmnav {
@@ -68,6 +72,37 @@ TEST_P(ScanRoundTrip, KeepsEverything) {
   }
 }
 INSTANTIATE_TEST_SUITE_P(Formats, ScanRoundTrip, ::testing::Values(".csv", ".pscan", ".ply"));
+
+// The readers' fast path for plain decimals must give the same double as std::from_chars (the
+// correctly rounded value), bit for bit, and leave everything else to it.
+TEST(TextParsing, PlainDecimalsParseToTheSameDoubleAsFromChars) {
+  std::mt19937_64 rng(7);
+  const FileLocation here{"test.csv", 1, std::nullopt};
+  auto same = [&](const std::string& token) {
+    double expected = 0;
+    std::string_view t = token;
+    if (!t.empty() && t.front() == '+') t.remove_prefix(1);
+    const auto [ptr, ec] = std::from_chars(t.data(), t.data() + t.size(), expected);
+    ASSERT_TRUE(ec == std::errc() && ptr == t.data() + t.size()) << token;
+    const double got = io::parseDouble(token, here, "x");
+    EXPECT_EQ(std::memcmp(&got, &expected, sizeof got), 0) << token << ": " << got << " vs " << expected;
+  };
+  for (int i = 0; i < 200000; ++i) {
+    const int digits = 1 + static_cast<int>(rng() % 18);  // up to 18: past the fast path's 15 too
+    std::string token = rng() % 3 == 0 ? "-" : "";
+    const int point = static_cast<int>(rng() % (digits + 1));
+    for (int d = 0; d < digits; ++d) {
+      if (d == point && rng() % 4 != 0) token += '.';
+      token += static_cast<char>('0' + rng() % 10);
+    }
+    same(token);
+  }
+  for (const char* token : {"0", "-0", "0.", ".5", "+1.5", "-.25", "1e3", "-2.5E-3", "123456789012345", "1234567890123456",
+                            "0.000000000000001", "9007199254740993", "179.99999999999997", "12.958"})
+    same(token);
+  for (const char* bad : {"", "-", ".", "1.2.3", "1,5", "--1", "0x10", "1 2", "nan", "inf"})
+    EXPECT_THROW(io::parseDouble(bad, here, "x"), ParseError) << bad;
+}
 
 TEST(ScanIo, DetectsFormatFromContentNotName) {
   TempDir dir;

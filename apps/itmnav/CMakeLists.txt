@@ -37,8 +37,21 @@ add_executable(itmnav
   slurm_scripts.cpp
   cmd_view.cpp
   console/console_server.cpp
+  console/http_module.cpp
 )
-target_link_libraries(itmnav PRIVATE itmnav_cli_config itmnav_console_data itmnav::itmnav CLI11::CLI11 yaml-cpp fmt::fmt TBB::tbb PkgConfig::HTTPLIB)
+target_link_libraries(itmnav PRIVATE itmnav_cli_config itmnav_console_data itmnav::itmnav CLI11::CLI11 yaml-cpp fmt::fmt TBB::tbb ${CMAKE_DL_LIBS})
+
+# The console's HTTP transport (cpp-httplib and, through Debian's build of it, OpenSSL, zlib and
+# brotli) as a module that `itmnav view` loads on first use, so that no other command pays their
+# start-up. It sits beside the executable in the build tree and in <libdir>/itmnav when installed.
+add_library(itmnav_http MODULE console/http_server_httplib.cpp)
+target_link_libraries(itmnav_http PRIVATE PkgConfig::HTTPLIB)
+set_target_properties(itmnav_http PROPERTIES PREFIX "lib" OUTPUT_NAME itmnav_http
+                      LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR} CXX_VISIBILITY_PRESET hidden)
+itmnav_target_defaults(itmnav_http)
+add_dependencies(itmnav itmnav_http)
+target_compile_definitions(itmnav PRIVATE ITMNAV_HTTP_INSTALL_DIR="${CMAKE_INSTALL_FULL_LIBDIR}/itmnav")
+install(TARGETS itmnav_http LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/itmnav)
 # The console's page, bundled by esbuild from npm at build time (web/); served by `itmnav view`.
 if(ITMNAV_WEB_DIST)
   target_compile_definitions(itmnav PRIVATE ITMNAV_WEB_DIST="${ITMNAV_WEB_DIST}")

@@ -22,9 +22,7 @@ namespace {
 /// polar coordinates. Slopes are against gravity whatever the frame.
 TriangleMesh meshForOutput(const terrain::PolarMesh& m, bool world) {
   const Vector up_sensor = m.sensor_pose.rotation().transpose() * Vector::UnitZ();
-  TriangleMesh mesh = world ? terrain::worldFrameMesh(m) : m.mesh;
-  const terrain::Itm itm = terrain::buildItm(std::move(mesh), world ? Vector::UnitZ() : up_sensor);
-  TriangleMesh out = terrain::itmWithAttributes(itm);
+  TriangleMesh out = terrain::withCellAttributes(world ? terrain::worldFrameMesh(m) : m.mesh, world ? Vector::UnitZ() : up_sensor);
   out.vertex_attributes["azimuth"].values = m.azimuth;
   out.vertex_attributes["elevation"].values = m.elevation;
   out.vertex_attributes["range"].values = m.range;

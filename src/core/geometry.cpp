@@ -23,6 +23,7 @@ PolarSample cartesianToPolar(const Point& p) {
 }
 
 double wrapTwoPi(double angle) {
+  if (angle >= 0 && angle < 2 * M_PI) return angle;  // the common case; fmod would return it unchanged
   double a = std::fmod(angle, 2 * M_PI);
   if (a < 0) a += 2 * M_PI;
   if (a >= 2 * M_PI) a = 0;  // fmod of a tiny negative value can round up to 2*pi

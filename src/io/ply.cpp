@@ -386,10 +386,21 @@ void checkColumns(const std::string& path, const std::map<std::string, Attribute
 }
 
 template <class T>
-void putBinary(std::string& out, T value) {
-  char b[sizeof(T)];
-  std::memcpy(b, &value, sizeof(T));
-  out.append(b, sizeof(T));
+void putBinaryAt(char*& p, T value) {
+  std::memcpy(p, &value, sizeof(T));
+  p += sizeof(T);
+}
+
+/// One scalar of a canonical type, little-endian, at `p` (which advances by its size).
+void putScalarAt(char*& p, const std::string& type, double v) {
+  if (type == "char") putBinaryAt(p, static_cast<std::int8_t>(v));
+  else if (type == "uchar") putBinaryAt(p, static_cast<std::uint8_t>(v));
+  else if (type == "short") putBinaryAt(p, static_cast<std::int16_t>(v));
+  else if (type == "ushort") putBinaryAt(p, static_cast<std::uint16_t>(v));
+  else if (type == "int") putBinaryAt(p, static_cast<std::int32_t>(v));
+  else if (type == "uint") putBinaryAt(p, static_cast<std::uint32_t>(v));
+  else if (type == "float") putBinaryAt(p, static_cast<float>(v));
+  else putBinaryAt(p, v);
 }
 
 void putScalar(std::string& out, const std::string& type, double v, bool binary) {
@@ -400,14 +411,10 @@ void putScalar(std::string& out, const std::string& type, double v, bool binary)
     out += s.str();
     return;
   }
-  if (type == "char") putBinary(out, static_cast<std::int8_t>(v));
-  else if (type == "uchar") putBinary(out, static_cast<std::uint8_t>(v));
-  else if (type == "short") putBinary(out, static_cast<std::int16_t>(v));
-  else if (type == "ushort") putBinary(out, static_cast<std::uint16_t>(v));
-  else if (type == "int") putBinary(out, static_cast<std::int32_t>(v));
-  else if (type == "uint") putBinary(out, static_cast<std::uint32_t>(v));
-  else if (type == "float") putBinary(out, static_cast<float>(v));
-  else putBinary(out, v);
+  char b[8];
+  char* p = b;
+  putScalarAt(p, type, v);
+  out.append(b, static_cast<std::size_t>(p - b));
 }
 
 std::string canonicalType(const std::string& type) {
@@ -486,45 +493,24 @@ std::string plyBytes(const TriangleMesh& mesh, const PlyWriteOptions& options, c
   for (const auto& [name, attr] : mesh.face_attributes) out += "property " + canonicalType(attr.type) + " " + name + "\n";
   out += "end_header\n";
 
-  const std::size_t per_vertex = (options.double_coordinates ? 24 : 12) + 8 * mesh.vertex_attributes.size();
-  out.reserve(out.size() + mesh.vertices.size() * per_vertex + mesh.triangles.size() * 13);
-  // Each column's canonical type, resolved once (per value it was most of the write's time).
+  // Each column's canonical type and size, resolved once (per value it was most of the write's time).
   struct Column {
     std::string type;
-    bool binary_float;
+    std::size_t bytes;
+    bool is_float;
     const std::vector<double>* values;
   };
-  auto columns = [bin](const std::map<std::string, Attribute>& attributes) {
+  auto columns = [](const std::map<std::string, Attribute>& attributes) {
     std::vector<Column> c;
     for (const auto& [name, attr] : attributes) {
-      const std::string type = canonicalType(attr.type);
-      c.push_back({type, bin && type == "float", &attr.values});
+      ScalarType t;
+      scalarType(attr.type, t);
+      c.push_back({t.name, static_cast<std::size_t>(t.size), t.name == "float", &attr.values});
     }
     return c;
   };
-  // Binary float columns (all that itmnav writes) go straight in; the rest through putScalar.
-  auto put = [&](const Column& column, std::size_t i) {
-    if (column.binary_float) putBinary(out, static_cast<float>((*column.values)[i]));
-    else putScalar(out, column.type, (*column.values)[i], bin);
-  };
   const std::vector<Column> vertex_columns = columns(mesh.vertex_attributes), face_columns = columns(mesh.face_attributes);
-  for (std::size_t v = 0; v < mesh.vertices.size(); ++v) {
-    for (int c = 0; c < 3; ++c) {
-      const double x = mesh.vertices[v][c];
-      if (bin && options.double_coordinates) putBinary(out, x);
-      else if (bin) putBinary(out, static_cast<float>(x));
-      else {
-        if (c) out += ' ';
-        putScalar(out, coord, x, bin);
-      }
-    }
-    for (const Column& column : vertex_columns) {
-      if (!bin) out += ' ';
-      put(column, v);
-    }
-    if (!bin) out += '\n';
-  }
-  for (std::size_t f = 0; f < mesh.triangles.size(); ++f) {
+  const auto checkTriangle = [&](std::size_t f) {
     const auto& t = mesh.triangles[f];
     for (int k = 0; k < 3; ++k) {
       if (t[k] < 0 || static_cast<std::size_t>(t[k]) >= mesh.vertices.size()) {
@@ -532,17 +518,53 @@ std::string plyBytes(const TriangleMesh& mesh, const PlyWriteOptions& options, c
                               std::to_string(t[k]) + " outside [0, " + std::to_string(mesh.vertices.size()) + ")");
       }
     }
-    if (bin) {
-      putBinary(out, std::uint8_t{3});
-      for (int k = 0; k < 3; ++k) putBinary(out, static_cast<std::int32_t>(t[k]));
-    } else {
-      out += "3 " + std::to_string(t[0]) + " " + std::to_string(t[1]) + " " + std::to_string(t[2]);
+  };
+  if (bin) {  // sized once, then filled through a pointer: no per-value append
+    std::size_t per_vertex = options.double_coordinates ? 24 : 12, per_face = 13;
+    for (const Column& c : vertex_columns) per_vertex += c.bytes;
+    for (const Column& c : face_columns) per_face += c.bytes;
+    const std::size_t head = out.size();
+    out.resize(head + mesh.vertices.size() * per_vertex + mesh.triangles.size() * per_face);
+    char* p = out.data() + head;
+    auto put = [&p](const Column& column, std::size_t i) {
+      if (column.is_float) putBinaryAt(p, static_cast<float>((*column.values)[i]));
+      else putScalarAt(p, column.type, (*column.values)[i]);
+    };
+    for (std::size_t v = 0; v < mesh.vertices.size(); ++v) {
+      for (int c = 0; c < 3; ++c) {
+        if (options.double_coordinates) putBinaryAt(p, mesh.vertices[v][c]);
+        else putBinaryAt(p, static_cast<float>(mesh.vertices[v][c]));
+      }
+      for (const Column& column : vertex_columns) put(column, v);
     }
+    for (std::size_t f = 0; f < mesh.triangles.size(); ++f) {
+      checkTriangle(f);
+      putBinaryAt(p, std::uint8_t{3});
+      for (int k = 0; k < 3; ++k) putBinaryAt(p, static_cast<std::int32_t>(mesh.triangles[f][k]));
+      for (const Column& column : face_columns) put(column, f);
+    }
+    return out;
+  }
+  for (std::size_t v = 0; v < mesh.vertices.size(); ++v) {
+    for (int c = 0; c < 3; ++c) {
+      if (c) out += ' ';
+      putScalar(out, coord, mesh.vertices[v][c], false);
+    }
+    for (const Column& column : vertex_columns) {
+      out += ' ';
+      putScalar(out, column.type, (*column.values)[v], false);
+    }
+    out += '\n';
+  }
+  for (std::size_t f = 0; f < mesh.triangles.size(); ++f) {
+    checkTriangle(f);
+    const auto& t = mesh.triangles[f];
+    out += "3 " + std::to_string(t[0]) + " " + std::to_string(t[1]) + " " + std::to_string(t[2]);
     for (const Column& column : face_columns) {
-      if (!bin) out += ' ';
-      put(column, f);
+      out += ' ';
+      putScalar(out, column.type, (*column.values)[f], false);
     }
-    if (!bin) out += '\n';
+    out += '\n';
   }
   return out;
 }

@@ -13,6 +13,7 @@
 #include "scan_format.h"
 
 #include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
 
 namespace itmnav::io {
 namespace detail {
@@ -160,7 +161,7 @@ void parseRows(const std::string& path, std::string_view text, std::int64_t firs
   LineReader lines(path, text, first_line - 1);
   std::string_view line;
   std::vector<std::string_view> fields;
-  out.samples.reserve(static_cast<std::size_t>(std::count(text.begin(), text.end(), '\n')) + 1);
+  out.samples.reserve(text.size() / 32 + 1);  // rows of 32 bytes or more (a guess: counting them costs a pass)
   while (lines.next(line)) {
     line = trim(line);
     if (line.empty() || line.front() == '#') continue;
@@ -196,11 +197,11 @@ void parseRows(const std::string& path, std::string_view text, std::int64_t firs
       const auto packet = parseInt(fields[c.packet], at, "packet");
       const auto block = parseInt(fields[c.block], at, "block");
       const auto firing = parseInt(fields[c.firing], at, "firing_seq");
-      requireGridIndex(at.location(), "packet", packet, kMaxCols / 24);
-      requireGridIndex(at.location(), "block", block, 12);
-      requireGridIndex(at.location(), "firing_seq", firing, 2);
+      requireGridIndex(at, "packet", packet, kMaxCols / 24);
+      requireGridIndex(at, "block", block, 12);
+      requireGridIndex(at, "firing_seq", firing, 2);
       const auto column = packet * 24 + block * 2 + firing;
-      requireGridIndex(at.location(), "packet/block/firing_seq column", column, kMaxCols);
+      requireGridIndex(at, "packet/block/firing_seq column", column, kMaxCols);
       s.col = static_cast<std::int32_t>(column);
       const int laser = static_cast<int>(parseInt(fields[c.laser], at, "laser_id"));
       if (laser < 0 || laser > 255) throw ParseError(at.location(), "laser_id", "an id in [0, 255]", std::string(fields[c.laser]));
@@ -208,8 +209,8 @@ void parseRows(const std::string& path, std::string_view text, std::int64_t firs
       if (range > 0) s.row = laser;  // remapped below
     } else if (c.row >= 0 && c.col >= 0) {
       const auto row = parseInt(fields[c.row], at, "row"), col = parseInt(fields[c.col], at, "col");
-      requireGridIndex(at.location(), "row", row, kMaxRows);
-      requireGridIndex(at.location(), "col", col, kMaxCols);
+      requireGridIndex(at, "row", row, kMaxRows);
+      requireGridIndex(at, "col", col, kMaxCols);
       s.row = static_cast<std::int32_t>(row);
       s.col = static_cast<std::int32_t>(col);
     }
@@ -253,14 +254,16 @@ PolarScan readScanCsvText(const std::string& path, const std::string& text) {
   if (!have_header) {
     throw ParseError(lines.location(), "header", std::string("a CSV header line such as '") + kItmnavHeader + "'", "no header");
   }
-  // The rows in stretches of whole lines, each numbered from its first line, parsed in
-  // parallel and joined in order; of the stretches that fail, the first one's error is the
-  // file's first.
+  // The rows in stretches of whole lines parsed in parallel and joined in order. Lines are
+  // counted only when a stretch fails: the first failing stretch is parsed again numbered from
+  // its true first line, so that its error (the file's first) names it.
   const std::string_view rows = std::string_view(text).substr(std::min(lines.offset(), text.size()));
-  const std::size_t parts = rows.size() < kParallelBytes ? 1 : std::min<std::size_t>(16, rows.size() / (kParallelBytes / 2));
+  // As many stretches as threads (more for a large file, for balance): with three stretches
+  // on two threads one thread parses two thirds of the file.
+  const std::size_t threads = static_cast<std::size_t>(std::max(1, tbb::this_task_arena::max_concurrency()));
+  const std::size_t parts =
+      rows.size() < kParallelBytes ? 1 : std::min<std::size_t>(16 * threads, threads * (1 + rows.size() / (16 * kParallelBytes)));
   std::vector<std::string_view> stretch;
-  std::vector<std::int64_t> first_line;
-  std::int64_t line_no = lines.lineNumber() + 1;
   for (std::size_t begin = 0; begin < rows.size();) {
     std::size_t end = stretch.size() + 1 == parts ? rows.size() : std::min(rows.size(), begin + rows.size() / parts);
     if (end < rows.size()) {
@@ -268,28 +271,33 @@ PolarScan readScanCsvText(const std::string& path, const std::string& text) {
       end = newline == std::string_view::npos ? rows.size() : newline + 1;
     }
     stretch.push_back(rows.substr(begin, end - begin));
-    first_line.push_back(line_no);
-    line_no += std::count(rows.begin() + static_cast<std::ptrdiff_t>(begin), rows.begin() + static_cast<std::ptrdiff_t>(end), '\n');
     begin = end;
   }
   std::vector<RowChunk> chunks(stretch.size());
-  std::vector<std::exception_ptr> failed(stretch.size());
+  std::vector<char> failed(stretch.size(), 0);
+  const std::int64_t header_lines = lines.lineNumber();
   tbb::parallel_for(std::size_t{0}, stretch.size(), [&](std::size_t i) {
     try {
-      parseRows(path, stretch[i], first_line[i], c, chunks[i]);
+      parseRows(path, stretch[i], i == 0 ? header_lines + 1 : 1, c, chunks[i]);
     } catch (...) {
-      failed[i] = std::current_exception();
+      failed[i] = 1;
     }
   });
-  for (const auto& e : failed)
-    if (e) std::rethrow_exception(e);
+  for (std::size_t i = 0; i < stretch.size(); ++i) {
+    if (!failed[i]) continue;
+    const auto before = static_cast<std::int64_t>(std::count(rows.data(), stretch[i].data(), '\n'));
+    RowChunk again;
+    parseRows(path, stretch[i], header_lines + before + 1, c, again);  // throws, now with the file's line number
+    throw Error(path + ": a stretch of rows failed to parse once but not twice (a bug)");
+  }
   std::int32_t max_row = -1, max_col = -1;
   int lasers = 0;
   std::size_t total = 0;
   for (const RowChunk& k : chunks) total += k.samples.size();
+  if (chunks.size() == 1) scan.samples = std::move(chunks[0].samples);
   scan.samples.reserve(total);
   for (RowChunk& k : chunks) {
-    scan.samples.insert(scan.samples.end(), k.samples.begin(), k.samples.end());
+    if (chunks.size() > 1) scan.samples.insert(scan.samples.end(), k.samples.begin(), k.samples.end());
     max_row = std::max(max_row, k.max_row);
     max_col = std::max(max_col, k.max_col);
     lasers = std::max(lasers, k.lasers);

@@ -5,6 +5,7 @@
 
 #include "itmnav/core/errors.h"
 #include "itmnav/core/types.h"
+#include "itmnav/io/text_parsing.h"
 
 namespace itmnav::io::detail {
 
@@ -21,6 +22,11 @@ std::string csvScanKind(const std::string& text);
 void validateScan(const std::string& path, PolarScan& scan);
 /// Row or column index check for readers that see them one line at a time.
 void requireGridIndex(const FileLocation& where, const char* field, std::int64_t value, std::int64_t limit);
+/// The same at a reader's current line, its location built only for an error (the check runs
+/// twice per row of a scan).
+inline void requireGridIndex(const LineReader& where, const char* field, std::int64_t value, std::int64_t limit) {
+  if (value < -1 || value >= limit) requireGridIndex(where.location(), field, value, limit);
+}
 std::string poseToText(const Pose& pose);
 /// A pose from t (x, y, z) and q (w, x, y, z): finite, |t| within 1e8 m, |q| not zero.
 Pose poseFromValues(const double v[7], const FileLocation& where);

@@ -39,19 +39,19 @@ void validateScan(const std::string& path, PolarScan& scan) {
   }
   for (std::size_t i = 0; i < scan.samples.size(); ++i) {
     PolarSample& s = scan.samples[i];
-    const std::string at = " (sample " + std::to_string(i) + ")";
+    const auto at = [i] { return " (sample " + std::to_string(i) + ")"; };  // built only for an error
     if (!(std::abs(s.azimuth) <= 2 * M_PI + 1e-6)) {
-      throw ParseError(file, "azimuth", "a finite angle within +-2 pi radians (degrees in a radians field?)" + at, number(s.azimuth));
+      throw ParseError(file, "azimuth", "a finite angle within +-2 pi radians (degrees in a radians field?)" + at(), number(s.azimuth));
     }
     if (!(std::abs(s.elevation) <= M_PI / 2 + 1e-6)) {
-      throw ParseError(file, "elevation", "a finite angle within +-pi/2 radians" + at, number(s.elevation));
+      throw ParseError(file, "elevation", "a finite angle within +-pi/2 radians" + at(), number(s.elevation));
     }
     if (!(s.range > 0 && s.range <= kMaxRange)) {
-      throw ParseError(file, "range", "a range in (0, " + number(kMaxRange) + "] m" + at, number(s.range));
+      throw ParseError(file, "range", "a range in (0, " + number(kMaxRange) + "] m" + at(), number(s.range));
     }
-    if (!std::isfinite(s.intensity)) throw ParseError(file, "intensity", "a finite number" + at, number(s.intensity));
+    if (!std::isfinite(s.intensity)) throw ParseError(file, "intensity", "a finite number" + at(), number(s.intensity));
     if (scan.organized() && (s.row < 0 || s.row >= scan.rows || s.col < 0 || s.col >= scan.cols)) {
-      throw ParseError(file, "row/col", "indices inside the " + std::to_string(scan.rows) + "x" + std::to_string(scan.cols) + " grid" + at,
+      throw ParseError(file, "row/col", "indices inside the " + std::to_string(scan.rows) + "x" + std::to_string(scan.cols) + " grid" + at(),
                        std::to_string(s.row) + "," + std::to_string(s.col));
     }
     s.azimuth = wrapTwoPi(s.azimuth);

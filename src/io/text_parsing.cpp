@@ -60,21 +60,17 @@ bool LineReader::next(std::string_view& line) {
   return true;
 }
 
-std::string_view trim(std::string_view s) {
-  while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
-  while (!s.empty() && (s.back() == ' ' || s.back() == '\t')) s.remove_suffix(1);
-  return s;
-}
-
 void splitFields(std::string_view line, char sep, std::vector<std::string_view>& out) {
   out.clear();
-  std::size_t start = 0;
-  while (true) {
-    const std::size_t end = line.find(sep, start);
-    out.push_back(trim(line.substr(start, end == std::string_view::npos ? end : end - start)));
-    if (end == std::string_view::npos) break;
-    start = end + 1;
+  // One pass over the characters: fields are short, and a search call per field costs more.
+  const char* start = line.data();
+  const char* const end = start + line.size();
+  for (const char* p = start; p != end; ++p) {
+    if (*p != sep) continue;
+    out.push_back(trim(std::string_view(start, static_cast<std::size_t>(p - start))));
+    start = p + 1;
   }
+  out.push_back(trim(std::string_view(start, static_cast<std::size_t>(end - start))));
 }
 
 std::vector<std::string_view> splitFields(std::string_view line, char sep) {
@@ -97,6 +93,37 @@ std::vector<std::string_view> splitWhitespace(std::string_view line) {
 }
 
 namespace {
+/// A plain decimal ("-12.958": sign, at most 15 digits, at most one point, no exponent) parsed
+/// exactly: its digits as an integer below 2^53 and a power of ten at most 1e15 are both exact
+/// doubles, so the one division rounds correctly, as std::from_chars does. False for anything
+/// else, which from_chars then parses (or refuses).
+bool parsePlainDecimal(std::string_view token, double& value) {
+  static constexpr double kPow10[] = {1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9, 1e10, 1e11, 1e12, 1e13, 1e14, 1e15};
+  const char* p = token.data();
+  const char* const end = p + token.size();
+  const bool negative = p != end && *p == '-';
+  if (negative) ++p;
+  std::uint64_t digits = 0;
+  int count = 0, decimals = 0;
+  bool point = false;
+  for (; p != end; ++p) {
+    const char c = *p;
+    if (c >= '0' && c <= '9') {
+      if (++count > 15) return false;
+      digits = digits * 10 + static_cast<std::uint64_t>(c - '0');
+      decimals += point;
+    } else if (c == '.' && !point) {
+      point = true;
+    } else {
+      return false;
+    }
+  }
+  if (count == 0) return false;
+  value = static_cast<double>(digits) / kPow10[decimals];
+  if (negative) value = -value;
+  return true;
+}
+
 /// The number in `token`, or nullopt with `expected` set to what it should have been.
 template <class T>
 std::optional<T> parseNumber(std::string_view& token, const char*& expected) {
@@ -105,6 +132,9 @@ std::optional<T> parseNumber(std::string_view& token, const char*& expected) {
     if (!token.empty() && token.front() == '+') token.remove_prefix(1);
   }
   T value = 0;
+  if constexpr (std::is_floating_point_v<T>) {
+    if (parsePlainDecimal(token, value)) return value;
+  }
   const auto [ptr, ec] = std::from_chars(token.data(), token.data() + token.size(), value);
   expected = std::is_floating_point_v<T> ? "a number" : "an integer";
   if (token.empty() || ec != std::errc() || ptr != token.data() + token.size()) return std::nullopt;

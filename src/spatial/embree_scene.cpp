@@ -25,31 +25,33 @@ EmbreeScene::EmbreeScene(const TriangleMesh& mesh) {
       throw InvalidArgument("Embree scene: vertex " + std::to_string(i) + " is not a finite point within 1e30 m");
     }
   }
-  device_ = rtcNewDevice(nullptr);
-  if (!device_) throw Error("Embree: cannot create a device (error " + std::to_string(rtcGetDeviceError(nullptr)) + ")");
-  scene_ = rtcNewScene(device_);
-  rtcSetSceneBuildQuality(scene_, RTC_BUILD_QUALITY_HIGH);
-  RTCGeometry geom = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_TRIANGLE);
-  auto* v = static_cast<float*>(rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
+  api_ = &embree();
+  const EmbreeApi& api = *api_;
+  device_ = api.rtcNewDevice(nullptr);
+  if (!device_) throw Error("Embree: cannot create a device (error " + std::to_string(api.rtcGetDeviceError(nullptr)) + ")");
+  scene_ = api.rtcNewScene(device_);
+  api.rtcSetSceneBuildQuality(scene_, RTC_BUILD_QUALITY_HIGH);
+  RTCGeometry geom = api.rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_TRIANGLE);
+  auto* v = static_cast<float*>(api.rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
                                                         3 * sizeof(float), mesh.vertices.size()));
   for (std::size_t i = 0; i < mesh.vertices.size(); ++i) {
     for (int c = 0; c < 3; ++c) v[3 * i + c] = static_cast<float>(mesh.vertices[i][c]);
   }
-  auto* t = static_cast<unsigned*>(rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
+  auto* t = static_cast<unsigned*>(api.rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
                                                            3 * sizeof(unsigned), mesh.triangles.size()));
   for (std::size_t i = 0; i < mesh.triangles.size(); ++i) {
     for (int c = 0; c < 3; ++c) t[3 * i + c] = static_cast<unsigned>(mesh.triangles[i][c]);
   }
-  rtcSetGeometryMask(geom, 0xFFFFFFFFu);
-  rtcCommitGeometry(geom);
-  rtcAttachGeometry(scene_, geom);
-  rtcReleaseGeometry(geom);
-  rtcCommitScene(scene_);
+  api.rtcSetGeometryMask(geom, 0xFFFFFFFFu);
+  api.rtcCommitGeometry(geom);
+  api.rtcAttachGeometry(scene_, geom);
+  api.rtcReleaseGeometry(geom);
+  api.rtcCommitScene(scene_);
 }
 
 EmbreeScene::~EmbreeScene() {
-  if (scene_) rtcReleaseScene(scene_);
-  if (device_) rtcReleaseDevice(device_);
+  if (scene_) api_->rtcReleaseScene(scene_);
+  if (device_) api_->rtcReleaseDevice(device_);
 }
 
 }  // namespace itmnav::detail

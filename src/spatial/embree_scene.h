@@ -4,6 +4,8 @@
 
 #include <embree3/rtcore.h>
 
+#include "embree_runtime.h"
+
 #include "itmnav/core/types.h"
 
 namespace itmnav::detail {
@@ -16,8 +18,11 @@ class EmbreeScene {
   EmbreeScene(const EmbreeScene&) = delete;
   EmbreeScene& operator=(const EmbreeScene&) = delete;
   RTCScene scene() const { return scene_; }
+  /// Embree's functions (loaded by the first scene built).
+  const EmbreeApi& api() const { return *api_; }
 
  private:
+  const EmbreeApi* api_ = nullptr;
   RTCDevice device_ = nullptr;
   RTCScene scene_ = nullptr;
 };

@@ -57,7 +57,7 @@ MeshDistance::Closest MeshDistance::closest(const Point& p, double max_radius) c
   RTCPointQueryContext context;
   rtcInitPointQueryContext(&context);
   QueryState st{&impl_->mesh, p, std::numeric_limits<double>::infinity()};
-  rtcPointQuery(impl_->embree.scene(), &q, &context, closestTriangle, &st);
+  impl_->embree.api().rtcPointQuery(impl_->embree.scene(), &q, &context, closestTriangle, &st);
   Closest out;
   if (st.triangle < 0 || !(st.best <= max_radius)) return out;
   const Triangle& t = impl_->mesh.triangles[static_cast<std::size_t>(st.triangle)];

@@ -44,7 +44,7 @@ std::optional<RayHit> RayCaster::cast(const Point& origin, const Vector& directi
   rh.ray.flags = 0;
   rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
   rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
-  rtcIntersect1(impl_->embree.scene(), &context, &rh);
+  impl_->embree.api().rtcIntersect1(impl_->embree.scene(), &context, &rh);
   if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return std::nullopt;
   RayHit hit;
   hit.distance = rh.ray.tfar;

@@ -9,16 +9,22 @@
 
 namespace itmnav::terrain {
 
-Itm buildItm(TriangleMesh mesh, const Vector& up) {
-  Itm itm;
-  itm.up = up.normalized();
+namespace {
+
+/// Per-cell area, unit normal (turned to `up`), slope and, when asked, centroid.
+struct CellGeometry {
+  std::vector<double> area, slope;
+  std::vector<Vector> normal;
+  std::vector<Point> centroid;
+};
+
+CellGeometry cellGeometry(const TriangleMesh& mesh, const Vector& up, bool centroids) {
   const std::size_t n = mesh.triangles.size();
-  itm.neighbours.assign(n, {-1, -1, -1});
-  itm.centroid.resize(n);
-  itm.area.resize(n);
-  itm.normal.resize(n);
-  itm.slope.resize(n);
-  // Pass 1: cell properties.
+  CellGeometry g;
+  g.area.resize(n);
+  g.slope.resize(n);
+  g.normal.resize(n);
+  if (centroids) g.centroid.resize(n);
   for (std::size_t t = 0; t < n; ++t) {
     const auto& tri = mesh.triangles[t];
     for (int k = 0; k < 3; ++k) {
@@ -29,13 +35,47 @@ Itm buildItm(TriangleMesh mesh, const Vector& up) {
     const Point &a = mesh.vertices[tri[0]], &b = mesh.vertices[tri[1]], &c = mesh.vertices[tri[2]];
     const Vector cross = (b - a).cross(c - a);
     const double len = cross.norm();
-    itm.area[t] = 0.5 * len;
-    Vector nrm = len > 0 ? Vector(cross / len) : itm.up;
-    if (nrm.dot(itm.up) < 0) nrm = -nrm;
-    itm.normal[t] = nrm;
-    itm.slope[t] = std::acos(std::clamp(nrm.dot(itm.up), -1.0, 1.0));
-    itm.centroid[t] = (a + b + c) / 3;
+    g.area[t] = 0.5 * len;
+    Vector nrm = len > 0 ? Vector(cross / len) : up;
+    if (nrm.dot(up) < 0) nrm = -nrm;
+    g.normal[t] = nrm;
+    g.slope[t] = std::acos(std::clamp(nrm.dot(up), -1.0, 1.0));
+    if (centroids) g.centroid[t] = (a + b + c) / 3;
   }
+  return g;
+}
+
+void addCellAttributes(TriangleMesh& out, const std::vector<double>& slope, const std::vector<double>& area,
+                       const std::vector<Vector>& normal) {
+  const std::size_t n = slope.size();
+  auto& slope_deg = out.face_attributes["slope_deg"].values;
+  auto& areas = out.face_attributes["area"].values;
+  auto& nx = out.face_attributes["nx"].values;
+  auto& ny = out.face_attributes["ny"].values;
+  auto& nz = out.face_attributes["nz"].values;
+  for (auto* v : {&slope_deg, &areas, &nx, &ny, &nz}) v->reserve(v->size() + n);
+  for (std::size_t t = 0; t < n; ++t) {
+    slope_deg.push_back(slope[t] * 180 / M_PI);
+    areas.push_back(area[t]);
+    nx.push_back(normal[t].x());
+    ny.push_back(normal[t].y());
+    nz.push_back(normal[t].z());
+  }
+}
+
+}  // namespace
+
+Itm buildItm(TriangleMesh mesh, const Vector& up) {
+  Itm itm;
+  itm.up = up.normalized();
+  const std::size_t n = mesh.triangles.size();
+  itm.neighbours.assign(n, {-1, -1, -1});
+  // Pass 1: cell properties.
+  CellGeometry g = cellGeometry(mesh, itm.up, true);
+  itm.area = std::move(g.area);
+  itm.slope = std::move(g.slope);
+  itm.normal = std::move(g.normal);
+  itm.centroid = std::move(g.centroid);
   // Pass 2: edges bucketed by their lower vertex (counting sort), then matched by the higher
   // one within each bucket; an edge used exactly twice links its two triangles.
   const std::size_t nv = mesh.vertices.size();
@@ -74,19 +114,14 @@ Itm buildItm(TriangleMesh mesh, const Vector& up) {
 
 TriangleMesh itmWithAttributes(const Itm& itm) {
   TriangleMesh out = itm.mesh;
-  auto& slope = out.face_attributes["slope_deg"];
-  auto& area = out.face_attributes["area"];
-  auto& nx = out.face_attributes["nx"];
-  auto& ny = out.face_attributes["ny"];
-  auto& nz = out.face_attributes["nz"];
-  for (std::size_t t = 0; t < itm.cellCount(); ++t) {
-    slope.values.push_back(itm.slope[t] * 180 / M_PI);
-    area.values.push_back(itm.area[t]);
-    nx.values.push_back(itm.normal[t].x());
-    ny.values.push_back(itm.normal[t].y());
-    nz.values.push_back(itm.normal[t].z());
-  }
+  addCellAttributes(out, itm.slope, itm.area, itm.normal);
   return out;
+}
+
+TriangleMesh withCellAttributes(TriangleMesh mesh, const Vector& up) {
+  const CellGeometry g = cellGeometry(mesh, up.normalized(), false);
+  addCellAttributes(mesh, g.slope, g.area, g.normal);
+  return mesh;
 }
 
 }  // namespace itmnav::terrain

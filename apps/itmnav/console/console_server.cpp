@@ -1,7 +1,6 @@
 #include "console_server.h"
 
 #include <fmt/core.h>
-#include <httplib.h>
 
 #include <chrono>
 #include <cmath>
@@ -82,7 +81,7 @@ bool isDemFile(const fs::path& p) {
   return e == ".tif" || e == ".tiff" || e == ".asc" || e == ".img" || e == ".lbl";
 }
 
-void sendJson(httplib::Response& res, const json& j, int status = 200) {
+void sendJson(HttpResponse& res, const json& j, int status = 200) {
   res.status = status;
   res.set_content(j.dump(), "application/json");
 }
@@ -158,7 +157,7 @@ std::string join(const std::string& dir, const std::string& name) { return dir.e
 }  // namespace
 
 ConsoleServer::ConsoleServer(fs::path root, ServerOptions options)
-    : root_(std::move(root)), options_(std::move(options)), server_(std::make_unique<httplib::Server>()) {
+    : root_(std::move(root)), options_(std::move(options)), server_(makeHttpServer()) {
   if (options_.web_dir.empty()) options_.web_dir = defaultWebDir();
   routes();
 }
@@ -387,7 +386,7 @@ void ConsoleServer::routes() {
   auto& s = *server_;
   // Every handler's failures become a JSON error with a status the page can show.
   auto guarded = [](auto handler) {
-    return [handler](const httplib::Request& req, httplib::Response& res) {
+    return [handler](const HttpRequest& req, HttpResponse& res) {
       try {
         handler(req, res);
       } catch (const RequestError& e) {
@@ -401,7 +400,7 @@ void ConsoleServer::routes() {
       }
     };
   };
-  auto param = [](const httplib::Request& req, const char* name) {
+  auto param = [](const HttpRequest& req, const char* name) {
     if (!req.has_param(name)) throw RequestError(400, std::string("query parameter '") + name + "' missing");
     return req.get_param_value(name);
   };
@@ -416,20 +415,20 @@ void ConsoleServer::routes() {
     }
   };
 
-  s.Get("/favicon.ico", [](const httplib::Request&, httplib::Response& res) { res.status = 204; });
-  s.Get("/", guarded([this](const httplib::Request&, httplib::Response& res) {
+  s.Get("/favicon.ico", [](const HttpRequest&, HttpResponse& res) { res.status = 204; });
+  s.Get("/", guarded([this](const HttpRequest&, HttpResponse& res) {
     res.set_content(readWhole(options_.web_dir / "index.html"), "text/html; charset=utf-8");
   }));
-  s.Get(R"(/assets/([A-Za-z0-9_.-]+))", guarded([this](const httplib::Request& req, httplib::Response& res) {
-    const fs::path p = resolveInside(options_.web_dir, req.matches[1].str());
+  s.Get(R"(/assets/([A-Za-z0-9_.-]+))", guarded([this](const HttpRequest& req, HttpResponse& res) {
+    const fs::path p = resolveInside(options_.web_dir, req.matches[1]);
     res.set_content(readWhole(p), contentType(p));
   }));
-  s.Get(R"(/files/(.+))", guarded([this](const httplib::Request& req, httplib::Response& res) {
-    const fs::path p = resolve(req.matches[1].str());
+  s.Get(R"(/files/(.+))", guarded([this](const HttpRequest& req, HttpResponse& res) {
+    const fs::path p = resolve(req.matches[1]);
     res.set_content(readWhole(p), contentType(p));
   }));
-  s.Get("/api/folder", guarded([this](const httplib::Request&, httplib::Response& res) { sendJson(res, folderJson()); }));
-  s.Get("/api/mission", guarded([this, param, integer](const httplib::Request& req, httplib::Response& res) {
+  s.Get("/api/folder", guarded([this](const HttpRequest&, HttpResponse& res) { sendJson(res, folderJson()); }));
+  s.Get("/api/mission", guarded([this, param, integer](const HttpRequest& req, HttpResponse& res) {
     const std::string since = req.has_param("since") ? req.get_param_value("since") : "0", path = param(req, "path");
     {
       // The console's own mission before its folder holds anything: pending, not missing.
@@ -442,7 +441,7 @@ void ConsoleServer::routes() {
     }
     sendJson(res, missionJson(path, static_cast<std::size_t>(integer(since, "since"))));
   }));
-  s.Get("/api/mesh", guarded([this, param, integer](const httplib::Request& req, httplib::Response& res) {
+  s.Get("/api/mesh", guarded([this, param, integer](const HttpRequest& req, HttpResponse& res) {
     const std::string rel = param(req, "file");
     const fs::path p = resolve(rel);
     std::string body;
@@ -476,13 +475,13 @@ void ConsoleServer::routes() {
     res.set_content(body, "application/octet-stream");
   }));
   // A leg's scan (points) and the triangles its filters removed, in the world frame.
-  s.Get("/api/scan", guarded([this, param](const httplib::Request& req, httplib::Response& res) {
+  s.Get("/api/scan", guarded([this, param](const HttpRequest& req, HttpResponse& res) {
     const std::string rel = param(req, "file");
     const PolarScan scan = io::readScan(resolve(rel).string());
     std::vector<std::pair<std::string, std::vector<float>>> none;
     res.set_content(encodeMesh(scanPoints(scan), none), "application/octet-stream");
   }));
-  s.Get("/api/filtered", guarded([this, param](const httplib::Request& req, httplib::Response& res) {
+  s.Get("/api/filtered", guarded([this, param](const HttpRequest& req, HttpResponse& res) {
     const std::string rel = param(req, "file");
     const PolarScan scan = io::readScan(resolve(rel).string());
     terrain::FilterOptions filters;
@@ -495,7 +494,7 @@ void ConsoleServer::routes() {
     const TriangleMesh m = filteredOutTriangles(scan, filters, removed_by);
     res.set_content(encodeMesh(m, {{"removed_by", removed_by}}), "application/octet-stream");
   }));
-  s.Get("/api/attribute", guarded([this, param](const httplib::Request& req, httplib::Response& res) {
+  s.Get("/api/attribute", guarded([this, param](const HttpRequest& req, HttpResponse& res) {
     const std::string rel = param(req, "file"), name = param(req, "name");
     const auto c = costs(rel);
     std::vector<float> values;
@@ -508,7 +507,7 @@ void ConsoleServer::routes() {
     }
     res.set_content(std::string(reinterpret_cast<const char*>(values.data()), values.size() * sizeof(float)), "application/octet-stream");
   }));
-  s.Get("/api/cell", guarded([this, param, integer](const httplib::Request& req, httplib::Response& res) {
+  s.Get("/api/cell", guarded([this, param, integer](const HttpRequest& req, HttpResponse& res) {
     const std::string rel = param(req, "file");
     const int face = integer(param(req, "face"), "face");
     const auto c = costs(rel);
@@ -533,12 +532,12 @@ void ConsoleServer::routes() {
     }
     sendJson(res, j);
   }));
-  s.Get("/api/status", guarded([this](const httplib::Request&, httplib::Response& res) {
+  s.Get("/api/status", guarded([this](const HttpRequest&, HttpResponse& res) {
     std::lock_guard<std::mutex> lock(mutex_);
     sendJson(res, {{"running", mission_running_.load()}, {"mission", mission_path_}, {"error", mission_error_}});
   }));
-  s.Post("/api/plan", guarded([this](const httplib::Request& req, httplib::Response& res) { sendJson(res, planRequest(req.body)); }));
-  s.Post("/api/missions", guarded([this](const httplib::Request& req, httplib::Response& res) { sendJson(res, startMission(req.body), 202); }));
+  s.Post("/api/plan", guarded([this](const HttpRequest& req, HttpResponse& res) { sendJson(res, planRequest(req.body)); }));
+  s.Post("/api/missions", guarded([this](const HttpRequest& req, HttpResponse& res) { sendJson(res, startMission(req.body), 202); }));
   s.set_payload_max_length(1 << 20);
 }
 
@@ -547,7 +546,7 @@ void ConsoleServer::start() {
     port_ = server_->bind_to_any_port(options_.host);
     if (port_ < 0) throw FileError(options_.host, "cannot bind a port for the console");
   } else {
-    if (!server_->bind_to_port(options_.host.c_str(), options_.port))
+    if (!server_->bind_to_port(options_.host, options_.port))
       throw FileError(fmt::format("{}:{}", options_.host, options_.port), "--port: cannot bind (in use, or not an address of this machine)");
     port_ = options_.port;
   }

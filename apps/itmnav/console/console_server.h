@@ -17,10 +17,7 @@
 #include <nlohmann/json.hpp>
 
 #include "config.h"
-
-namespace httplib {
-class Server;
-}
+#include "http_server.h"
 
 namespace itmnav::cli::console {
 
@@ -74,7 +71,7 @@ class ConsoleServer {
 
   std::filesystem::path root_;
   ServerOptions options_;
-  std::unique_ptr<httplib::Server> server_;
+  std::unique_ptr<HttpServer> server_;
   std::thread thread_;
   int port_ = 0;
   mutable std::mutex mutex_;

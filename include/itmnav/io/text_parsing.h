@@ -48,7 +48,12 @@ std::vector<std::string_view> splitFields(std::string_view line, char sep);
 void splitFields(std::string_view line, char sep, std::vector<std::string_view>& out);
 /// Splits on runs of whitespace.
 std::vector<std::string_view> splitWhitespace(std::string_view line);
-std::string_view trim(std::string_view s);
+/// Without the spaces and tabs around it (inline: the readers call it for every field).
+inline std::string_view trim(std::string_view s) {
+  while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
+  while (!s.empty() && (s.back() == ' ' || s.back() == '\t')) s.remove_suffix(1);
+  return s;
+}
 
 /// Strict number parsing: the whole token must be a finite number, else ParseError.
 double parseDouble(std::string_view token, const FileLocation& where, std::string_view field);

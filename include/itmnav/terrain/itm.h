@@ -27,5 +27,7 @@ Itm buildItm(TriangleMesh mesh, const Vector& up = Vector::UnitZ());
 
 /// Writes slope (degrees), area and normal as face attributes of a copy of the mesh.
 TriangleMesh itmWithAttributes(const Itm& itm);
+/// The same face attributes computed straight from a mesh (no adjacency): what is written.
+TriangleMesh withCellAttributes(TriangleMesh mesh, const Vector& up = Vector::UnitZ());
 
 }  // namespace itmnav::terrain
