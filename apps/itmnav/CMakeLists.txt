@@ -50,7 +50,10 @@ set_target_properties(itmnav_http PROPERTIES PREFIX "lib" OUTPUT_NAME itmnav_htt
                       LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR} CXX_VISIBILITY_PRESET hidden)
 itmnav_target_defaults(itmnav_http)
 add_dependencies(itmnav itmnav_http)
-target_compile_definitions(itmnav PRIVATE ITMNAV_HTTP_INSTALL_DIR="${CMAKE_INSTALL_FULL_LIBDIR}/itmnav")
+# Where the installed executable finds it: relative to its own folder, so that an install moved
+# elsewhere (or staged under DESTDIR) still does.
+file(RELATIVE_PATH itmnav_http_from_bin ${CMAKE_INSTALL_FULL_BINDIR} ${CMAKE_INSTALL_FULL_LIBDIR}/itmnav)
+target_compile_definitions(itmnav PRIVATE ITMNAV_HTTP_FROM_BIN="${itmnav_http_from_bin}")
 install(TARGETS itmnav_http LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/itmnav)
 # The console's page, bundled by esbuild from npm at build time (web/); served by `itmnav view`.
 if(ITMNAV_WEB_DIST)

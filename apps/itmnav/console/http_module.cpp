@@ -11,8 +11,8 @@
 #include "http_server.h"
 #include "itmnav/core/errors.h"
 
-#ifndef ITMNAV_HTTP_INSTALL_DIR
-#define ITMNAV_HTTP_INSTALL_DIR ""
+#ifndef ITMNAV_HTTP_FROM_BIN
+#define ITMNAV_HTTP_FROM_BIN "../lib/itmnav"
 #endif
 
 namespace itmnav::cli::console {
@@ -26,8 +26,10 @@ std::vector<fs::path> candidates() {
   if (const char* env = std::getenv("ITMNAV_HTTP_MODULE"); env && *env) paths.emplace_back(env);
   std::error_code ec;
   const fs::path self = fs::read_symlink("/proc/self/exe", ec);
-  if (!ec) paths.push_back(self.parent_path() / kModuleName);
-  if (*ITMNAV_HTTP_INSTALL_DIR) paths.push_back(fs::path(ITMNAV_HTTP_INSTALL_DIR) / kModuleName);
+  if (!ec) {
+    paths.push_back(self.parent_path() / kModuleName);                                            // the build tree
+    paths.push_back((self.parent_path() / ITMNAV_HTTP_FROM_BIN / kModuleName).lexically_normal());  // an install
+  }
   return paths;
 }
 

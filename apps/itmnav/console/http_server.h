@@ -52,8 +52,8 @@ class HttpServer {
   virtual void stop() = 0;
 };
 
-/// A new server from libitmnav_http.so (found beside the executable, else in the install's
-/// library folder, or at $ITMNAV_HTTP_MODULE). Error naming the paths tried when it cannot load.
+/// A new server from libitmnav_http.so ($ITMNAV_HTTP_MODULE when set, else beside the
+/// executable, else in the install's <libdir>/itmnav found from the executable's folder). Error naming the paths tried when it cannot load.
 std::unique_ptr<HttpServer> makeHttpServer();
 
 /// The module's one entry point (C linkage, so that dlsym finds it by this name).
