@@ -1,7 +1,14 @@
 // itmnav: over-the-horizon rover navigation on irregular triangular meshes.
 #include <CLI/CLI.hpp>
+#include <malloc.h>
+#include <sys/mman.h>
+#include <unistd.h>
+
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
+#include <string_view>
+#include <utility>
 
 #include <tbb/task_arena.h>
 
@@ -36,9 +43,53 @@ namespace {
 
 int run(int argc, char** argv);
 
+/// The heap in one region of 64 MB advised for transparent huge pages: allocations of the size a
+/// scan, a mesh or a plan needs come from it (not from a mapping of their own each), are reused
+/// when freed (not returned to the system), and fault in 2 MB at a time instead of 4 KB. A scan
+/// to ITM otherwise spends a tenth of its time in page faults and in unmapping. Without huge
+/// pages (THP "never") the advice is ignored and the rest still holds.
+void tuneHeap() {
+  constexpr std::size_t kRegion = std::size_t{64} << 20;
+  mallopt(M_MMAP_THRESHOLD, 32 << 20);  // glibc's largest
+  mallopt(M_TRIM_THRESHOLD, 256 << 20);
+  mallopt(M_TOP_PAD, static_cast<int>(kRegion));
+  const auto page = static_cast<std::uintptr_t>(sysconf(_SC_PAGESIZE));
+  const auto before = reinterpret_cast<std::uintptr_t>(sbrk(0));
+  static void* volatile first;  // volatile: a malloc freed unused may be compiled away
+  first = std::malloc(std::size_t{1} << 20);  // more than the heap has free: it grows by this and the pad
+  const auto top = reinterpret_cast<std::uintptr_t>(sbrk(0));
+  const std::uintptr_t from = (before + page - 1) / page * page;
+  if (top > from) madvise(reinterpret_cast<void*>(from), top - from, MADV_HUGEPAGE);
+  std::free(first);
+}
+
+/// The first argument that names a command (after the global options: --config takes a value),
+/// or nullptr when there is none before a --help or --version.
+template <class Adder, std::size_t N>
+Adder namedCommand(int argc, char** argv, const std::pair<const char*, Adder> (&commands)[N]) {
+  for (int i = 1; i < argc; ++i) {
+    const std::string_view a = argv[i];
+    if (a == "--config") {
+      ++i;
+      continue;
+    }
+    if (a.rfind("-", 0) == 0) {
+      if (a == "--help" || a == "-h" || a == "--version") return nullptr;
+      continue;
+    }
+    for (const auto& [name, add] : commands)
+      if (a == name) return add;
+    return nullptr;  // not a command: CLI11 says so, listing them
+  }
+  return nullptr;
+}
+
 }  // namespace
 
-int main(int argc, char** argv) { finish(run(argc, argv)); }
+int main(int argc, char** argv) {
+  tuneHeap();
+  finish(run(argc, argv));
+}
 
 namespace {
 
@@ -52,18 +103,18 @@ int run(int argc, char** argv) {
   app.add_option("--config", global.config_file, "YAML file whose sections/keys map onto the Options structs")
       ->check(CLI::ExistingFile);
   app.add_flag_callback("--quiet,-q", [] { setQuiet(true); }, "No progress output (bars, per-leg and per-unit lines); results and errors still print");
-  addDemoCommand(app, global);
-  addTerrainCommand(app, global);
-  addScanCommand(app, global);
-  addInfoCommand(app, global);
-  addMeshCommand(app, global);
-  addPlanCommand(app, global);
-  addMissionCommand(app, global);
-  addExperimentCommand(app, global);
-  addAtlasCommand(app, global);
-  addRegisterCommand(app, global);
-  addCampaignCommand(app, global);
-  addViewCommand(app, global);
+  using Adder = void (*)(CLI::App&, const GlobalOptions&);
+  static const std::pair<const char*, Adder> kCommands[] = {
+      {"demo", addDemoCommand},         {"terrain", addTerrainCommand},       {"scan", addScanCommand},
+      {"info", addInfoCommand},         {"mesh", addMeshCommand},             {"plan", addPlanCommand},
+      {"mission", addMissionCommand},   {"experiment", addExperimentCommand}, {"atlas", addAtlasCommand},
+      {"register", addRegisterCommand}, {"campaign", addCampaignCommand},     {"view", addViewCommand}};
+  // Only the command named is built (building all of them, with every option, is most of a short
+  // command's start-up); all of them when none is named (help, --version, a typo: CLI11's own
+  // listing and messages need them).
+  const Adder named = namedCommand(argc, argv, kCommands);
+  for (const auto& [name, add] : kCommands)
+    if (!named || add == named) add(app, global);
   // Exit codes (README): 0 success, 1 bad input, 2 bad command line, 3 a bug (please report),
   // 4 a plan or mission that did not succeed, 130 interrupted (SIGINT or SIGTERM).
   startInterruptWatcher();

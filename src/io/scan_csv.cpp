@@ -161,7 +161,9 @@ void parseRows(const std::string& path, std::string_view text, std::int64_t firs
   LineReader lines(path, text, first_line - 1);
   std::string_view line;
   std::vector<std::string_view> fields;
-  out.samples.reserve(text.size() / 32 + 1);  // rows of 32 bytes or more (a guess: counting them costs a pass)
+  // Rows of 32 bytes or more (a guess: counting them costs a pass); reserved pages that stay
+  // unused cost nothing.
+  out.samples.reserve(std::max(out.samples.capacity(), text.size() / 32 + 1));
   while (lines.next(line)) {
     line = trim(line);
     if (line.empty() || line.front() == '#') continue;
@@ -273,7 +275,11 @@ PolarScan readScanCsvText(const std::string& path, const std::string& text) {
     stretch.push_back(rows.substr(begin, end - begin));
     begin = end;
   }
+  if (stretch.empty()) stretch.push_back(rows);  // a header and no rows: one empty stretch
   std::vector<RowChunk> chunks(stretch.size());
+  // The first stretch's samples become the scan's: room for all of them there, so that the
+  // others are appended without a copy of the first (or fresh pages for it).
+  chunks[0].samples.reserve(rows.size() / 32 + 1);
   std::vector<char> failed(stretch.size(), 0);
   const std::int64_t header_lines = lines.lineNumber();
   tbb::parallel_for(std::size_t{0}, stretch.size(), [&](std::size_t i) {
@@ -294,10 +300,11 @@ PolarScan readScanCsvText(const std::string& path, const std::string& text) {
   int lasers = 0;
   std::size_t total = 0;
   for (const RowChunk& k : chunks) total += k.samples.size();
-  if (chunks.size() == 1) scan.samples = std::move(chunks[0].samples);
+  scan.samples = std::move(chunks[0].samples);
   scan.samples.reserve(total);
-  for (RowChunk& k : chunks) {
-    if (chunks.size() > 1) scan.samples.insert(scan.samples.end(), k.samples.begin(), k.samples.end());
+  for (std::size_t i = 0; i < chunks.size(); ++i) {
+    const RowChunk& k = chunks[i];
+    if (i > 0) scan.samples.insert(scan.samples.end(), k.samples.begin(), k.samples.end());
     max_row = std::max(max_row, k.max_row);
     max_col = std::max(max_col, k.max_col);
     lasers = std::max(lasers, k.lasers);

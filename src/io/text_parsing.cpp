@@ -8,6 +8,7 @@
 #include <sstream>
 #include <type_traits>
 
+
 namespace itmnav::io {
 
 bool requireReadableFile(const std::string& path) {
@@ -62,14 +63,15 @@ bool LineReader::next(std::string_view& line) {
 
 void splitFields(std::string_view line, char sep, std::vector<std::string_view>& out) {
   out.clear();
-  // One pass over the characters: fields are short, and a search call per field costs more.
   const char* start = line.data();
   const char* const end = start + line.size();
-  for (const char* p = start; p != end; ++p) {
-    if (*p != sep) continue;
-    out.push_back(trim(std::string_view(start, static_cast<std::size_t>(p - start))));
-    start = p + 1;
-  }
+  const auto field = [&](const char* at) {
+    out.push_back(trim(std::string_view(start, static_cast<std::size_t>(at - start))));
+    start = at + 1;
+  };
+  const char* p = start;
+  for (; p != end; ++p)
+    if (*p == sep) field(p);
   out.push_back(trim(std::string_view(start, static_cast<std::size_t>(end - start))));
 }
 

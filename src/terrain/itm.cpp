@@ -1,5 +1,8 @@
 #include "itmnav/terrain/itm.h"
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
 #include <algorithm>
 #include <cmath>
 #include <string>
@@ -25,23 +28,29 @@ CellGeometry cellGeometry(const TriangleMesh& mesh, const Vector& up, bool centr
   g.slope.resize(n);
   g.normal.resize(n);
   if (centroids) g.centroid.resize(n);
-  for (std::size_t t = 0; t < n; ++t) {
+  for (std::size_t t = 0; t < n; ++t) {  // first, so that the first bad triangle is the one named
     const auto& tri = mesh.triangles[t];
     for (int k = 0; k < 3; ++k) {
       if (tri[k] < 0 || static_cast<std::size_t>(tri[k]) >= mesh.vertices.size()) {
         throw InvalidArgument("buildItm: triangle " + std::to_string(t) + " has vertex index " + std::to_string(tri[k]) + " out of range");
       }
     }
-    const Point &a = mesh.vertices[tri[0]], &b = mesh.vertices[tri[1]], &c = mesh.vertices[tri[2]];
-    const Vector cross = (b - a).cross(c - a);
-    const double len = cross.norm();
-    g.area[t] = 0.5 * len;
-    Vector nrm = len > 0 ? Vector(cross / len) : up;
-    if (nrm.dot(up) < 0) nrm = -nrm;
-    g.normal[t] = nrm;
-    g.slope[t] = std::acos(std::clamp(nrm.dot(up), -1.0, 1.0));
-    if (centroids) g.centroid[t] = (a + b + c) / 3;
   }
+  // Cells are independent: in parallel (an acos each is most of it).
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 4096), [&](const tbb::blocked_range<std::size_t>& range) {
+    for (std::size_t t = range.begin(); t != range.end(); ++t) {
+      const auto& tri = mesh.triangles[t];
+      const Point &a = mesh.vertices[tri[0]], &b = mesh.vertices[tri[1]], &c = mesh.vertices[tri[2]];
+      const Vector cross = (b - a).cross(c - a);
+      const double len = cross.norm();
+      g.area[t] = 0.5 * len;
+      Vector nrm = len > 0 ? Vector(cross / len) : up;
+      if (nrm.dot(up) < 0) nrm = -nrm;
+      g.normal[t] = nrm;
+      g.slope[t] = std::acos(std::clamp(nrm.dot(up), -1.0, 1.0));
+      if (centroids) g.centroid[t] = (a + b + c) / 3;
+    }
+  });
   return g;
 }
 
