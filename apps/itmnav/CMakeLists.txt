@@ -39,7 +39,18 @@ add_executable(itmnav
   console/console_server.cpp
   console/http_module.cpp
 )
-target_link_libraries(itmnav PRIVATE itmnav_cli_config itmnav_console_data itmnav::itmnav CLI11::CLI11 yaml-cpp fmt::fmt TBB::tbb ${CMAKE_DL_LIBS})
+target_link_libraries(itmnav PRIVATE itmnav_cli_config itmnav_console_data itmnav::itmnav CLI11::CLI11 fmt::fmt TBB::tbb ${CMAKE_DL_LIBS})
+# SQLite and yaml-cpp linked statically into the executable where Debian ships their archives:
+# two shared libraries fewer to load and relocate at every start (0.6 ms of a 40 ms `itmnav mesh`,
+# measured with an empty program linked either way). Placed after the modules on the link line,
+# the archives resolve their symbols, and --as-needed drops the shared libraries.
+find_library(ITMNAV_SQLITE_ARCHIVE NAMES libsqlite3.a)
+find_library(ITMNAV_YAML_ARCHIVE NAMES libyaml-cpp.a)
+if(ITMNAV_SQLITE_ARCHIVE AND ITMNAV_YAML_ARCHIVE AND NOT ITMNAV_SANITIZE AND NOT ITMNAV_FUZZ)
+  # The modules named again so that they come first: an archive only resolves what precedes it.
+  target_link_libraries(itmnav PRIVATE ${ITMNAV_MODULES} ${ITMNAV_SQLITE_ARCHIVE} ${ITMNAV_YAML_ARCHIVE} m)
+  target_link_options(itmnav PRIVATE -Wl,--as-needed)
+endif()
 
 # The console's HTTP transport (cpp-httplib and, through Debian's build of it, OpenSSL, zlib and
 # brotli) as a module that `itmnav view` loads on first use, so that no other command pays their
