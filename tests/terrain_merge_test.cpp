@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "itmnav/core/errors.h"
+#include "itmnav/core/planar.h"
 #include "itmnav/core/geometry.h"
 #include "itmnav/spatial/mesh_distance.h"
 #include "itmnav/terrain/scan_merge.h"
@@ -20,6 +21,49 @@ TriangleMesh twoTriangleSquare(double x0, double y0, double x1, double y1) {
   m.vertices = {Point(x0, y0, 0), Point(x1, y0, 0), Point(x1, y1, 0), Point(x0, y1, 0)};
   m.triangles = {Triangle(0, 1, 2), Triangle(0, 2, 3)};
   return m;
+}
+
+// A crop keeps, in the source's own frame, exactly the triangles with a corner within the radius
+// of the centre (x, y in the common frame), and only the vertices they use; a merge of crops
+// not decimated is the filtered merge.
+TEST(ScanMerge, ACropKeepsTheTrianglesNearThePointAndAnUndecimatedMergeIsTheFilteredOne) {
+  const PolarScan scan = test::boxScan(0.005);
+  const terrain::ItmPipelineResult r = terrain::buildItmFromScan(scan);
+  Pose pose = Pose::Identity();
+  pose.translation() = Point(2, -1, 0.8);
+  const terrain::MergeSource whole{r.filtered.mesh, pose};
+  const Point centre(3, -1, 0);
+  const double radius = 1.5;
+  const terrain::MergeSource crop = terrain::cropSource(whole, centre, radius);
+  std::size_t expected = 0;
+  for (const Triangle& t : whole.mesh.triangles) {
+    bool near = false;
+    for (int k = 0; k < 3; ++k) near = near || xyDistance(pose * whole.mesh.vertices[t[k]], centre) <= radius;
+    expected += near;
+  }
+  ASSERT_GT(expected, 0u);
+  ASSERT_LT(expected, whole.mesh.triangles.size());
+  EXPECT_EQ(crop.mesh.triangles.size(), expected);
+  EXPECT_TRUE(crop.pose.isApprox(pose));
+  std::vector<char> used(crop.mesh.vertices.size(), 0);
+  for (const Triangle& t : crop.mesh.triangles) {
+    bool near = false;
+    for (int k = 0; k < 3; ++k) {
+      ASSERT_GE(t[k], 0);
+      ASSERT_LT(static_cast<std::size_t>(t[k]), crop.mesh.vertices.size());
+      used[static_cast<std::size_t>(t[k])] = 1;
+      near = near || xyDistance(pose * crop.mesh.vertices[t[k]], centre) <= radius;
+    }
+    EXPECT_TRUE(near);
+  }
+  for (char u : used) EXPECT_TRUE(u);
+  EXPECT_TRUE(terrain::cropSource(whole, Point(100, 100, 0), 1).mesh.triangles.empty());
+
+  terrain::MergeOptions keep_all;
+  keep_all.decimate = false;
+  const terrain::MergeResult m = terrain::mergeScans({crop}, keep_all);
+  EXPECT_EQ(m.merged.triangleCount(), m.filtered.triangleCount());
+  EXPECT_EQ(m.stats.decimation.triangles_in, 0u);
 }
 
 }  // namespace

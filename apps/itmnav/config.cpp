@@ -294,6 +294,7 @@ void bind(SectionBinder& b, navigation::MissionOptions& o) {  // the executive's
   b.field("drift_margin_m", o.drift_margin_m, closed(0,100));
   b.field("keep_itms", o.keep_itms);
   b.field("merge_when_snapped_m", o.merge_when_snapped_m, closed(0, 1000));
+  b.field("merge_radius_m", o.merge_radius_m, closed(0, 1000));
   b.finish();
 }
 

@@ -101,6 +101,7 @@ nlohmann::json legJson(const navigation::Leg& leg) {
           {"spline", report::pointsToJson(c.plan.spline)},
           {"plan_map_id", c.map_id},
           {"plan_merged_with_map", c.merged_with},
+          {"merge_time_ms", leg.merge_ms},
           {"back_up_m", leg.back_up_m},
           {"plan_cells", c.plan.cells},
           {"plan_edge_costs", c.plan.edge_costs},

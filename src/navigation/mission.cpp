@@ -75,6 +75,9 @@ planning::PlannerOptions globalPlannerOptions(const MissionOptions& o) {
 
 namespace {
 
+/// The merged patch around the rover reaches this far beyond where its plan joins the first.
+constexpr double kPatchMarginM = 1.0;
+
 /// One mission, step by step: the global path once, then per leg: rest and locate, check for
 /// arrival, scan and mesh, choose the way-point, drive.
 class MissionRun {
@@ -276,51 +279,113 @@ class MissionRun {
 
   /// A start snapped out of the blind spot under the mast is driven to blind. The newest
   /// earlier map covering the rover saw that spot from afar: this scan's ITM merged with it
-  /// holds both, and a plan on it that starts nearer the rover replaces the first.
+  /// holds both, and a plan on it that starts nearer the rover replaces the first. All of both
+  /// maps are merged, or with merge_radius_m only a patch around the rover (replanOnPatch).
   void replanOnMerged(Leg& leg, const Pose& est, std::size_t progress_before) {
-    const double snapped = xyDistance(est.translation(), leg.choice.plan.start);
+    const Point rover = est.translation();
+    const double snapped = xyDistance(rover, leg.choice.plan.start);
     // Maps placed by odometry alone disagree by centimetres where they meet: merged only once registered.
     if (o_.localization == Localization::odometry || o_.merge_when_snapped_m <= 0 || snapped < o_.merge_when_snapped_m) return;
     int earlier = -1;
-    for (int id : maps_.mapsCovering(est.translation().x(), est.translation().y()))
+    for (int id : maps_.mapsCovering(rover.x(), rover.y()))
       if (id != leg.map_id) {
         earlier = id;
         break;
       }
     if (earlier < 0) return;
+    if (o_.merge_radius_m > 0) return replanOnPatch(leg, est, earlier, snapped);
     const LocalMap &now = maps_.map(leg.map_id), &before = maps_.map(earlier);
     terrain::MergeOptions mo;
     mo.decimation = o_.itm.decimation;
     const terrain::MergeResult merged = terrain::mergeScans({{now.mesh, now.pose}, {before.mesh, before.pose}}, mo);
+    leg.merge_ms = merged.stats.time_ms;
     const terrain::Itm itm = terrain::buildItm(terrain::worldFrameMesh(merged.merged));
     planning::PlanningContext context(itm, local_);
-    std::size_t p = progress_before;
-    WaypointChoice again = chooseWaypoint(context, global_path_, est.translation(), goal_, o_.segmentation, &p, knowledge_);
-    if (!again.found || xyDistance(est.translation(), again.plan.start) >= snapped) return;
-    again.map_id = leg.map_id;
-    again.merged_with = earlier;
-    again.message = "planned on this scan's ITM merged with map " + std::to_string(earlier) + " (the rover's spot is in the scan's blind spot)";
-    leg.choice = std::move(again);
-    progress_ = p;
-    if (xyDistance(est.translation(), leg.choice.plan.start) >= o_.merge_when_snapped_m) backAwayFirst(leg, est, context, progress_before);
+    const std::string merged_message =
+        "planned on this scan's ITM merged with map " + std::to_string(earlier) + " (the rover's spot is in the scan's blind spot)";
+    // The way-point chosen again on the merged ITM from `from`; true when it replaced the leg's.
+    auto chooseFrom = [&](const Point& from, double worse_than) {
+      std::size_t p = progress_before;
+      WaypointChoice again = chooseWaypoint(context, global_path_, from, goal_, o_.segmentation, &p, knowledge_);
+      if (!again.found || xyDistance(from, again.plan.start) >= worse_than) return false;
+      again.map_id = leg.map_id;
+      again.merged_with = earlier;
+      again.message = merged_message;
+      leg.choice = std::move(again);
+      progress_ = p;
+      return true;
+    };
+    if (!chooseFrom(rover, snapped)) return;
+    if (xyDistance(rover, leg.choice.plan.start) >= o_.merge_when_snapped_m) backAwayFirst(leg, est, [&](const Point& from) { return chooseFrom(from, 0.1); });
+  }
+
+  /// merge_radius_m > 0: both maps cropped to it around the rover and merged (not decimated: the
+  /// patch serves this leg only); a plan on the patch from the rover to where the first plan
+  /// leaves it, spliced onto the rest of the first plan, replaces that when it starts nearer.
+  void replanOnPatch(Leg& leg, const Pose& est, int earlier, double snapped) {
+    const Point rover = est.translation();
+    const LocalMap &now = maps_.map(leg.map_id), &before = maps_.map(earlier);
+    terrain::MergeOptions mo;
+    mo.decimate = false;
+    const terrain::MergeResult merged = terrain::mergeScans({terrain::cropSource({now.mesh, now.pose}, rover, o_.merge_radius_m),
+                                                             terrain::cropSource({before.mesh, before.pose}, rover, o_.merge_radius_m)},
+                                                            mo);
+    leg.merge_ms = merged.stats.time_ms;
+    if (merged.merged.triangleCount() == 0) return;
+    const terrain::Itm itm = terrain::buildItm(terrain::worldFrameMesh(merged.merged));
+    planning::PlanningContext context(itm, local_);
+    const planning::PlanResult first = leg.choice.plan;
+    auto bridgeFrom = [&](const Point& from, double worse_than) {
+      std::optional<planning::PlanResult> again = bridged(context, from, first);
+      if (!again || xyDistance(from, again->start) >= worse_than) return false;
+      leg.choice.plan = std::move(*again);
+      return true;
+    };
+    if (!bridgeFrom(rover, snapped)) return;
+    leg.choice.merged_with = earlier;
+    leg.choice.message = "planned from the rover on this scan's ITM merged with map " + std::to_string(earlier) +
+                         " near it (the rover's spot is in the scan's blind spot)";
+    if (xyDistance(rover, leg.choice.plan.start) >= o_.merge_when_snapped_m) backAwayFirst(leg, est, [&](const Point& from) { return bridgeFrom(from, 0.1); });
+  }
+
+  /// `first` (a plan on this scan's ITM) from where it leaves the merged patch on, preceded by
+  /// a plan on the patch from `from` to that point (1 m inside the patch's edge); `first`'s
+  /// way-point itself when the patch holds all of it. The cells are `first`'s (on the scan's ITM).
+  std::optional<planning::PlanResult> bridged(planning::PlanningContext& patch, const Point& from, const planning::PlanResult& first) {
+    const std::vector<Point>& route = first.spline;
+    if (route.empty()) return std::nullopt;
+    const double junction_m = o_.merge_radius_m - kPatchMarginM;
+    std::size_t j = 0;
+    while (j + 1 < route.size() && xyDistance(from, route[j]) < junction_m) ++j;
+    planning::PlanResult bridge = planning::plan(patch, from, route[j]);
+    if (bridge.status != planning::PlanStatus::ok || bridge.spline.empty()) return std::nullopt;
+    planning::PlanResult out = first;
+    out.start = bridge.start;
+    out.start_requested = bridge.start_requested;
+    out.spline = bridge.spline;
+    out.spline.insert(out.spline.end(), route.begin() + static_cast<std::ptrdiff_t>(j) + 1, route.end());
+    out.waypoints = bridge.waypoints;
+    for (const Point& w : first.waypoints)
+      if (xyDistance(from, w) >= junction_m) out.waypoints.push_back(w);
+    out.stats.length_m = 0;
+    for (std::size_t k = 1; k < out.spline.size(); ++k) out.stats.length_m += (out.spline[k] - out.spline[k - 1]).norm();
+    out.stats.time_ms = first.stats.time_ms + bridge.stats.time_ms;
+    out.stats.nodes_expanded = first.stats.nodes_expanded + bridge.stats.nodes_expanded;
+    return out;
   }
 
   /// Even with the earlier map the rover's spot is unfit to stand on: it stopped beside an
   /// obstacle, and turning on the spot towards the plan could sweep it. Backing straight up
-  /// the way it came (just driven, so clear) to where a plan starts under the rover avoids that.
-  void backAwayFirst(Leg& leg, const Pose& est, planning::PlanningContext& context, std::size_t progress_before) {
+  /// the way it came (just driven, so clear) to where `replanFrom` (true when it replaced the
+  /// leg's plan) finds a plan starting under the rover avoids that.
+  template <class ReplanFrom>
+  void backAwayFirst(Leg& leg, const Pose& est, ReplanFrom&& replanFrom) {
     for (double back : {0.5, 1.0}) {
       if (back > last_drive_m_ + 1e-9) break;
-      const Pose from = est * Eigen::Translation3d(-back, 0, 0);
-      std::size_t p = progress_before;
-      WaypointChoice again = chooseWaypoint(context, global_path_, from.translation(), goal_, o_.segmentation, &p, knowledge_);
-      if (!again.found || xyDistance(from.translation(), again.plan.start) > 0.1) continue;
-      again.map_id = leg.choice.map_id;
-      again.merged_with = leg.choice.merged_with;
-      again.message = leg.choice.message + "; backed up " + (back < 0.75 ? "0.5" : "1") + " m first (the rover's spot is unfit to turn on)";
-      leg.choice = std::move(again);
+      const std::string message = leg.choice.message;
+      if (!replanFrom((est * Eigen::Translation3d(-back, 0, 0)).translation())) continue;
+      leg.choice.message = message + "; backed up " + (back < 0.75 ? "0.5" : "1") + " m first (the rover's spot is unfit to turn on)";
       leg.back_up_m = back;
-      progress_ = p;
       return;
     }
   }

@@ -215,6 +215,28 @@ PolarMesh topDownMesh(const KeptPoints& kept, std::vector<Triangle> triangles) {
 
 }  // namespace
 
+MergeSource cropSource(const MergeSource& source, const Point& centre, double radius) {
+  const TriangleMesh& mesh = source.mesh;
+  std::vector<char> near(mesh.vertices.size(), 0);
+  for (std::size_t v = 0; v < mesh.vertices.size(); ++v) near[v] = xyDistance(source.pose * mesh.vertices[v], centre) <= radius;
+  MergeSource out{TriangleMesh{}, source.pose};
+  std::vector<int> index(mesh.vertices.size(), -1);
+  for (const Triangle& t : mesh.triangles) {
+    if (!near[static_cast<std::size_t>(t[0])] && !near[static_cast<std::size_t>(t[1])] && !near[static_cast<std::size_t>(t[2])]) continue;
+    Triangle kept;
+    for (int k = 0; k < 3; ++k) {
+      int& i = index[static_cast<std::size_t>(t[k])];
+      if (i < 0) {
+        i = static_cast<int>(out.mesh.vertices.size());
+        out.mesh.vertices.push_back(mesh.vertices[static_cast<std::size_t>(t[k])]);
+      }
+      kept[k] = i;
+    }
+    out.mesh.triangles.push_back(kept);
+  }
+  return out;
+}
+
 MergeResult mergeScans(const std::vector<MergeSource>& sources, const MergeOptions& o) {
   const auto t0 = std::chrono::steady_clock::now();
   if (sources.empty()) throw InvalidArgument("merge: no scan to merge");
@@ -261,7 +283,7 @@ MergeResult mergeScans(const std::vector<MergeSource>& sources, const MergeOptio
   st.triangles_filtered = triangles.size();
 
   r.filtered = topDownMesh(kept, std::move(triangles));
-  if (r.filtered.triangleCount() > 0) r.merged = decimate(r.filtered, o.decimation, &st.decimation);
+  if (o.decimate && r.filtered.triangleCount() > 0) r.merged = decimate(r.filtered, o.decimation, &st.decimation);
   else r.merged = r.filtered;
   r.source.resize(r.merged.vertexCount());
   for (std::size_t v = 0; v < r.source.size(); ++v) {

@@ -67,6 +67,12 @@ struct MissionOptions {
   /// (Localization::scans, scans_global): maps placed by odometry alone disagree by centimetres
   /// where they meet (merged, 20 MET missions had 2 collisions).
   double merge_when_snapped_m = 0.25;
+  /// 0 (default): all of both maps are merged (decimated) and the way-point chosen again on
+  /// them. > 0: only this much around the rover (both maps cropped to it, not decimated), and a
+  /// plan on that patch from the rover to where the first plan leaves it replaces the start of
+  /// the first: 3 m cut the per-scan compute from ~0.9 s to ~0.55 s (one mission at a time, MET),
+  /// but 60 MET missions had 1 collision (a 9.6 cm rock 0.7 m from a re-scan stop) against 0.
+  double merge_radius_m = 0;
   Localization localization = Localization::odometry;
   ScanLocalizerOptions localizer;
 
@@ -101,6 +107,7 @@ struct Leg {
   ScanMatch global_match;              ///< ... and against the global map (Localization::scans_global; relative: in the world)
   PoseWithCovariance located;          ///< the body's estimate after the leg's re-localization (= scan_estimate without one)
   std::vector<Point> driven_estimate;  ///< odometry during the leg
+  double merge_ms = 0;                 ///< of compute_ms: merging with an earlier map (0 when not merged)
   double back_up_m = 0;                ///< backed straight up this far before following the plan (its spot unfit to turn on)
   LegOutcome status = LegOutcome::timeout;
   std::string outcome;                 ///< "goal reached", "way-point reached", "timeout", "re-scan after N m", or the halt reason

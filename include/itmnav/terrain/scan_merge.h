@@ -27,6 +27,7 @@ struct MergeSource {
 
 struct MergeOptions {
   DecimationOptions decimation;
+  bool decimate = true;            ///< false: `merged` is the filtered merge (for a mesh used once, not kept)
   double quantum_m = 1e-4;         ///< points closer than this in x and y are one (the first kept)
 };
 
@@ -56,6 +57,11 @@ struct MergeResult {
   std::vector<int> source;   ///< per vertex of `merged`: the index of the source it came from
   MergeStats stats;
 };
+
+/// The part of a source near a point: its triangles with a corner within `radius` of `centre`
+/// in x, y (both in the common frame), in the source's own frame, unused vertices dropped.
+/// To merge only where another scan is needed (a blind spot) instead of all of both.
+MergeSource cropSource(const MergeSource& source, const Point& centre, double radius);
 
 /// Throws InvalidArgument when there is no source or the options are out of range.
 MergeResult mergeScans(const std::vector<MergeSource>& sources, const MergeOptions& options = {});
