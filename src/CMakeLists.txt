@@ -51,6 +51,7 @@ target_compile_definitions(itmnav_core PUBLIC ITMNAV_VERSION="${PROJECT_VERSION}
 itmnav_module(io
   SOURCES io/atomic_file.cpp io/text_parsing.cpp io/ply.cpp io/scan_io.cpp io/scan_csv.cpp
           io/scan_binary.cpp io/dem_io.cpp io/gdal_runtime.cpp io/file_info.cpp io/top_down_map.cpp io/bitmap_font.cpp
+          io/plain_threads.cpp
   PUBLIC itmnav::core nlohmann_json::nlohmann_json
   PRIVATE fmt::fmt TBB::tbb ${CMAKE_DL_LIBS})
 # GDAL is opened with dlopen on first use (src/io/gdal_runtime.h): only its headers are used here,

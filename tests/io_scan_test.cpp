@@ -4,7 +4,11 @@
 #include <charconv>
 #include <cmath>
 #include <cstring>
+#include <fstream>
 #include <random>
+#include <thread>
+
+#include <sys/stat.h>
 
 #include "itmnav/core/errors.h"
 #include "itmnav/core/geometry.h"
@@ -72,6 +76,29 @@ TEST_P(ScanRoundTrip, KeepsEverything) {
   }
 }
 INSTANTIATE_TEST_SUITE_P(Formats, ScanRoundTrip, ::testing::Values(".csv", ".pscan", ".ply"));
+
+// FileBytes maps a regular file and reads a pipe; both give the file's bytes, and what is not a
+// file is refused as readWholeFile refuses it.
+TEST(TextParsing, FileBytesGivesAFilesBytesMappedOrFromAPipe) {
+  TempDir dir;
+  std::string content = "ply\n";
+  for (int i = 0; i < 100000; ++i) content += static_cast<char>('a' + i % 26);
+  const std::string path = dir.file("f.bin");
+  { std::ofstream(path, std::ios::binary) << content; }
+  EXPECT_EQ(io::FileBytes(path).view(), content);
+  const std::string empty = dir.file("empty");
+  { std::ofstream{empty}; }
+  EXPECT_TRUE(io::FileBytes(empty).view().empty());
+  const std::string fifo = dir.file("pipe");
+  ASSERT_EQ(mkfifo(fifo.c_str(), 0600), 0);
+  std::thread writer([&] { std::ofstream(fifo, std::ios::binary) << content; });
+  const std::string from_pipe(io::FileBytes(fifo).view());
+  writer.join();
+  EXPECT_EQ(from_pipe, content);
+  EXPECT_THROW(io::FileBytes(dir.file("missing")), FileError);
+  EXPECT_THROW(io::FileBytes(dir.path().string()), FileError);
+  EXPECT_THROW(io::FileBytes("/dev/zero"), FileError);
+}
 
 // The readers' fast path for plain decimals must give the same double as std::from_chars (the
 // correctly rounded value), bit for bit, and leave everything else to it.

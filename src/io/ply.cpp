@@ -64,7 +64,7 @@ struct Header {
 };
 
 /// `file_size`: the whole file's size when `data` is only its beginning (0: data is the whole file).
-Header parseHeader(const std::string& path, const std::string& data, std::vector<std::string>* comments = nullptr,
+Header parseHeader(const std::string& path, std::string_view data, std::vector<std::string>* comments = nullptr,
                    std::size_t file_size = 0) {
   LineReader lines(path, data);
   std::string_view line;
@@ -154,7 +154,7 @@ Header parseHeader(const std::string& path, const std::string& data, std::vector
 /// Reads scalars from the body, in ascii or binary form, with the location for errors.
 class BodyReader {
  public:
-  BodyReader(const std::string& path, const std::string& data, const Header& h)
+  BodyReader(const std::string& path, std::string_view data, const Header& h)
       : path_(path), data_(data), format_(h.format), pos_(h.body_offset), line_(h.body_line) {}
 
   void beginRecord() {
@@ -165,8 +165,8 @@ class BodyReader {
         throw ParseError({path_, line_ + 1, std::nullopt}, "body", "more data lines", "end of file");
       }
       std::size_t end = data_.find('\n', pos_);
-      if (end == std::string::npos) end = data_.size();
-      line = std::string_view(data_).substr(pos_, end - pos_);
+      if (end == std::string_view::npos) end = data_.size();
+      line = data_.substr(pos_, end - pos_);
       pos_ = end + 1;
       ++line_;
       tokens_ = splitWhitespace(line);
@@ -239,7 +239,7 @@ class BodyReader {
   }
 
   const std::string& path_;
-  const std::string& data_;
+  std::string_view data_;
   Format format_;
   std::size_t pos_;
   std::int64_t line_;
@@ -426,10 +426,11 @@ std::string canonicalType(const std::string& type) {
 }  // namespace
 
 TriangleMesh readPly(const std::string& path, std::vector<std::string>* comments) {
-  return plyFromBytes(readWholeFile(path), path, comments);
+  const FileBytes file(path);  // mapped: a million-point scan is not copied first
+  return plyFromBytes(file.view(), path, comments);
 }
 
-TriangleMesh plyFromBytes(const std::string& data, const std::string& path, std::vector<std::string>* comments) {
+TriangleMesh plyFromBytes(std::string_view data, const std::string& path, std::vector<std::string>* comments) {
   const Header h = parseHeader(path, data, comments);
   BodyReader body(path, data, h);
   TriangleMesh mesh;

@@ -17,7 +17,7 @@ constexpr std::size_t kSampleBytes = 24;
 
 class ByteReader {
  public:
-  ByteReader(const std::string& path, const std::string& bytes) : path_(path), bytes_(bytes) {}
+  ByteReader(const std::string& path, std::string_view bytes) : path_(path), bytes_(bytes) {}
   template <class T>
   T get(const char* field) {
     if (pos_ + sizeof(T) > bytes_.size()) {
@@ -35,7 +35,7 @@ class ByteReader {
 
  private:
   const std::string& path_;
-  const std::string& bytes_;
+  std::string_view bytes_;
   std::size_t pos_ = 0;
 };
 
@@ -48,13 +48,13 @@ void put(std::string& out, T v) {
 
 }  // namespace
 
-bool isBinaryScan(const std::string& bytes) {
+bool isBinaryScan(std::string_view bytes) {
   return bytes.size() >= sizeof(kMagic) && std::memcmp(bytes.data(), kMagic, sizeof(kMagic)) == 0;
 }
 
-PolarScan readScanBinaryBytes(const std::string& path, const std::string& bytes) {
+PolarScan readScanBinaryBytes(const std::string& path, std::string_view bytes) {
   if (!isBinaryScan(bytes)) {
-    throw ParseError({path, std::nullopt, 0}, "magic", "the 8 bytes 'ITMSCAN1'", bytes.substr(0, 8));
+    throw ParseError({path, std::nullopt, 0}, "magic", "the 8 bytes 'ITMSCAN1'", std::string(bytes.substr(0, 8)));
   }
   ByteReader in(path, bytes);
   in.skip(sizeof(kMagic));
@@ -77,7 +77,7 @@ PolarScan readScanBinaryBytes(const std::string& path, const std::string& bytes)
     throw ParseError({path, std::nullopt, name_at}, "sensor name length",
                      "at most " + std::to_string(in.remaining()) + " bytes", std::to_string(name_length));
   }
-  scan.sensor = bytes.substr(in.pos(), name_length);
+  scan.sensor = std::string(bytes.substr(in.pos(), name_length));
   in.skip(name_length);
   const auto count_at = static_cast<std::int64_t>(in.pos());
   const auto count = in.get<std::uint64_t>("count");

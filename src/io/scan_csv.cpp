@@ -10,10 +10,9 @@
 #include "itmnav/io/atomic_file.h"
 #include "itmnav/io/scan_io.h"
 #include "itmnav/io/text_parsing.h"
+#include "plain_threads.h"
 #include "scan_format.h"
 
-#include <tbb/parallel_for.h>
-#include <tbb/task_arena.h>
 
 namespace itmnav::io {
 namespace detail {
@@ -82,24 +81,18 @@ const char* layoutName(Layout l) {
 
 /// Reads `key=value` and itmnav `# key values` metadata from a comment line.
 void readComment(std::string_view line, PolarScan& scan, LineReader& lines) {
-  std::string text(trim(line.substr(1)));
-  std::istringstream words(text);
-  std::string key;
-  words >> key;
+  // Split by hand (no istringstream: its first use costs half a millisecond of locale set-up).
+  const std::vector<std::string_view> words = splitWhitespace(line.substr(1));
+  auto word = [&](std::size_t i) { return i < words.size() ? words[i] : std::string_view(); };
+  const std::string_view key = word(0);
   if (key == "sensor_pose") {
     double v[7];
-    for (double& x : v) {
-      std::string token;
-      words >> token;
-      x = parseDouble(token, lines.location(), "sensor_pose");
-    }
+    for (std::size_t i = 0; i < 7; ++i) v[i] = parseDouble(word(i + 1), lines.location(), "sensor_pose");
     scan.sensor_pose = poseFromValues(v, lines.location());
     return;
   }
   if (key == "grid") {
-    std::string r, c;
-    words >> r >> c;
-    const auto rows = parseInt(r, lines.location(), "grid rows"), cols = parseInt(c, lines.location(), "grid cols");
+    const auto rows = parseInt(word(1), lines.location(), "grid rows"), cols = parseInt(word(2), lines.location(), "grid cols");
     requireGridIndex(lines.location(), "grid rows", rows - 1, kMaxRows);
     requireGridIndex(lines.location(), "grid cols", cols - 1, kMaxCols);
     scan.rows = static_cast<std::int32_t>(rows);
@@ -107,22 +100,21 @@ void readComment(std::string_view line, PolarScan& scan, LineReader& lines) {
     return;
   }
   if (key == "sensor") {
-    words >> scan.sensor;
+    scan.sensor = std::string(word(1));
     return;
   }
   // Ouster-style "key=value" pairs.
-  std::istringstream pairs(text);
-  std::string pair;
-  while (pairs >> pair) {
+  for (const std::string_view pair : words) {
     const auto eq = pair.find('=');
-    if (eq == std::string::npos) continue;
-    const std::string k = pair.substr(0, eq), v = pair.substr(eq + 1);
+    if (eq == std::string_view::npos) continue;
+    const std::string k(pair.substr(0, eq));
+    const std::string_view v = pair.substr(eq + 1);
     if (k == "rows" || k == "cols") {
       const auto n = parseInt(v, lines.location(), k);
       requireGridIndex(lines.location(), k == "rows" ? "rows" : "cols", n - 1, k == "rows" ? kMaxRows : kMaxCols);
       (k == "rows" ? scan.rows : scan.cols) = static_cast<std::int32_t>(n);
     }
-    if (k == "prod_line") scan.sensor = v;
+    if (k == "prod_line") scan.sensor = std::string(v);
   }
 }
 
@@ -228,7 +220,7 @@ constexpr std::size_t kParallelBytes = 1 << 20;
 
 }  // namespace
 
-PolarScan readScanCsvText(const std::string& path, const std::string& text) {
+PolarScan readScanCsvText(const std::string& path, std::string_view text) {
   PolarScan scan;
   LineReader lines(path, text);
   std::string_view line;
@@ -259,10 +251,10 @@ PolarScan readScanCsvText(const std::string& path, const std::string& text) {
   // The rows in stretches of whole lines parsed in parallel and joined in order. Lines are
   // counted only when a stretch fails: the first failing stretch is parsed again numbered from
   // its true first line, so that its error (the file's first) names it.
-  const std::string_view rows = std::string_view(text).substr(std::min(lines.offset(), text.size()));
+  const std::string_view rows = text.substr(std::min(lines.offset(), text.size()));
   // As many stretches as threads (more for a large file, for balance): with three stretches
   // on two threads one thread parses two thirds of the file.
-  const std::size_t threads = static_cast<std::size_t>(std::max(1, tbb::this_task_arena::max_concurrency()));
+  const std::size_t threads = availableThreads();
   const std::size_t parts =
       rows.size() < kParallelBytes ? 1 : std::min<std::size_t>(16 * threads, threads * (1 + rows.size() / (16 * kParallelBytes)));
   std::vector<std::string_view> stretch;
@@ -282,7 +274,8 @@ PolarScan readScanCsvText(const std::string& path, const std::string& text) {
   chunks[0].samples.reserve(rows.size() / 32 + 1);
   std::vector<char> failed(stretch.size(), 0);
   const std::int64_t header_lines = lines.lineNumber();
-  tbb::parallel_for(std::size_t{0}, stretch.size(), [&](std::size_t i) {
+  // On plain threads: a scan is what a command reads first, before TBB has started.
+  forEachOnPlainThreads(stretch.size(), [&](std::size_t i) {
     try {
       parseRows(path, stretch[i], i == 0 ? header_lines + 1 : 1, c, chunks[i]);
     } catch (...) {

@@ -9,9 +9,9 @@
 
 namespace itmnav::io::detail {
 
-PolarScan readScanCsvText(const std::string& path, const std::string& text);
-PolarScan readScanBinaryBytes(const std::string& path, const std::string& bytes);
-bool isBinaryScan(const std::string& bytes);
+PolarScan readScanCsvText(const std::string& path, std::string_view text);
+PolarScan readScanBinaryBytes(const std::string& path, std::string_view bytes);
+bool isBinaryScan(std::string_view bytes);
 /// Header kind of a CSV scan, or empty.
 std::string csvScanKind(const std::string& text);
 /// The rules every scan obeys whatever its format, checked after reading: at least one return;

@@ -87,11 +87,11 @@ Pose poseFromValues(const double v[7], const FileLocation& where) {
 
 namespace {
 
-bool startsWith(const std::string& s, const char* prefix) { return s.rfind(prefix, 0) == 0; }
+bool startsWith(std::string_view s, std::string_view prefix) { return s.substr(0, prefix.size()) == prefix; }
 
 /// Text scans hold printable ASCII (and UTF-8 in comments): a NUL or other control byte in the
 /// first 4 KB means binary data of some other kind.
-bool looksBinary(const std::string& bytes) {
+bool looksBinary(std::string_view bytes) {
   const std::size_t n = std::min<std::size_t>(bytes.size(), 4096);
   for (std::size_t i = 0; i < n; ++i) {
     const auto c = static_cast<unsigned char>(bytes[i]);
@@ -100,9 +100,9 @@ bool looksBinary(const std::string& bytes) {
   return false;
 }
 
-PolarScan scanFromPly(const std::string& path, const ScanReadOptions& options) {
+PolarScan scanFromPly(const std::string& path, std::string_view bytes, const ScanReadOptions& options) {
   std::vector<std::string> comments;
-  const TriangleMesh cloud = readPly(path, &comments);
+  const TriangleMesh cloud = plyFromBytes(bytes, path, &comments);
   const auto& va = cloud.vertex_attributes;
   if (!(va.count("azimuth") && va.count("elevation") && va.count("range"))) {
     PolarScan scan = scanFromPointCloud(cloud, options.ply_origin);
@@ -167,15 +167,15 @@ std::string detectScanFormat(const std::string& path) {
 }
 
 PolarScan readScan(const std::string& path, const ScanReadOptions& options) {
-  const std::string bytes = readWholeFile(path);
-  if (startsWith(bytes, "ply")) return scanFromPly(path, options);
-  return scanFromBytes(bytes, path);
+  const FileBytes file(path);
+  if (startsWith(file.view(), "ply")) return scanFromPly(path, file.view(), options);
+  return scanFromBytes(file.view(), path);
 }
 
-PolarScan scanFromBytes(const std::string& bytes, const std::string& path) {
+PolarScan scanFromBytes(std::string_view bytes, const std::string& path) {
   if (!detail::isBinaryScan(bytes) && looksBinary(bytes)) {
     throw ParseError({path, std::nullopt, 0}, "content", "a polar scan (itmnav CSV or binary, Ouster or Velodyne CSV, PLY)",
-                     "not a scan: binary data beginning " + bytes.substr(0, 8));
+                     "not a scan: binary data beginning " + std::string(bytes.substr(0, 8)));
   }
   PolarScan scan = detail::isBinaryScan(bytes) ? detail::readScanBinaryBytes(path, bytes) : detail::readScanCsvText(path, bytes);
   detail::validateScan(path, scan);

@@ -8,6 +8,11 @@
 #include <sstream>
 #include <type_traits>
 
+#include <fcntl.h>
+#include <sys/mman.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
 
 namespace itmnav::io {
 
@@ -48,6 +53,34 @@ std::string readWholeFile(const std::string& path) {
   }
   if (in.bad()) throw FileError(path, "read failed");
   return data;
+}
+
+FileBytes::FileBytes(const std::string& path) {
+  if (requireReadableFile(path)) {
+    data_ = readWholeFile(path);
+    return;
+  }
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) throw FileError(path, "cannot open file (unreadable)");
+  struct stat st {};
+  if (::fstat(fd, &st) != 0) {
+    ::close(fd);
+    throw FileError(path, "cannot read its size");
+  }
+  size_ = static_cast<std::size_t>(st.st_size);
+  if (size_ > 0) {
+    void* m = ::mmap(nullptr, size_, PROT_READ, MAP_PRIVATE | MAP_POPULATE, fd, 0);
+    if (m != MAP_FAILED) map_ = m;
+  }
+  ::close(fd);
+  if (!map_ && size_ > 0) {  // a file system that cannot map: read it
+    size_ = 0;
+    data_ = readWholeFile(path);
+  }
+}
+
+FileBytes::~FileBytes() {
+  if (map_) ::munmap(map_, size_);
 }
 
 bool LineReader::next(std::string_view& line) {

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "itmnav/core/types.h"
@@ -22,7 +23,7 @@ struct PlyWriteOptions {
 TriangleMesh readPly(const std::string& path, std::vector<std::string>* comments = nullptr);
 
 /// The mesh held in `data`, PLY bytes (an Atlas payload); `path` names it in errors.
-TriangleMesh plyFromBytes(const std::string& data, const std::string& path = "mesh", std::vector<std::string>* comments = nullptr);
+TriangleMesh plyFromBytes(std::string_view data, const std::string& path = "mesh", std::vector<std::string>* comments = nullptr);
 /// Writes atomically (temporary + rename). Attribute columns must match the element counts.
 void writePly(const std::string& path, const TriangleMesh& mesh, const PlyWriteOptions& options = {});
 /// The bytes writePly() writes (`path` names the mesh in errors only).

@@ -17,6 +17,7 @@
 #pragma once
 
 #include <string>
+#include <string_view>
 
 #include "itmnav/core/types.h"
 
@@ -31,7 +32,7 @@ struct ScanReadOptions {
 /// truncated binary, unknown header) and ParseError for a scan without a single return.
 PolarScan readScan(const std::string& path, const ScanReadOptions& options = {});
 /// The scan held in `bytes`, itmnav binary or CSV (an Atlas payload); `path` names it in errors.
-PolarScan scanFromBytes(const std::string& bytes, const std::string& path = "scan");
+PolarScan scanFromBytes(std::string_view bytes, const std::string& path = "scan");
 
 /// Writes by extension: `.csv` -> itmnav CSV, `.ply` -> PLY (xyz in the sensor frame plus
 /// azimuth, elevation, range, intensity, row, col), anything else -> binary. Atomic.
