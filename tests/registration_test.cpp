@@ -280,5 +280,25 @@ TEST(RegistrationExperiment, PairsEndCloserToTheTruthThanTheyStarted) {
   EXPECT_NE(experiment->format(r).find("NEES mean"), std::string::npos);
 }
 
+TEST(RegistrationCovariance, ConsistentOnPairsOfASeedItWasNotSetOn) {
+  // The covariance's constants were set on seeds 1 and 2 (200 pairs each; README). 40 pairs of
+  // seed 4: the mean of 40 chi-square draws with 6 degrees of freedom is 6 +- 0.55, but a
+  // registration's errors have a heavier tail than a Gaussian's, so the band is wider; the plain
+  // inverse Hessian times 10 that this replaces averaged 15-22 on such pairs.
+  experiments::RegistrationExperimentOptions o;
+  o.pairs = 40;
+  o.seed = 4;
+  const auto experiment = experiments::registrationExperiment(o);
+  const nlohmann::json r = experiments::runSplitExperiment(*experiment);
+  EXPECT_GT(r["nees_mean"].get<double>(), 3.0) << experiment->format(r);
+  EXPECT_LT(r["nees_mean"].get<double>(), 15.0) << experiment->format(r);
+  EXPECT_GT(r["nees_median"].get<double>(), 2.5) << experiment->format(r);  // chi-square(6) median 5.35
+  EXPECT_LT(r["nees_median"].get<double>(), 8.0) << experiment->format(r);
+  // The accuracy goals, by true overlap.
+  EXPECT_LT(r["translation_error_m_p95_overlap_50"].get<double>(), 0.02) << experiment->format(r);
+  EXPECT_LT(r["rotation_error_deg_p95_overlap_50"].get<double>(), 0.1) << experiment->format(r);
+  EXPECT_GE(r["good_rate_overlap_30"].get<double>(), 0.95) << experiment->format(r);
+}
+
 }  // namespace
 }  // namespace itmnav

@@ -19,13 +19,15 @@ namespace itmnav::cli {
 namespace {
 
 /// The ITM as written: sensor or world frame, with per-face slope/area/normal and per-vertex
-/// polar coordinates. Slopes are against gravity whatever the frame.
-TriangleMesh meshForOutput(const terrain::PolarMesh& m, bool world) {
+/// polar coordinates. Slopes are against gravity whatever the frame. By value: a mesh the caller
+/// is done with is moved in, not copied (fresh memory is most of a small scan's write).
+TriangleMesh meshForOutput(terrain::PolarMesh m, bool world) {
   const Vector up_sensor = m.sensor_pose.rotation().transpose() * Vector::UnitZ();
-  TriangleMesh out = terrain::withCellAttributes(world ? terrain::worldFrameMesh(m) : m.mesh, world ? Vector::UnitZ() : up_sensor);
-  out.vertex_attributes["azimuth"].values = m.azimuth;
-  out.vertex_attributes["elevation"].values = m.elevation;
-  out.vertex_attributes["range"].values = m.range;
+  TriangleMesh out =
+      terrain::withCellAttributes(world ? terrain::worldFrameMesh(m) : std::move(m.mesh), world ? Vector::UnitZ() : up_sensor);
+  out.vertex_attributes["azimuth"].values = std::move(m.azimuth);
+  out.vertex_attributes["elevation"].values = std::move(m.elevation);
+  out.vertex_attributes["range"].values = std::move(m.range);
   return out;
 }
 
@@ -78,7 +80,7 @@ void addMeshCommand(CLI::App& app, const GlobalOptions& global) {
     const auto t_read = Clock::now();  // the command's own timer starts here
     const PolarScan scan = io::readScan(args->scan);
     const double read_ms = msSince(t_read);
-    const terrain::ItmPipelineResult result = terrain::buildItmFromScan(scan, options);
+    terrain::ItmPipelineResult result = terrain::buildItmFromScan(scan, options);
     if (result.decimated.triangleCount() == 0) {
       throw FileError(args->scan, fmt::format("no triangle survives meshing and the shadow/frontier filters ({} returns, {} "
                                               "triangles before the filters): no ITM written",
@@ -87,7 +89,8 @@ void addMeshCommand(CLI::App& app, const GlobalOptions& global) {
     const auto t_write = Clock::now();
     const bool world = args->frame == "world";
     if (!args->filtered_out.empty()) io::writePly(args->filtered_out, meshForOutput(result.filtered, world));
-    io::writePly(args->out, meshForOutput(result.decimated, world));
+    // --verify measures the decimated mesh below; otherwise it is not needed after this write.
+    io::writePly(args->out, args->verify ? meshForOutput(result.decimated, world) : meshForOutput(std::move(result.decimated), world));
     const double write_ms = msSince(t_write);
     nlohmann::json report = report::toJson(result.report);
     // Beyond the pipeline: reading the scan and writing the meshes (the command's own time

@@ -279,6 +279,8 @@ void bind(SectionBinder& b, registration::IcpOptions& o) {
   b.field("convergence_m", o.convergence_m, positive(1));
   b.field("max_condition", o.max_condition, positive(1e15));
   b.field("covariance_inflation", o.covariance_inflation, positive(1e9));
+  b.field("covariance_block_m", o.covariance_block_m, closed(0, 1000));
+  b.field("covariance_floor_m", o.covariance_floor_m, closed(0, 1000));
   b.finish();
 }
 

@@ -15,7 +15,7 @@
 //   mission: { goal_tolerance_m: 0.3, max_drive_m: 4 }                # navigation::MissionOptions (its scalars)
 //   rover_sim: { slip_straight: 0.03, gyro_bias_rad_s: 0.001 }        # sim::RoverSimOptions (not its seed)
 //   localizer: { voxel_m: 0.1, min_fitness: 0.3 }                    # navigation::ScanLocalizerOptions (not its ICP)
-//   icp: { max_distance_m: 0.5, covariance_inflation: 10 }            # registration::IcpOptions (the mission's localizer)
+//   icp: { max_distance_m: 0.5, covariance_inflation: 4 }             # registration::IcpOptions (the mission's localizer)
 //
 // Unknown sections or keys, and values of the wrong type, are ConfigErrors naming the file and key.
 #pragma once

@@ -50,6 +50,7 @@ struct Match {
   bool valid = false;
   double residual = 0, distance = 0;
   Tangent6 jacobian = Tangent6::Zero();
+  Point at = Point::Zero();  ///< the source point, in the target frame
 };
 
 }  // namespace
@@ -222,6 +223,7 @@ IcpResult runIcp(const std::vector<Point>& source, const Correspond& correspond,
         m.distance = c.distance;
         m.residual = c.normal.dot(p - c.point);
         m.jacobian << c.normal, p.cross(c.normal);
+        m.at = p;
       }
     });
   };
@@ -293,20 +295,58 @@ IcpResult runIcp(const std::vector<Point>& source, const Correspond& correspond,
     Tangent6 dir = scale.asDiagonal() * eig.eigenvectors().col(k);  // back to (m, rad)
     r.degenerate_directions.push_back(dir.normalized());
   }
-  // Covariance: inflation * sigma^2 * H^-1 on the left perturbation, where H is singular in a
-  // degenerate direction a variance of 1e6 stands for "unconstrained"; then moved to core's
-  // right perturbation: exp(xi) T = T exp(Ad(T^-1) xi).
-  const double sigma2 = s.weighted_r2 / std::max(1.0, s.weight - 6);
+  // Covariance on the left perturbation (cluster-robust by default, see below; or inflation *
+  // sigma^2 * H^-1), where H is singular in a degenerate direction a variance of 1e6 stands for
+  // "unconstrained"; then moved to core's right perturbation: exp(xi) T = T exp(Ad(T^-1) xi).
   Tangent6 inverse_values;
   for (int k = 0; k < 6; ++k) {
     const double v = eig.eigenvalues()(k) * s.weight;
     inverse_values(k) = v * o.max_condition * 1e3 > hi * s.weight ? 1 / v : 1e6;
   }
   const Matrix6 h_inverse_scaled = eig.eigenvectors() * inverse_values.asDiagonal() * eig.eigenvectors().transpose();
-  const Matrix6 left = o.covariance_inflation * sigma2 * (scale.asDiagonal() * h_inverse_scaled * scale.asDiagonal());
+  Matrix6 left;
+  if (o.covariance_block_m > 0) {
+    // Cluster-robust ("sandwich") covariance, H^-1 M H^-1 with M the sum over blocks of space
+    // of each block's gradient g g^T: residuals within a block may be correlated (the same
+    // stone, the same voxelization bias), residuals of different blocks are taken as
+    // independent. A pair held by little overlap, or by a pattern of residuals that pulls
+    // one way, gets the larger covariance it deserves. Blocks in index order: deterministic.
+    const double k = std::max(1e-4, 1.345 * 1.4826 * [&] {
+      std::vector<double> abs_r;
+      for (const Match& m : matches)
+        if (m.valid) abs_r.push_back(std::abs(m.residual));
+      return medianOf(abs_r);
+    }());
+    std::map<std::tuple<long long, long long, long long>, Tangent6> blocks;
+    for (const Match& m : matches) {
+      if (!m.valid) continue;
+      const double a = std::abs(m.residual), w = a <= k ? 1.0 : k / a;
+      const auto cell = [&](double v) { return static_cast<long long>(std::floor(v / o.covariance_block_m)); };
+      auto [it, added] = blocks.try_emplace({cell(m.at.x()), cell(m.at.y()), cell(m.at.z())}, Tangent6::Zero());
+      it->second += w * m.residual * m.jacobian;
+    }
+    Matrix6 meat = Matrix6::Zero();
+    for (const auto& [key, g] : blocks) meat += g * g.transpose();
+    const double groups = static_cast<double>(blocks.size());
+    if (groups > 1) meat *= groups / (groups - 1);
+    // H's pseudo-inverse (nothing in a free direction), and a free direction's variance apart.
+    Tangent6 held = inverse_values;
+    for (int j = 0; j < 6; ++j) held(j) = inverse_values(j) < 1e6 ? inverse_values(j) : 0;
+    const Matrix6 h_pinv = scale.asDiagonal() * (eig.eigenvectors() * held.asDiagonal() * eig.eigenvectors().transpose()) * scale.asDiagonal();
+    left = o.covariance_inflation * (h_pinv * meat * h_pinv);
+    for (int j = 0; j < 6; ++j) {
+      if (held(j) > 0) continue;
+      const Tangent6 dir = scale.asDiagonal() * eig.eigenvectors().col(j);
+      left += 1e6 * dir * dir.transpose();
+    }
+  } else {
+    const double sigma2 = s.weighted_r2 / std::max(1.0, s.weight - 6);
+    left = o.covariance_inflation * sigma2 * (scale.asDiagonal() * h_inverse_scaled * scale.asDiagonal());
+  }
   const Matrix6 ad = adjoint(r.transform.inverse());
   r.covariance = ad * left * ad.transpose();
   r.covariance = 0.5 * (r.covariance + r.covariance.transpose());
+  r.covariance.topLeftCorner<3, 3>() += Eigen::Matrix3d::Identity() * (o.covariance_floor_m * o.covariance_floor_m);
   return r;
 }
 

@@ -38,9 +38,17 @@ struct IcpOptions {
   /// Degenerate when the Hessian's condition number (rotation scaled by the cloud's radius, so
   /// that both blocks are in metres) exceeds this.
   double max_condition = 1e3;
-  /// The covariance is this times the residual variance times the inverse Hessian: neighbouring
-  /// points' errors are correlated, so the plain inverse Hessian is over-confident.
-  double covariance_inflation = 10;
+  /// The covariance (icp.cpp): cluster-robust, H^-1 M H^-1 with M summing the outer products of
+  /// each block's gradient over cubes of `covariance_block_m` (neighbouring points' errors are
+  /// correlated: the plain inverse Hessian is over-confident, most of all where little overlap
+  /// holds the pair), times `covariance_inflation`, plus a floor of `covariance_floor_m` (sigma,
+  /// each axis) on the translation for what no residual shows: two viewpoints sample the same
+  /// ground differently. covariance_block_m = 0: the plain form instead, inflation times the
+  /// residual variance times the inverse Hessian. The defaults were set by measuring NEES over
+  /// `itmnav experiment registration --pairs 200` on MET seeds 1 and 2 (README).
+  double covariance_block_m = 2;
+  double covariance_inflation = 4;
+  double covariance_floor_m = 0.003;
 };
 
 struct IcpResult {
