@@ -212,7 +212,9 @@ async function worldChecks(browser, worldDir) {
 async function serveChecks(browser, worldDir) {
   const out = path.join(work, 'served_mission');
   fs.rmSync(out, { recursive: true, force: true });
-  const { proc, url } = await serve(out, ['-q', 'mission', '--world', worldDir, '--from', '4,15', '--to', '22,15', '--out', out, '--serve', '0']);
+  // The world's length (16 legs, 5 s here; 18 m took 2 s, and a page opened in SwiftShader after a
+  // fast machine had finished it): the page must open while the mission still runs.
+  const { proc, url } = await serve(out, ['-q', 'mission', '--world', worldDir, '--from', '4,15', '--to', '56,15', '--out', out, '--serve', '0']);
   const errors = [];
   try {
     const { page } = await openPage(browser, url, errors);
