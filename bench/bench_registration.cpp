@@ -72,17 +72,20 @@ int main(int argc, char** argv) {
   o3d_target_points.points_ = target;
   const Pose perturbed = truth * makePose(Point(0.25, -0.15, 0.05), 3 * kDegree);
   for (const auto& [label, init] : {std::pair<const char*, Pose>{"from the truth", truth}, {"from 0.3 m, 3 deg off", perturbed}}) {
-    std::vector<double> ours_ms, peer_ms;
+    std::vector<double> ours_ms, normals_ms, peer_ms;
     Errors ours{}, peer{};
+    int ours_iterations = 0;
     for (int run = 0; run < runs; ++run) {
       auto t = Clock::now();
       const registration::OrientedCloud oriented = registration::withNormals(target, Point::Zero(), 12);
+      normals_ms.push_back(msSince(t));
       registration::IcpOptions o;
       o.max_distance_m = max_distance;
       o.max_iterations = iterations;
       const registration::IcpResult r = registration::pointToPlaneIcp(source, oriented, init, o);
       ours_ms.push_back(msSince(t));
       ours = errorsOf(r.transform, truth);
+      ours_iterations = r.iterations;
       t = Clock::now();
       open3d::geometry::PointCloud o3d_target = o3d_target_points;
       o3d_target.EstimateNormals(open3d::geometry::KDTreeSearchParamKNN(12));
@@ -97,6 +100,7 @@ int main(int argc, char** argv) {
     std::printf("%-22s ours %7.1f ms, error %.4f m %.4f deg | Open3D %7.1f ms, error %.4f m %.4f deg | Open3D / ours %.2fx\n", label,
                 median(ours_ms), ours.translation_m, ours.rotation_deg, median(peer_ms), peer.translation_m, peer.rotation_deg,
                 median(peer_ms) / median(ours_ms));
+    std::printf("%-22s ours: normals %.1f ms, then %d iterations\n", "", median(normals_ms), ours_iterations);
   }
   return 0;
 }

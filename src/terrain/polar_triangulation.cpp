@@ -375,13 +375,37 @@ void triangulateGeneral(PolarMesh& m, double quantum) {
   auto area = [](const std::array<Eigen::Vector2d, 3>& p) {
     return std::abs((p[1] - p[0]).x() * (p[2] - p[0]).y() - (p[1] - p[0]).y() * (p[2] - p[0]).x());
   };
+  // Every pair of those triangles in index order, as if all were tested; but only pairs whose
+  // boxes in the parameter plane meet can overlap, and a pair that cannot changes nothing, so
+  // only those are tested (a sweep over elevation: the seam of a million-point scan holds tens
+  // of thousands of triangles, and testing all pairs took 20 s).
+  const std::size_t count = near_seam.size();
+  std::vector<std::array<Eigen::Vector2d, 3>> params(count);
+  std::vector<Eigen::Vector4d> box(count);  // azimuth min, max, elevation min, max
+  for (std::size_t i = 0; i < count; ++i) {
+    params[i] = param(near_seam[i]);
+    const auto& q = params[i];
+    box[i] << std::min({q[0].x(), q[1].x(), q[2].x()}), std::max({q[0].x(), q[1].x(), q[2].x()}),
+        std::min({q[0].y(), q[1].y(), q[2].y()}), std::max({q[0].y(), q[1].y(), q[2].y()});
+  }
+  std::vector<std::size_t> by_elevation(count);
+  for (std::size_t i = 0; i < count; ++i) by_elevation[i] = i;
+  std::sort(by_elevation.begin(), by_elevation.end(), [&](std::size_t a, std::size_t b) { return box[a](2) < box[b](2) || (box[a](2) == box[b](2) && a < b); });
+  std::vector<std::vector<std::size_t>> later(count);  // per triangle, the later ones whose boxes meet its own
+  for (std::size_t x = 0; x < count; ++x) {
+    const std::size_t i = by_elevation[x];
+    for (std::size_t y = x + 1; y < count && box[by_elevation[y]](2) <= box[i](3); ++y) {
+      const std::size_t j = by_elevation[y];
+      if (box[j](0) > box[i](1) || box[i](0) > box[j](1)) continue;
+      later[std::min(i, j)].push_back(std::max(i, j));
+    }
+  }
   std::vector<char> drop(m.triangleCount(), 0);
-  for (std::size_t i = 0; i < near_seam.size(); ++i) {
-    const auto pi = param(near_seam[i]);
-    for (std::size_t j = i + 1; j < near_seam.size(); ++j) {
+  for (std::size_t i = 0; i < count; ++i) {
+    std::sort(later[i].begin(), later[i].end());
+    for (std::size_t j : later[i]) {
       if (drop[near_seam[i]] || drop[near_seam[j]]) continue;
-      const auto pj = param(near_seam[j]);
-      if (overlaps(pi, pj)) drop[area(pi) >= area(pj) ? near_seam[i] : near_seam[j]] = 1;
+      if (overlaps(params[i], params[j])) drop[area(params[i]) >= area(params[j]) ? near_seam[i] : near_seam[j]] = 1;
     }
   }
   std::size_t w = 0;
