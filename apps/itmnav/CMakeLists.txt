@@ -14,6 +14,7 @@ itmnav_target_defaults(itmnav_console_data)
 
 add_executable(itmnav
   main.cpp
+  heap.cpp
   interrupts.cpp
   cli_util.cpp
   cmd_terrain.cpp

@@ -1,8 +1,5 @@
 // itmnav: over-the-horizon rover navigation on irregular triangular meshes.
 #include <CLI/CLI.hpp>
-#include <malloc.h>
-#include <sys/mman.h>
-#include <unistd.h>
 
 #include <cstdint>
 #include <cstdio>
@@ -11,6 +8,7 @@
 #include <utility>
 
 #include "commands.h"
+#include "heap.h"
 #include "interrupts.h"
 #include "progress.h"
 #include "itmnav/core/errors.h"
@@ -41,38 +39,6 @@ namespace {
 
 int run(int argc, char** argv);
 
-/// The heap in one region of 64 MB advised for transparent huge pages: allocations of the size a
-/// scan, a mesh or a plan needs come from it (not from a mapping of their own each), are reused
-/// when freed (not returned to the system), and fault in 2 MB at a time instead of 4 KB. A scan
-/// to ITM otherwise spends a tenth of its time in page faults and in unmapping. Without huge
-/// pages (THP "never") the advice is ignored and the rest still holds.
-/// Two more things keep allocations out of 4 KB pages: one arena for every thread (a TBB
-/// worker's blocks otherwise come from an arena of its own, in 4 KB faults: 135 of an OS1-32
-/// mesh run's 630), and a block that is never used padding the heap to the first 2 MB boundary
-/// (the stretch below it is made of 4 KB pages: another 100 faults).
-void* volatile heap_pad;  // see tuneHeap
-
-void tuneHeap() {
-  constexpr std::size_t kRegion = std::size_t{64} << 20, kHugePage = std::size_t{2} << 20;
-  mallopt(M_MMAP_THRESHOLD, 32 << 20);  // glibc's largest
-  mallopt(M_TRIM_THRESHOLD, 256 << 20);
-  mallopt(M_TOP_PAD, static_cast<int>(kRegion));
-  mallopt(M_ARENA_MAX, 1);
-  const auto page = static_cast<std::uintptr_t>(sysconf(_SC_PAGESIZE));
-  const auto before = reinterpret_cast<std::uintptr_t>(sbrk(0));
-  // A block that ends just below a 2 MB boundary beyond the heap's free top: allocating it grows
-  // the heap by it and the pad, and the headers malloc writes (this block's, the new top's) stay
-  // in 4 KB pages below the boundary (a huge page range touched before the advice would stay in
-  // 4 KB pages). The top chunk ends at the break; mallinfo2's keepcost is its size. The block
-  // stays allocated and untouched: no memory.
-  const std::uintptr_t top_start = before - mallinfo2().keepcost;
-  const std::uintptr_t boundary = (before + page + kHugePage - 1) / kHugePage * kHugePage;
-  heap_pad = std::malloc(boundary - top_start - 2048);
-  const auto top = reinterpret_cast<std::uintptr_t>(sbrk(0));
-  const std::uintptr_t from = (before + page - 1) / page * page;
-  if (top > from) madvise(reinterpret_cast<void*>(from), top - from, MADV_HUGEPAGE);
-}
-
 /// The first argument that names a command (after the global options: --config takes a value),
 /// or nullptr when there is none before a --help or --version.
 template <class Adder, std::size_t N>
@@ -97,7 +63,7 @@ Adder namedCommand(int argc, char** argv, const std::pair<const char*, Adder> (&
 }  // namespace
 
 int main(int argc, char** argv) {
-  tuneHeap();
+  itmnav::cli::tuneHeap();
   // TBB is not started here but on the first parallel work. Started early (from this thread or
   // one of its own), its worker spins waiting for work and takes a core from the scan reader's
   // threads: on 2 cores `itmnav mesh` of the OS1-32 frame was slower, not faster.

@@ -32,11 +32,12 @@ bool recoverGrid(const std::vector<double>& az, const std::vector<double>& el, R
   // Rows: the widest gaps between sorted elevations, where the widest ones end and jitter begins.
   std::vector<double> sorted = el;
   tbb::parallel_sort(sorted.begin(), sorted.end());
-  std::vector<double> gaps(n - 1);
-  for (std::size_t i = 0; i + 1 < n; ++i) gaps[i] = sorted[i + 1] - sorted[i];
-  const std::size_t top = std::min<std::size_t>(gaps.size(), kMaxRows);
-  std::vector<double> widest = gaps;
-  std::partial_sort(widest.begin(), widest.begin() + static_cast<std::ptrdiff_t>(top), widest.end(), std::greater<>());
+  auto gap = [&](std::size_t i) { return sorted[i + 1] - sorted[i]; };
+  const std::size_t top = std::min<std::size_t>(n - 1, kMaxRows);
+  std::vector<double> widest(n - 1);  // its first `top`: the widest gaps, widest first
+  for (std::size_t i = 0; i + 1 < n; ++i) widest[i] = gap(i);
+  std::nth_element(widest.begin(), widest.begin() + static_cast<std::ptrdiff_t>(top) - 1, widest.end(), std::greater<>());
+  std::sort(widest.begin(), widest.begin() + static_cast<std::ptrdiff_t>(top), std::greater<>());
   std::size_t split = 0;  // rows - 1
   double best = 0;
   for (std::size_t k = 0; k + 1 < top; ++k) {
@@ -53,7 +54,7 @@ bool recoverGrid(const std::vector<double>& az, const std::vector<double>& el, R
   g.min_row_gap = widest[split - 1];
   double row_lo = sorted[0];
   for (std::size_t i = 0; i + 1 < n; ++i) {
-    if (gaps[i] > threshold) {
+    if (gap(i) > threshold) {
       bounds.push_back(0.5 * (sorted[i] + sorted[i + 1]));
       g.row_spread = std::max(g.row_spread, sorted[i] - row_lo);
       row_lo = sorted[i + 1];
@@ -106,9 +107,8 @@ bool recoverGrid(const std::vector<double>& az, const std::vector<double>& el, R
     for (std::size_t i = start[r] + 1; i < start[r + 1]; ++i)
       if (row_az[i] - row_az[i - 1] > 1e-9) steps.push_back(row_az[i] - row_az[i - 1]);
   if (steps.size() < 16) return why = "too few neighbours along the rows to find the azimuth step", false;
-  std::vector<double> probe = steps;
-  std::nth_element(probe.begin(), probe.begin() + static_cast<std::ptrdiff_t>(probe.size() / 2), probe.end());
-  const double step = probe[probe.size() / 2];
+  std::nth_element(steps.begin(), steps.begin() + static_cast<std::ptrdiff_t>(steps.size() / 2), steps.end());  // the count below needs no order
+  const double step = steps[steps.size() / 2];
   std::size_t on_lattice = 0;
   for (double s : steps) {
     const double k = s / step;
@@ -129,26 +129,23 @@ bool recoverGrid(const std::vector<double>& az, const std::vector<double>& el, R
   g.full_turn = widest_arc < 1.5 * step && std::abs(turn_cols * step - 2 * M_PI) < 0.5 * step;
   // Columns: whole steps from the origin, after each row's own offset (a fraction of a step).
   std::vector<double> phase(static_cast<std::size_t>(g.rows), 0);
-  for (int r = 0; r < g.rows; ++r) {
+  tbb::parallel_for(0, g.rows, [&](int r) {
     double c = 0, s = 0;
     for (std::size_t i = start[r]; i < start[r + 1]; ++i) {
       const double a = 2 * M_PI * std::fmod(row_az[i] - origin + 4 * M_PI, step) / step;
       c += std::cos(a), s += std::sin(a);
     }
     phase[r] = std::atan2(s, c) / (2 * M_PI) * step;
-  }
+  });
   g.col.resize(n);
-  int max_col = 0;
-  for (std::size_t i = 0; i < n; ++i) {
+  tbb::parallel_for(std::size_t{0}, n, [&](std::size_t i) {
     double a = az[i] - origin;
     if (a < -0.5 * step) a += 2 * M_PI;
     int c = static_cast<int>(std::lround((a - phase[g.row[i]]) / step));
     if (g.full_turn) c = ((c % turn_cols) + turn_cols) % turn_cols;
-    c = std::max(c, 0);
-    g.col[i] = c;
-    max_col = std::max(max_col, c);
-  }
-  g.cols = g.full_turn ? turn_cols : max_col + 1;
+    g.col[i] = std::max(c, 0);
+  });
+  g.cols = g.full_turn ? turn_cols : *std::max_element(g.col.begin(), g.col.end()) + 1;
   return true;
 }
 

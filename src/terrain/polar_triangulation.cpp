@@ -7,6 +7,8 @@
 #include <cstdint>
 #include <unordered_map>
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
 #include <tbb/parallel_sort.h>
 
 #include "itmnav/core/errors.h"
@@ -42,26 +44,56 @@ bool replaces(const PolarSample& s, const Direction& d, Returns rule) {
   return false;
 }
 
-/// One return per direction, chosen by `rule` (see TriangulationOptions::returns).
+/// One return per direction, chosen by `rule` (see TriangulationOptions::returns), in the order
+/// of each direction's first return. The returns are sorted by direction (then index), so a
+/// direction's returns are met in their own order, as a pass over the scan would meet them; a
+/// hash map of a million directions took four times as long (its every access a cache miss).
 std::vector<Direction> uniqueDirections(const PolarScan& scan, double quantum, Returns rule, std::size_t& merged) {
-  std::unordered_map<std::uint64_t, int> index;
-  index.reserve(scan.samples.size() * 2);
-  std::vector<Direction> out;
-  out.reserve(scan.samples.size());
-  for (std::size_t i = 0; i < scan.samples.size(); ++i) {
-    const auto& s = scan.samples[i];
-    if (!(s.range > 0) || !std::isfinite(s.range)) continue;
-    const double az = wrapTwoPi(s.azimuth);
-    const auto qa = static_cast<std::uint64_t>(std::llround(az / quantum));
-    const auto qe = static_cast<std::uint64_t>(std::llround((s.elevation + M_PI) / quantum));
-    const auto [it, fresh] = index.emplace((qa << 32) ^ qe, static_cast<int>(out.size()));
-    if (fresh) {
-      out.push_back({az, s.elevation, s.range, static_cast<int>(i), s.intensity});
-    } else {
-      ++merged;
-      Direction& d = out[it->second];
-      if (replaces(s, d, rule)) d = {az, s.elevation, s.range, static_cast<int>(i), s.intensity};
+  struct Keyed {
+    std::uint64_t key;
+    std::uint32_t sample;
+    bool operator<(const Keyed& o) const { return key < o.key || (key == o.key && sample < o.sample); }
+  };
+  const std::size_t n = scan.samples.size();
+  std::vector<Keyed> keyed(n);
+  std::vector<char> valid(n);  // a return at all: a range > 0
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 4096), [&](const tbb::blocked_range<std::size_t>& r) {
+    for (std::size_t i = r.begin(); i != r.end(); ++i) {
+      const auto& s = scan.samples[i];
+      valid[i] = s.range > 0 && std::isfinite(s.range);
+      if (!valid[i]) continue;
+      const auto qa = static_cast<std::uint64_t>(std::llround(wrapTwoPi(s.azimuth) / quantum));
+      const auto qe = static_cast<std::uint64_t>(std::llround((s.elevation + M_PI) / quantum));
+      keyed[i] = {(qa << 32) ^ qe, static_cast<std::uint32_t>(i)};
     }
+  });
+  std::size_t kept = 0;
+  for (std::size_t i = 0; i < n; ++i)
+    if (valid[i]) keyed[kept++] = keyed[i];
+  keyed.resize(kept);
+  tbb::parallel_sort(keyed.begin(), keyed.end());
+  // Per direction, at its first return: the return chosen (-1 elsewhere).
+  std::vector<std::int32_t> chosen(n, -1);
+  for (std::size_t g = 0; g < kept;) {
+    std::size_t e = g + 1;
+    while (e < kept && keyed[e].key == keyed[g].key) ++e;
+    const std::uint32_t first = keyed[g].sample;
+    std::uint32_t best = first;
+    for (std::size_t k = g + 1; k < e; ++k) {
+      const PolarSample& later = scan.samples[keyed[k].sample];
+      const PolarSample& now = scan.samples[best];
+      if (replaces(later, {now.azimuth, now.elevation, now.range, 0, now.intensity}, rule)) best = keyed[k].sample;
+    }
+    merged += e - g - 1;
+    chosen[first] = static_cast<std::int32_t>(best);
+    g = e;
+  }
+  std::vector<Direction> out;
+  out.reserve(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    if (chosen[i] < 0) continue;
+    const auto& s = scan.samples[static_cast<std::size_t>(chosen[i])];
+    out.push_back({wrapTwoPi(s.azimuth), s.elevation, s.range, chosen[i], s.intensity});
   }
   return out;
 }
@@ -70,18 +102,21 @@ PolarMesh makeVertices(const PolarScan& scan, const std::vector<Direction>& dirs
   PolarMesh m;
   m.sensor_pose = scan.sensor_pose;
   const std::size_t n = dirs.size();
-  m.mesh.vertices.reserve(n);
-  m.azimuth.reserve(n);
-  m.elevation.reserve(n);
-  m.range.reserve(n);
-  m.sample.reserve(n);
-  for (const auto& d : dirs) {
-    m.mesh.vertices.push_back(d.range * polarDirection(d.az, d.el));
-    m.azimuth.push_back(d.az);
-    m.elevation.push_back(d.el);
-    m.range.push_back(d.range);
-    m.sample.push_back(d.sample);
-  }
+  m.mesh.vertices.resize(n);
+  m.azimuth.resize(n);
+  m.elevation.resize(n);
+  m.range.resize(n);
+  m.sample.resize(n);
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 4096), [&](const tbb::blocked_range<std::size_t>& r) {
+    for (std::size_t i = r.begin(); i != r.end(); ++i) {
+      const Direction& d = dirs[i];
+      m.mesh.vertices[i] = d.range * polarDirection(d.az, d.el);
+      m.azimuth[i] = d.az;
+      m.elevation[i] = d.el;
+      m.range[i] = d.range;
+      m.sample[i] = d.sample;
+    }
+  });
   return m;
 }
 
@@ -112,9 +147,25 @@ struct GridLayout {
   std::vector<int> cell;       // rows*cols -> direction index or -1
 };
 
-bool buildGrid(const PolarScan& scan, const std::vector<Direction>& dirs, GridLayout& g, std::string& why) {
-  if (!scan.organized()) return why = "the scan is not organized (no rows/cols)", false;
-  const int R = scan.rows, C = scan.cols;
+/// Each direction's cell in a declared grid of R x C: the sensor's (an organized scan's rows and
+/// columns) or one recovered from a point list.
+struct GridCells {
+  int rows = 0, cols = 0;
+  std::vector<int> row, col;  ///< per direction
+};
+
+GridCells sensorCells(const PolarScan& scan, const std::vector<Direction>& dirs) {
+  GridCells cells{scan.rows, scan.cols, std::vector<int>(dirs.size()), std::vector<int>(dirs.size())};
+  for (std::size_t i = 0; i < dirs.size(); ++i) {
+    const PolarSample& s = scan.samples[static_cast<std::size_t>(dirs[i].sample)];
+    cells.row[i] = s.row;
+    cells.col[i] = s.col;
+  }
+  return cells;
+}
+
+bool buildGrid(const GridCells& declared, const std::vector<Direction>& dirs, GridLayout& g, std::string& why) {
+  const int R = declared.rows, C = declared.cols;
   // Work bounded by the returns, not by the declared grid: a grid far emptier than any real
   // sensor's (a 30,000 x 30,000 grid for 9 returns) is meshed as unorganized instead.
   const double cells = static_cast<double>(R) * C;
@@ -124,9 +175,9 @@ bool buildGrid(const PolarScan& scan, const std::vector<Direction>& dirs, GridLa
   }
   std::vector<int> raw(static_cast<std::size_t>(R) * C, -1);
   for (std::size_t i = 0; i < dirs.size(); ++i) {
-    const auto& s = scan.samples[dirs[i].sample];
-    if (s.row < 0 || s.row >= R || s.col < 0 || s.col >= C) return why = "a sample has no valid row/col", false;
-    int& slot = raw[static_cast<std::size_t>(s.row) * C + s.col];
+    const int row = declared.row[i], col = declared.col[i];
+    if (row < 0 || row >= R || col < 0 || col >= C) return why = "a sample has no valid row/col", false;
+    int& slot = raw[static_cast<std::size_t>(row) * C + col];
     if (slot < 0 || dirs[i].range < dirs[slot].range) slot = static_cast<int>(i);
   }
   // Azimuth step from adjacent cells of a row.
@@ -432,29 +483,27 @@ PolarMesh triangulatePolar(const PolarScan& scan, const TriangulationOptions& op
   std::string why;
   // A point list taken on fixed steps: its grid recovered, then the grid path as for any
   // organized scan, with the directions put in grid order (row by row) for locality.
-  PolarScan recovered;
-  const PolarScan* grid_scan = &scan;
+  GridCells recovered;  // rows > 0: recovered from the point list
   if (!scan.organized() && options.method != "delaunay") {
     std::vector<double> az(dirs.size()), el(dirs.size());
     for (std::size_t i = 0; i < dirs.size(); ++i) az[i] = dirs[i].az, el[i] = dirs[i].el;
     RecoveredGrid rg;
     if (recoverGrid(az, el, rg, why)) {
-      recovered.rows = rg.rows;
-      recovered.cols = rg.cols;
-      recovered.samples = scan.samples;
-      for (auto& s : recovered.samples) s.row = s.col = -1;
       std::vector<std::uint64_t> order(dirs.size());  // (cell << 32) | direction: sorted, the grid order
-      for (std::size_t i = 0; i < dirs.size(); ++i) {
-        recovered.samples[dirs[i].sample].row = rg.row[i];
-        recovered.samples[dirs[i].sample].col = rg.col[i];
+      tbb::parallel_for(std::size_t{0}, dirs.size(), [&](std::size_t i) {
         const std::uint64_t cell = static_cast<std::uint64_t>(rg.row[i]) * static_cast<std::uint64_t>(rg.cols) + static_cast<std::uint64_t>(rg.col[i]);
         order[i] = cell << 32 | i;
-      }
+      });
       tbb::parallel_sort(order.begin(), order.end());
       std::vector<Direction> reordered(dirs.size());
-      for (std::size_t i = 0; i < order.size(); ++i) reordered[i] = dirs[order[i] & 0xffffffffu];
+      recovered = {rg.rows, rg.cols, std::vector<int>(dirs.size()), std::vector<int>(dirs.size())};
+      tbb::parallel_for(std::size_t{0}, order.size(), [&](std::size_t i) {
+        const std::size_t from = order[i] & 0xffffffffu;
+        reordered[i] = dirs[from];
+        recovered.row[i] = rg.row[from];
+        recovered.col[i] = rg.col[from];
+      });
       dirs = std::move(reordered);
-      grid_scan = &recovered;
       char text[256];
       std::snprintf(text, sizeof text, "%d rows x %d columns of %.4g deg%s from the point list (rows %.3g deg apart at least, %.2g deg wide at most)",
                     rg.rows, rg.cols, rg.azimuth_step * 180 / M_PI, rg.full_turn ? ", a full turn," : "", rg.min_row_gap * 180 / M_PI,
@@ -466,8 +515,12 @@ PolarMesh triangulatePolar(const PolarScan& scan, const TriangulationOptions& op
   }
   PolarMesh m = makeVertices(scan, dirs);
   GridLayout grid;
-  const bool grid_ok = options.method != "delaunay" && (scan.organized() || grid_scan != &scan) && buildGrid(*grid_scan, dirs, grid, why);
-  if (!grid_ok && grid_scan != &scan) st.grid_recovered += " (but the grid path refused it: " + why + ")";
+  bool grid_ok = false;
+  if (options.method != "delaunay") {
+    if (recovered.rows > 0) grid_ok = buildGrid(recovered, dirs, grid, why);
+    else if (scan.organized()) grid_ok = buildGrid(sensorCells(scan, dirs), dirs, grid, why);
+  }
+  if (!grid_ok && recovered.rows > 0) st.grid_recovered += " (but the grid path refused it: " + why + ")";
   if (options.method == "grid" && !grid_ok) throw InvalidArgument("grid triangulation impossible: " + why);
   if (grid_ok) {
     st.method = "grid";
