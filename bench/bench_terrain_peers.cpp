@@ -6,6 +6,8 @@
 //   --ours-only: skip the peers (our stages timed alone, e.g. for profiling)
 //        (no SCAN: a sick360 scan of the MET preset at (30, 15), seed 1)
 // GPL peers (CGAL) are linked here only, never into the library or the CLI.
+// The heap is the CLI's (one arena, large blocks advised for huge pages: apps/itmnav/heap.h), for
+// ours and the peers alike.
 #include <cmath>
 #include <CGAL/Delaunay_triangulation_2.h>
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
@@ -30,6 +32,7 @@
 #include <nlohmann/json.hpp>
 
 #include "bench_timing.h"
+#include "heap.h"
 #include <string>
 
 #include <tbb/global_control.h>
@@ -301,6 +304,7 @@ int run(int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  itmnav::cli::tuneHeap();  // the CLI's heap (apps/itmnav/heap.h), so that ours and the peers run as `itmnav mesh` would
   try {
     return run(argc, argv);
   } catch (const std::exception& e) {

@@ -12,9 +12,14 @@ target_include_directories(itmnav_console_data PUBLIC ${CMAKE_CURRENT_SOURCE_DIR
 target_link_libraries(itmnav_console_data PUBLIC itmnav::itmnav)
 itmnav_target_defaults(itmnav_console_data)
 
+# The CLI's heap (one arena, huge pages for large blocks), shared with the benchmarks so that
+# they time what the CLI does.
+add_library(itmnav_cli_heap STATIC heap.cpp)
+target_include_directories(itmnav_cli_heap PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+itmnav_target_defaults(itmnav_cli_heap)
+
 add_executable(itmnav
   main.cpp
-  heap.cpp
   interrupts.cpp
   cli_util.cpp
   cmd_terrain.cpp
@@ -40,7 +45,7 @@ add_executable(itmnav
   console/console_server.cpp
   console/http_module.cpp
 )
-target_link_libraries(itmnav PRIVATE itmnav_cli_config itmnav_console_data itmnav::itmnav CLI11::CLI11 fmt::fmt TBB::tbb ${CMAKE_DL_LIBS})
+target_link_libraries(itmnav PRIVATE itmnav_cli_heap itmnav_cli_config itmnav_console_data itmnav::itmnav CLI11::CLI11 fmt::fmt TBB::tbb ${CMAKE_DL_LIBS})
 # SQLite and yaml-cpp linked statically into the executable where Debian ships their archives:
 # two shared libraries fewer to load and relocate at every start (0.6 ms of a 40 ms `itmnav mesh`,
 # measured with an empty program linked either way). Placed after the modules on the link line,

@@ -5,6 +5,7 @@
 #include <sys/mman.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <cstdint>
 #include <cstdlib>
 #include <new>
@@ -23,10 +24,15 @@ namespace {
 /// (the stretch below it is made of 4 KB pages: another 100 faults).
 void* volatile heap_pad;  // see tuneHeap
 
+constexpr std::size_t kHugePage = std::size_t{2} << 20;
+
+/// The heap's break up to which huge pages were advised (see operator new below).
+std::atomic<std::uintptr_t> advised_heap_end{0};
+
 }  // namespace
 
 void tuneHeap() {
-  constexpr std::size_t kRegion = std::size_t{64} << 20, kHugePage = std::size_t{2} << 20;
+  constexpr std::size_t kRegion = std::size_t{64} << 20;
   mallopt(M_MMAP_THRESHOLD, 32 << 20);  // glibc's largest
   mallopt(M_TRIM_THRESHOLD, 256 << 20);
   mallopt(M_TOP_PAD, static_cast<int>(kRegion));
@@ -44,6 +50,7 @@ void tuneHeap() {
   const auto top = reinterpret_cast<std::uintptr_t>(sbrk(0));
   const std::uintptr_t from = (before + page - 1) / page * page;
   if (top > from) madvise(reinterpret_cast<void*>(from), top - from, MADV_HUGEPAGE);
+  advised_heap_end.store(top);
 }
 
 }  // namespace itmnav::cli
@@ -61,21 +68,25 @@ void tuneHeap() {
 #endif
 
 #if ITMNAV_ADVISE_LARGE_BLOCKS
-/// Every block of 4 MB or more (a million-point scan's arrays, its meshes) is advised for huge
-/// pages before its first touch: beyond the first region the heap grows, and blocks of 32 MB or
-/// more are mappings of their own, both in 4 KB pages otherwise. A million-point scan to ITM
-/// took 107,706 page faults; each costs several microseconds on a virtual machine. Blocks are
-/// still malloc's (operator delete's default frees them); an advice on memory already touched
-/// changes nothing.
+/// Huge pages beyond the first region, before the first touch: every block of 4 MB or more (a
+/// million-point scan's arrays, its meshes; blocks of 32 MB or more are mappings of their own),
+/// and each stretch the heap grows by (64 MB at a time, M_TOP_PAD). Without it a million-point
+/// scan to ITM took 107,706 page faults, each several microseconds on a virtual machine. Blocks
+/// are still malloc's (operator delete's default frees them); advising memory already touched
+/// changes nothing. sbrk(0) reads the break malloc keeps (no system call).
 void* operator new(std::size_t size) {
-  constexpr std::size_t kAdviseFrom = std::size_t{4} << 20, kHugePage = std::size_t{2} << 20;
+  constexpr std::size_t kAdviseFrom = std::size_t{4} << 20;
   void* p = std::malloc(size == 0 ? 1 : size);
   if (!p) throw std::bad_alloc();
-  if (size >= kAdviseFrom) {
-    const auto begin = (reinterpret_cast<std::uintptr_t>(p) + kHugePage - 1) / kHugePage * kHugePage;
-    const auto end = (reinterpret_cast<std::uintptr_t>(p) + size) / kHugePage * kHugePage;
+  auto advise = [](std::uintptr_t from, std::uintptr_t to) {
+    const std::uintptr_t begin = (from + itmnav::cli::kHugePage - 1) / itmnav::cli::kHugePage * itmnav::cli::kHugePage;
+    const std::uintptr_t end = to / itmnav::cli::kHugePage * itmnav::cli::kHugePage;
     if (end > begin) madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);
-  }
+  };
+  if (size >= kAdviseFrom) advise(reinterpret_cast<std::uintptr_t>(p), reinterpret_cast<std::uintptr_t>(p) + size);
+  const auto top = reinterpret_cast<std::uintptr_t>(sbrk(0));
+  std::uintptr_t done = itmnav::cli::advised_heap_end.load(std::memory_order_relaxed);
+  if (done != 0 && top > done && itmnav::cli::advised_heap_end.compare_exchange_strong(done, top)) advise(done, top);
   return p;
 }
 #endif

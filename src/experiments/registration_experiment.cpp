@@ -27,11 +27,8 @@ constexpr double kGoodTranslationM = 0.05, kGoodRotationDeg = 0.5;
 /// neighbours) an occupied voxel of the target scan.
 double trueOverlap(const PolarScan& target, const PolarScan& source, const Pose& truth, double voxel) {
   if (!(voxel > 0)) voxel = 0.1;
-  using Key = std::tuple<long long, long long, long long>;
-  auto keyOf = [&](const Point& p) {
-    return Key{static_cast<long long>(std::floor(p.x() / voxel)), static_cast<long long>(std::floor(p.y() / voxel)),
-               static_cast<long long>(std::floor(p.z() / voxel))};
-  };
+  using Key = registration::VoxelKey;
+  auto keyOf = [&](const Point& p) { return registration::voxelKey(p, voxel); };
   std::set<Key> occupied, source_voxels;
   for (const auto& s : target.samples) occupied.insert(keyOf(polarToCartesian(s)));
   for (const auto& s : source.samples) source_voxels.insert(keyOf(polarToCartesian(s)));

@@ -12,7 +12,6 @@
 #include <map>
 #include <memory>
 #include <functional>
-#include <tuple>
 
 #include "itmnav/core/errors.h"
 #include "itmnav/spatial/mesh_distance.h"
@@ -130,13 +129,16 @@ OrientedCloud meshCloud(const TriangleMesh& mesh) {
   return out;
 }
 
+VoxelKey voxelKey(const Point& p, double size) {
+  return {static_cast<long long>(std::floor(p.x() / size)), static_cast<long long>(std::floor(p.y() / size)),
+          static_cast<long long>(std::floor(p.z() / size))};
+}
+
 std::vector<Point> voxelDownsample(const std::vector<Point>& points, double size) {
   if (!(size > 0)) return points;
-  std::map<std::tuple<long long, long long, long long>, std::pair<Point, int>> cells;  // ordered: deterministic output
+  std::map<VoxelKey, std::pair<Point, int>> cells;  // ordered: deterministic output
   for (const Point& p : points) {
-    auto [it, added] = cells.try_emplace({static_cast<long long>(std::floor(p.x() / size)), static_cast<long long>(std::floor(p.y() / size)),
-                                          static_cast<long long>(std::floor(p.z() / size))},
-                                         Point::Zero(), 0);  // Eigen leaves a default Point uninitialised
+    auto [it, added] = cells.try_emplace(voxelKey(p, size), Point::Zero(), 0);  // Eigen leaves a default Point uninitialised
     auto& cell = it->second;
     cell.first += p;
     ++cell.second;
@@ -259,6 +261,7 @@ IcpResult runIcp(const std::vector<Point>& source, const Correspond& correspond,
     Matrix6 h = Matrix6::Zero();
     Tangent6 g = Tangent6::Zero();
     double weight = 0, weighted_r2 = 0, r2 = 0;
+    double huber_k = 0;  ///< the Huber kernel's k the weights were taken with
     int count = 0;
   };
   auto system = [&]() {
@@ -266,7 +269,7 @@ IcpResult runIcp(const std::vector<Point>& source, const Correspond& correspond,
     for (const Match& m : matches)
       if (m.valid) abs_r.push_back(std::abs(m.residual));
     System s;
-    const double k = std::max(1e-4, 1.345 * 1.4826 * medianOf(abs_r));
+    const double k = s.huber_k = std::max(1e-4, 1.345 * 1.4826 * medianOf(abs_r));
     for (const Match& m : matches) {
       if (!m.valid) continue;
       const double a = std::abs(m.residual), w = a <= k ? 1.0 : k / a;
@@ -329,7 +332,6 @@ IcpResult runIcp(const std::vector<Point>& source, const Correspond& correspond,
     const double v = eig.eigenvalues()(k) * s.weight;
     inverse_values(k) = v * o.max_condition * 1e3 > hi * s.weight ? 1 / v : 1e6;
   }
-  const Matrix6 h_inverse_scaled = eig.eigenvectors() * inverse_values.asDiagonal() * eig.eigenvectors().transpose();
   Matrix6 left;
   if (o.covariance_block_m > 0) {
     // Cluster-robust ("sandwich") covariance, H^-1 M H^-1 with M the sum over blocks of space
@@ -337,18 +339,11 @@ IcpResult runIcp(const std::vector<Point>& source, const Correspond& correspond,
     // stone, the same voxelization bias), residuals of different blocks are taken as
     // independent. A pair held by little overlap, or by a pattern of residuals that pulls
     // one way, gets the larger covariance it deserves. Blocks in index order: deterministic.
-    const double k = std::max(1e-4, 1.345 * 1.4826 * [&] {
-      std::vector<double> abs_r;
-      for (const Match& m : matches)
-        if (m.valid) abs_r.push_back(std::abs(m.residual));
-      return medianOf(abs_r);
-    }());
-    std::map<std::tuple<long long, long long, long long>, Tangent6> blocks;
+    std::map<VoxelKey, Tangent6> blocks;
     for (const Match& m : matches) {
       if (!m.valid) continue;
-      const double a = std::abs(m.residual), w = a <= k ? 1.0 : k / a;
-      const auto cell = [&](double v) { return static_cast<long long>(std::floor(v / o.covariance_block_m)); };
-      auto [it, added] = blocks.try_emplace({cell(m.at.x()), cell(m.at.y()), cell(m.at.z())}, Tangent6::Zero());
+      const double a = std::abs(m.residual), w = a <= s.huber_k ? 1.0 : s.huber_k / a;
+      auto [it, added] = blocks.try_emplace(voxelKey(m.at, o.covariance_block_m), Tangent6::Zero());
       it->second += w * m.residual * m.jacobian;
     }
     Matrix6 meat = Matrix6::Zero();
@@ -367,6 +362,7 @@ IcpResult runIcp(const std::vector<Point>& source, const Correspond& correspond,
     }
   } else {
     const double sigma2 = s.weighted_r2 / std::max(1.0, s.weight - 6);
+    const Matrix6 h_inverse_scaled = eig.eigenvectors() * inverse_values.asDiagonal() * eig.eigenvectors().transpose();
     left = o.covariance_inflation * sigma2 * (scale.asDiagonal() * h_inverse_scaled * scale.asDiagonal());
   }
   const Matrix6 ad = adjoint(r.transform.inverse());

@@ -6,6 +6,7 @@
 // free, never silently accepted).
 #pragma once
 
+#include <tuple>
 #include <vector>
 
 #include "itmnav/core/se3.h"
@@ -26,6 +27,10 @@ OrientedCloud withNormals(std::vector<Point> points, const Point& viewpoint, int
 
 /// Vertex normals of a mesh (area-weighted face normals), its vertices as the points.
 OrientedCloud meshCloud(const TriangleMesh& mesh);
+
+/// The voxel of `size` metres (cubes on the frame's lattice) that holds p.
+using VoxelKey = std::tuple<long long, long long, long long>;
+VoxelKey voxelKey(const Point& p, double size);
 
 /// One point per occupied voxel of `size` metres (the centroid of its points); 0 keeps them all.
 std::vector<Point> voxelDownsample(const std::vector<Point>& points, double size);
