@@ -35,31 +35,6 @@ std::unique_ptr<KdTree> buildTree(const CloudAdaptor& cloud) {
   return tree;
 }
 
-/// nanoflann's result set for the one nearest point within a gate: the gate bounds the search
-/// from the start, so that the tree prunes every branch farther than it (a far point costs a
-/// few nodes, not a descent to the nearest leaf and back).
-class NearestWithin {
- public:
-  explicit NearestWithin(double gate) : best_(gate * gate) {}
-  bool addPoint(double d2, unsigned index) {
-    if (d2 < best_) {
-      best_ = d2;
-      index_ = index;
-      found_ = true;
-    }
-    return true;
-  }
-  double worstDist() const { return best_; }
-  bool full() const { return found_; }
-  unsigned index() const { return index_; }
-  double squaredDistance() const { return best_; }
-
- private:
-  double best_;
-  unsigned index_ = 0;
-  bool found_ = false;
-};
-
 /// A neighbourhood is a plane when its least spread is below this share of the next.
 constexpr double kMaxPlaneSpread = 0.1;
 
@@ -177,12 +152,11 @@ IcpResult pointToPlaneIcp(const std::vector<Point>& source, const OrientedCloud&
   return runIcp(
       source,
       [&](const Point& p, double gate, Correspondence& c) {
-        NearestWithin nearest(gate);
-        tree->findNeighbors(nearest, p.data(), nanoflann::SearchParams());
-        if (!nearest.full()) return false;
-        const unsigned j = nearest.index();
+        unsigned j = 0;
+        double d2 = 0;
+        if (tree->knnSearch(p.data(), 1, &j, &d2) != 1 || d2 > gate * gate) return false;
         if (target.normals[j].squaredNorm() < 0.5) return false;
-        c = {target.points[j], target.normals[j], std::sqrt(nearest.squaredDistance())};
+        c = {target.points[j], target.normals[j], std::sqrt(d2)};
         return true;
       },
       initial, o);

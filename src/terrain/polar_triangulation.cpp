@@ -5,7 +5,6 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdint>
-#include <unordered_map>
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
