@@ -72,3 +72,55 @@ TEST(Experiments, GridVsItmMeasuresBoth) {
 
 }  // namespace
 }  // namespace itmnav
+
+#include <atomic>
+#include <chrono>
+#include <thread>
+
+#include "itmnav/experiments/split_experiment.h"
+
+namespace itmnav {
+namespace {
+
+/// Units that say how many units were running when they ran, and their result is their index.
+class OverlapProbe : public experiments::SplitExperiment {
+ public:
+  int unitCount() const override { return 8; }
+  nlohmann::json runUnit(int i) const override {
+    const int now = ++running_;
+    int seen = now;
+    for (int k = 0; k < 20; ++k) {  // long enough for a second thread to start a unit beside it
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+      seen = std::max(seen, running_.load());
+    }
+    --running_;
+    return {{"index", i}, {"running_at_once", seen}};
+  }
+  nlohmann::json merge(const std::vector<nlohmann::json>& units) const override {
+    nlohmann::json order = nlohmann::json::array();
+    int most = 0;
+    for (const auto& u : units) order.push_back(u["index"]), most = std::max(most, u["running_at_once"].get<int>());
+    return {{"order", order}, {"most_at_once", most}};
+  }
+  std::string format(const nlohmann::json& r) const override { return r.dump(); }
+
+ private:
+  mutable std::atomic<int> running_{0};
+};
+
+TEST(SplitExperiment, OneAtATimeRunsEachUnitAloneAndMergesTheSameAsSideBySide) {
+  const OverlapProbe probe;
+  std::vector<int> progress_order;
+  const nlohmann::json alone = experiments::runSplitExperiment(
+      probe, [&](int, int, const nlohmann::json& unit) { progress_order.push_back(unit["index"].get<int>()); },
+      experiments::UnitSchedule::one_at_a_time);
+  EXPECT_EQ(alone["most_at_once"].get<int>(), 1) << alone.dump();
+  EXPECT_EQ(progress_order, (std::vector<int>{0, 1, 2, 3, 4, 5, 6, 7}));
+  const nlohmann::json together = experiments::runSplitExperiment(probe);
+  EXPECT_EQ(together["order"], alone["order"]);  // merged in unit order either way
+  if (std::thread::hardware_concurrency() < 2) GTEST_SKIP() << "one core: units cannot run side by side here";
+  EXPECT_GE(together["most_at_once"].get<int>(), 2) << together.dump();
+}
+
+}  // namespace
+}  // namespace itmnav

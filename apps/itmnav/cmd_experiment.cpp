@@ -34,12 +34,12 @@ void addExperimentCommand(CLI::App& app, const GlobalOptions& global) {
   auto* cmd = app.add_subcommand("experiment", "Re-run the paper's experiments on the emulated terrain");
   cmd->require_subcommand(1);
   auto dargs = std::make_shared<SplitExperimentArgs>();
-  auto dout = std::make_shared<std::string>();
+  auto drun = std::make_shared<SplitRunOptions>();
   dargs->experiment = "decimation";
   auto* dec = cmd->add_subcommand("decimation", "Table 1: sick360 and ilris3d scans decimated to 80/90/95 % at 1.5 cm");
   addSplitExperimentOptions(dec, *dargs, "decimation");
-  dec->add_option("--out", *dout, "Write the results as JSON")->check(writableOutputFile());
-  dec->callback([dargs, dout, &global] { runSplitExperimentCommand(*dargs, loadConfig(global.config_file), *dout); });
+  addSplitRunOptions(dec, *drun);
+  dec->callback([dargs, drun, &global] { runSplitExperimentCommand(*dargs, loadConfig(global.config_file), *drun); });
 
   auto fargs = std::make_shared<CommonArgs>();
   auto* fil = cmd->add_subcommand("filters", "Precision and coverage of the shadow/frontier filters against the true surface");

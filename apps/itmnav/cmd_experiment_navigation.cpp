@@ -1,7 +1,8 @@
 // itmnav experiment odometry [--runs N] [--seed S] [--out FILE.json]
 // itmnav experiment registration [--pairs N] [--seed S] [--baseline M] [--init-error M] [--init-error-deg D] [--out FILE.json]
 // itmnav experiment merging [--pairs N] [--seed S] [--out FILE.json]
-// itmnav experiment missions [--count N] [--seed S] [--dem FILE] [--min-distance M] [--localization odometry|scans] [--out FILE.json]
+// itmnav experiment missions [--count N] [--seed S] [--dem FILE] [--min-distance M] [--localization odometry|scans|scans+global]
+//                            [--out FILE.json] [--sequential]
 #include <fmt/core.h>
 
 #include "commands.h"
@@ -40,23 +41,26 @@ void addNavigationExperiments(CLI::App* cmd, const GlobalOptions& global) {
   margs->experiment = "missions";
   auto* mi = cmd->add_subcommand("missions", "Random over-the-horizon missions: success rate, collisions, final error");
   addSplitExperimentOptions(mi, *margs, "missions");
-  mi->add_option("--out", a->out, "Write the results as JSON")->check(writableOutputFile());
-  mi->callback([a, margs, &global] { runSplitExperimentCommand(*margs, loadConfig(global.config_file), a->out); });
+  auto mi_run = std::make_shared<SplitRunOptions>();
+  addSplitRunOptions(mi, *mi_run);
+  mi->callback([mi_run, margs, &global] { runSplitExperimentCommand(*margs, loadConfig(global.config_file), *mi_run); });
 
   auto rargs = std::make_shared<SplitExperimentArgs>();
   rargs->experiment = "registration";
   auto* re = cmd->add_subcommand("registration", "Scan pairs registered from an odometry-like guess, against the truth: accuracy, time, covariance consistency");
   addSplitExperimentOptions(re, *rargs, "registration");
-  re->add_option("--out", a->out, "Write the results as JSON")->check(writableOutputFile());
-  re->callback([a, rargs, &global] { runSplitExperimentCommand(*rargs, loadConfig(global.config_file), a->out); });
+  auto re_run = std::make_shared<SplitRunOptions>();
+  addSplitRunOptions(re, *re_run);
+  re->callback([re_run, rargs, &global] { runSplitExperimentCommand(*rargs, loadConfig(global.config_file), *re_run); });
 
   auto gargs = std::make_shared<SplitExperimentArgs>();
   gargs->experiment = "merging";
   gargs->pairs = 20;
   auto* me = cmd->add_subcommand("merging", "Scan pairs 3-6 m apart registered and merged (paper Fig. 14): shadow area alone and merged, surface where no scan saw");
   addSplitExperimentOptions(me, *gargs, "merging");
-  me->add_option("--out", a->out, "Write the results as JSON")->check(writableOutputFile());
-  me->callback([a, gargs, &global] { runSplitExperimentCommand(*gargs, loadConfig(global.config_file), a->out); });
+  auto me_run = std::make_shared<SplitRunOptions>();
+  addSplitRunOptions(me, *me_run);
+  me->callback([me_run, gargs, &global] { runSplitExperimentCommand(*gargs, loadConfig(global.config_file), *me_run); });
 }
 
 }  // namespace itmnav::cli

@@ -20,8 +20,9 @@ void addPlanningExperiments(CLI::App* cmd, const GlobalOptions& global) {
   pargs->experiment = "planning";
   auto* pl = cmd->add_subcommand("planning", "Table 2: A* from each scan's origin to destinations at 5 m and 10 m; A* against Dijkstra");
   addSplitExperimentOptions(pl, *pargs, "planning");
-  pl->add_option("--out", a->out, "Write the results as JSON")->check(writableOutputFile());
-  pl->callback([a, pargs, &global] { runSplitExperimentCommand(*pargs, loadConfig(global.config_file), a->out); });
+  auto prun = std::make_shared<SplitRunOptions>();
+  addSplitRunOptions(pl, *prun);
+  pl->callback([prun, pargs, &global] { runSplitExperimentCommand(*pargs, loadConfig(global.config_file), *prun); });
 
   auto* cf = cmd->add_subcommand("cost-functions", "Fig. 10: direct line and four cost functions on the global map");
   cf->add_option("--seed", a->seed, "World seed")->check(seedValue());

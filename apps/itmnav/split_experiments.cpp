@@ -213,15 +213,22 @@ std::string unitName(const std::string& experiment) {
   return "scans";
 }
 
-void runSplitExperimentCommand(const SplitExperimentArgs& a, const PipelineConfig& config, const std::string& out) {
+void addSplitRunOptions(CLI::App* cmd, SplitRunOptions& run) {
+  cmd->add_option("--out", run.out, "Write the results as JSON")->check(writableOutputFile());
+  cmd->add_flag("--sequential", run.sequential,
+                "Run the units one after another, each with every thread, instead of side by side: slower, but each unit's "
+                "own times (a mission's per-scan compute) are then those of it alone on this machine, as on a rover's computer");
+}
+
+void runSplitExperimentCommand(const SplitExperimentArgs& a, const PipelineConfig& config, const SplitRunOptions& run) {
   const auto experiment = makeSplitExperiment(a, config);
   if (a.experiment == "planning") std::printf("seed %llu\n", static_cast<unsigned long long>(a.seed));
   const auto start = std::chrono::steady_clock::now();
   ProgressBar bar(unitName(a.experiment), experiment->unitCount());
-  const nlohmann::json r = experiments::runSplitExperiment(*experiment, [&](int, int, const nlohmann::json& unit) {
-    bar.step(experiment->describeUnit(unit));
-  });
-  finishExperiment(experiment->format(r), r, out, start);
+  const nlohmann::json r = experiments::runSplitExperiment(
+      *experiment, [&](int, int, const nlohmann::json& unit) { bar.step(experiment->describeUnit(unit)); },
+      run.sequential ? experiments::UnitSchedule::one_at_a_time : experiments::UnitSchedule::side_by_side);
+  finishExperiment(experiment->format(r), r, run.out, start);
 }
 
 }  // namespace itmnav::cli

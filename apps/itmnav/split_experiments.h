@@ -51,7 +51,16 @@ std::unique_ptr<experiments::SplitExperiment> makeSplitExperiment(const SplitExp
 /// What the experiment's units are, for progress: "missions", "scans", "pairs".
 std::string unitName(const std::string& experiment);
 
+/// How `itmnav experiment ...` runs an experiment's units here (not part of the experiment: a
+/// campaign's manifest does not hold it, and its units run wherever the campaign puts them).
+struct SplitRunOptions {
+  std::string out;          ///< also write the result as JSON here (empty: print only)
+  bool sequential = false;  ///< --sequential: one unit at a time, each with every thread
+};
+/// Registers --out and --sequential.
+void addSplitRunOptions(CLI::App* cmd, SplitRunOptions& run);
+
 /// Runs every unit here and prints/writes as `itmnav experiment ...` does.
-void runSplitExperimentCommand(const SplitExperimentArgs& args, const PipelineConfig& config, const std::string& out);
+void runSplitExperimentCommand(const SplitExperimentArgs& args, const PipelineConfig& config, const SplitRunOptions& run);
 
 }  // namespace itmnav::cli

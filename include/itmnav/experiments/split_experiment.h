@@ -33,7 +33,14 @@ class SplitExperiment {
 
 using UnitProgress = std::function<void(int done, int total, const nlohmann::json& unit)>;
 
-/// Every unit in this process (in parallel, TBB), then merge().
-nlohmann::json runSplitExperiment(const SplitExperiment& experiment, const UnitProgress& progress = {});
+/// How runSplitExperiment runs the units.
+enum class UnitSchedule {
+  side_by_side,   ///< in parallel (TBB): the most units per hour
+  one_at_a_time,  ///< in order, each with every thread: each unit's own times are then those of it alone
+};
+
+/// Every unit in this process, then merge().
+nlohmann::json runSplitExperiment(const SplitExperiment& experiment, const UnitProgress& progress = {},
+                                  UnitSchedule schedule = UnitSchedule::side_by_side);
 
 }  // namespace itmnav::experiments
