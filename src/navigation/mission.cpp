@@ -78,6 +78,9 @@ namespace {
 /// The merged patch around the rover reaches this far beyond where its plan joins the first.
 constexpr double kPatchMarginM = 1.0;
 
+/// A plan starting further than this from the rover has a snapped start, driven to on its own.
+constexpr double kSnappedStartM = 0.05;
+
 /// One mission, step by step: the global path once, then per leg: rest and locate, check for
 /// arrival, scan and mesh, choose the way-point, drive.
 class MissionRun {
@@ -391,9 +394,11 @@ class MissionRun {
   }
 
   /// Drives the spline, open loop between scans (odometry only). A start snapped out of the
-  /// blind spot is driven to first: following the spline from afar cuts the corner towards the
-  /// look-ahead target, off the cells whose footprints the plan checked (a rover 0.9 m from its
-  /// snapped start clipped a rock 0.5 m beside the path that way).
+  /// blind spot is driven to first, straight and on its own: following the spline from afar cuts
+  /// the corner towards the look-ahead target, off the cells whose footprints the plan checked (a
+  /// rover 0.9 m from its snapped start clipped a rock 0.5 m beside the path that way), and so
+  /// did a segment to the start put before the spline as one route (the look-ahead reaches past
+  /// the start onto the spline: the rover arced into a 22 cm rock, MET seed 4).
   void drive(Leg& leg, Pose est) {
     const double distance_at_start = pose_.distance();
     if (leg.back_up_m > 0) {
@@ -402,14 +407,24 @@ class MissionRun {
         if (!step(leg, -speed, 0)) return;
       est = pose_.pose();
     }
-    std::vector<Point> route = leg.choice.plan.spline;
-    if (!route.empty() && xyDistance(est.translation(), route.front()) > 0.05) {
+    const std::vector<Point>& route = leg.choice.plan.spline;
+    if (!route.empty() && xyDistance(est.translation(), route.front()) > kSnappedStartM) {
       const Point from = est.translation(), to = route.front();
       const int steps = static_cast<int>(std::ceil(xyDistance(from, to) / local_.spline_spacing_m));
-      for (int k = steps - 1; k >= 0; --k) route.insert(route.begin(), from + (to - from) * (double(k) / steps));
+      std::vector<Point> segment;
+      for (int k = 0; k <= steps; ++k) segment.push_back(from + (to - from) * (double(k) / steps));
+      ControllerOptions approach = o_.controller;
+      approach.goal_tolerance_m = std::min(approach.goal_tolerance_m, kSnappedStartM);
+      if (!follow(leg, segment, approach, distance_at_start, false)) return;
     }
     ControllerOptions controller = o_.controller;
     if (leg.choice.to_goal) controller.goal_tolerance_m = std::min(controller.goal_tolerance_m, o_.goal_approach_tolerance_m);
+    follow(leg, route, controller, distance_at_start, true);
+  }
+
+  /// Follows `route` until its end (true), a re-scan stop, a timeout or a halt (false); sets the
+  /// leg's outcome. `ends_leg`: reaching the end is the leg's way-point (or goal) reached.
+  bool follow(Leg& leg, const std::vector<Point>& route, const ControllerOptions& controller, double distance_at_start, bool ends_leg) {
     PathFollower follower(route, controller);
     leg.status = LegOutcome::timeout;
     leg.outcome = "timeout";
@@ -417,18 +432,21 @@ class MissionRun {
     for (double t = 0; t < o_.max_leg_time_s; t += o_.control_dt_s) {
       const ControlCommand c = follower.update(pose_.pose());
       if (c.done) {
-        leg.status = leg.choice.to_goal ? LegOutcome::goal_reached : LegOutcome::waypoint_reached;
-        leg.outcome = leg.choice.to_goal ? "goal reached" : "way-point reached";
-        break;
+        if (ends_leg) {
+          leg.status = leg.choice.to_goal ? LegOutcome::goal_reached : LegOutcome::waypoint_reached;
+          leg.outcome = leg.choice.to_goal ? "goal reached" : "way-point reached";
+        }
+        return true;
       }
       const double driven = pose_.distance() - distance_at_start;
       if (o_.max_drive_m > 0 && driven >= o_.max_drive_m && path_length - driven > 1.0) {
         leg.status = LegOutcome::rescan;
         leg.outcome = "re-scan after " + std::to_string(static_cast<int>(o_.max_drive_m)) + " m";
-        break;
+        return false;
       }
-      if (!step(leg, c.v, c.omega)) break;
+      if (!step(leg, c.v, c.omega)) return false;
     }
+    return false;
   }
 
   /// One control step of the drive, odometry updated and recorded; false when the rover halted.

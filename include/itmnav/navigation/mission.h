@@ -67,12 +67,11 @@ struct MissionOptions {
   /// (Localization::scans, scans_global): maps placed by odometry alone disagree by centimetres
   /// where they meet (merged, 20 MET missions had 2 collisions).
   double merge_when_snapped_m = 0.25;
-  /// 0 (default): all of both maps are merged (decimated) and the way-point chosen again on
-  /// them. > 0: only this much around the rover (both maps cropped to it, not decimated), and a
-  /// plan on that patch from the rover to where the first plan leaves it replaces the start of
-  /// the first: 3 m cut the per-scan compute from ~0.9 s to ~0.55 s (one mission at a time, MET),
-  /// but 60 MET missions had 1 collision (a 9.6 cm rock 0.7 m from a re-scan stop) against 0.
-  double merge_radius_m = 0;
+  /// > 0 (default 3 m): only this much of both maps around the rover is merged (both cropped to
+  /// it, not decimated), and a plan on that patch from the rover to where the first plan leaves
+  /// it replaces the start of the first. 0: all of both maps are merged (decimated) and the
+  /// way-point chosen again on them, four times the merge's time (README, "Scan matching").
+  double merge_radius_m = 3;
   Localization localization = Localization::odometry;
   ScanLocalizerOptions localizer;
 
