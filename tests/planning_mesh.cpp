@@ -42,12 +42,6 @@ terrain::Itm randomTerrain(std::uint64_t seed) {
       });
 }
 
-planning::RoverModel randomTerrainRover() {
-  planning::RoverModel r;
-  r.delta_max_m = 0.06;
-  return r;
-}
-
 std::pair<int, double> nearestCellBruteForce(const terrain::Itm& itm, double x, double y, double radius,
                                              const std::function<bool(int)>& accept) {
   std::pair<int, double> best(-1, std::numeric_limits<double>::infinity());

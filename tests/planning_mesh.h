@@ -5,7 +5,6 @@
 #include <functional>
 #include <utility>
 
-#include "itmnav/planning/rover.h"
 #include "itmnav/terrain/itm.h"
 
 namespace itmnav::test {
@@ -17,9 +16,6 @@ terrain::Itm heightFieldItm(int n, double cell, const std::function<double(doubl
 
 /// A rough random height field (6 m across, 0.2 m quads) with six random round holes.
 terrain::Itm randomTerrain(std::uint64_t seed);
-/// The rover randomTerrain was made for: the default one with a 6 cm roughness limit (the
-/// default's 5 cm leaves too few traversable footprints there for the tests of the search).
-planning::RoverModel randomTerrainRover();
 
 /// Segment ab (xy) inside the union of `cells`: the segment is split at every crossing with a
 /// cell edge and the midpoint of each piece must lie in some cell. Exact up to `eps`.

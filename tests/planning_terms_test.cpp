@@ -17,7 +17,6 @@ TEST(PlanningTerms, EdgeTermsGiveEdgeCostBitForBitForEveryModelAndEdge) {
   const terrain::Itm itm = test::randomTerrain(20261219);
   for (auto kind : {planning::CostKind::distance, planning::CostKind::slope, planning::CostKind::footprint}) {
     planning::PlannerOptions o;
-    o.rover = test::randomTerrainRover();
     o.cost = kind;
     planning::PlanningContext ctx(itm, o);  // with the clearance wrapper the planner uses
     auto bare = planning::makeCostModel(kind, itm, o.rover);

@@ -150,7 +150,7 @@ TEST(PlanningSearch, SeveralStartsCheckedLazilyMatchTheBestSingleStart) {
     const planning::CellLocator locator(itm);
     sim::Rng rng(sim::hashCombine(seed, 50 + m));
     for (int q = 0; q < 12; ++q) {
-      auto cost = planning::makeCostModel(CostKind::footprint, itm, test::randomTerrainRover());
+      auto cost = planning::makeCostModel(CostKind::footprint, itm, {});
       const Point from(rng.uniform(0.5, 5.5), rng.uniform(0.5, 5.5), 0);
       int goal = rng.uniformInt(0, static_cast<int>(itm.cellCount()) - 1);
       for (int tries = 0; tries < 50 && !cost->cellTraversable(goal); ++tries) goal = rng.uniformInt(0, static_cast<int>(itm.cellCount()) - 1);
@@ -429,7 +429,6 @@ TEST(PlanningFootprint, BinnedTermsBoundTheExactOnes) {
 TEST(PlanningPlan, ExactAndBinnedFootprintsFindPathsOfSimilarCost) {
   const terrain::Itm itm = randomTerrain(99);
   planning::PlannerOptions exact, binned;
-  exact.rover = binned.rover = test::randomTerrainRover();
   exact.rover.exact_footprint = true;
   int both = 0;
   sim::Rng rng(5);

@@ -40,9 +40,12 @@ def temporaries(folder):
     return sorted(n for n in os.listdir(folder) if ".tmp" in n or n.startswith(".itmnav-probe"))
 
 
-def timed_run(cmd, cwd):
+def timed_run(cmd, cwd, finished=(0,)):
+    """Runs cmd to its end; its exit code must be one of `finished`."""
     start = time.monotonic()
-    subprocess.run(cmd, cwd=cwd, check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    rc = subprocess.run(cmd, cwd=cwd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL).returncode
+    if rc not in finished:
+        raise SystemExit(f"{' '.join(cmd)}: exit code {rc}, expected one of {finished}")
     return time.monotonic() - start
 
 
@@ -83,16 +86,20 @@ def main():
         timed_run([itmnav, "scan", "--world", p("world_old"), "--at", "10,15", "--out", p("s.pscan")], root)
         timed_run([itmnav, "mesh", p("s.pscan"), "--out", p("itm_old.ply"), "--max-error", "0.03"], root)
         mission = ["mission", "--world", p("world_old"), "--from", "5,8", "--to", "17,9"]
-        timed_run([itmnav] + mission + ["--seed", "1", "--out", p("mission_old")], root)
+        # A mission that ends short of its goal (exit 4) has still written a complete folder: that is
+        # what this test is about, not whether the simulated rover arrives.
+        mission_finished = (0, 4)
+        timed_run([itmnav] + mission + ["--seed", "1", "--out", p("mission_old")], root, mission_finished)
         jobs = {
             "terrain": dict(cmd=["terrain", "--preset", "met", "--seed", "2", "--out", "{out}"], old=p("world_old"),
-                            complete=complete_world),
-            "mesh": dict(cmd=["mesh", p("s.pscan"), "--out", "{out}"], old=p("itm_old.ply"), complete=None),
-            "mission": dict(cmd=mission + ["--seed", "2", "--out", "{out}"], old=p("mission_old"), complete=complete_mission),
+                            complete=complete_world, finished=(0,)),
+            "mesh": dict(cmd=["mesh", p("s.pscan"), "--out", "{out}"], old=p("itm_old.ply"), complete=None, finished=(0,)),
+            "mission": dict(cmd=mission + ["--seed", "2", "--out", "{out}"], old=p("mission_old"), complete=complete_mission,
+                            finished=mission_finished),
         }
         for name, job in jobs.items():
             new_ref = p(name + "_new_reference")
-            seconds = timed_run([itmnav] + [a.format(out=new_ref) for a in job["cmd"]], root)
+            seconds = timed_run([itmnav] + [a.format(out=new_ref) for a in job["cmd"]], root, job["finished"])
             new_digest, old_digest = digest_tree(new_ref), digest_tree(job["old"])
             for sig in (signal.SIGKILL, signal.SIGINT):
                 outcomes = {"old": 0, "new": 0, "interrupted-complete": 0, "leftover temporaries": 0}
@@ -128,8 +135,8 @@ def main():
                         outcomes["leftover temporaries"] += 1
                         if sig == signal.SIGINT:
                             failures.append(f"{where}: temporaries left after SIGINT: {left}")
-                    if sig == signal.SIGINT and rc not in (130, 0, -signal.SIGINT):
-                        failures.append(f"{where}: exit code {rc}, expected 130 (or 0 when it had finished)")
+                    if sig == signal.SIGINT and rc not in (130, -signal.SIGINT) + job["finished"]:
+                        failures.append(f"{where}: exit code {rc}, expected 130 (or {job['finished']} when it had finished)")
                     if sig == signal.SIGINT and rc == -signal.SIGINT and now != old_digest:
                         failures.append(f"{where}: died of SIGINT after changing its output")
                     shutil.rmtree(work)

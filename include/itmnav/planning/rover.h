@@ -12,8 +12,7 @@ struct RoverModel {
   double theta_min_deg = -20;         ///< steepest descent allowed (along-track, negative downhill)
   double theta_max_deg = 20;          ///< steepest climb allowed
   double phi_max_deg = 15;            ///< steepest cross-track tilt allowed
-  double delta_max_m = 0.05;          ///< roughness limit: the 8 cm ground clearance less twice the ITM's
-                                      ///< 1.5 cm bound (a peak measured low, the plane under it high)
+  double delta_max_m = 0.06;          ///< roughness limit: three quarters of the 8 cm ground clearance
   double ka = 2.0;                    ///< Eq. 7 slope penalty: alpha = 1 + ka |theta| / limit
   double slope_max_deg = 35;          ///< `slope` cost: steeper cells are not acceptable (paper §5, Fig. 10)
   double slope_weight = 1.0;          ///< `slope` cost: penalty 1 + w * slope / slope_max
