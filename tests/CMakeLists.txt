@@ -76,6 +76,9 @@ set_tests_properties(HostileInputSuite PROPERTIES TIMEOUT 900)
 if(NOT ITMNAV_SANITIZE)
   add_test(NAME KillTest COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/hostile/kill_test.py $<TARGET_FILE:itmnav> --runs 20)
   set_tests_properties(KillTest PROPERTIES TIMEOUT 900)
+  # The console stops on SIGTERM however soon after it began serving (a lost stop hung CI once).
+  add_test(NAME ViewStopsOnSigterm COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/hostile/view_stop_test.py $<TARGET_FILE:itmnav> --runs 200)
+  set_tests_properties(ViewStopsOnSigterm PROPERTIES TIMEOUT 600)
   # Issue 21: a single-node Slurm on localhost runs a missions campaign as a job array and a
   # dependent merge; the result equals the local run's. Skipped (exit 77, reason printed) only
   # where Slurm is not installed or the test is not root; CI installs it and runs as root.
