@@ -256,6 +256,13 @@ TEST(ScanLocalization, AMissionRelocalizedByItsScansKnowsWhereItIsBetterThanOdom
   }
   EXPECT_GE(accepted, 1);
   EXPECT_LT(after, before) << "mean error before " << before / (legs.size() - 1) << " m, after " << after / (legs.size() - 1) << " m";
+  // Arrived by its estimate, the rover scanned once more (MissionOptions::confirm_arrival): the
+  // last leg is that scan, with no drive, standing where the leg before it ended.
+  if (rc == 0) {
+    const nlohmann::json& last = legs.back();
+    EXPECT_EQ(last["outcome_code"], "arrival_confirmed") << last.dump();
+    EXPECT_LT(xyError(last["true_position"], legs[legs.size() - 2]["true_position"]), 1e-6);
+  }
 }
 
 }  // namespace

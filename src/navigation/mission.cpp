@@ -30,6 +30,7 @@ const char* outcomeName(LegOutcome o) {
     case LegOutcome::timeout: return "timeout";
     case LegOutcome::safety_stop: return "safety_stop";
     case LegOutcome::no_waypoint: return "no_waypoint";
+    case LegOutcome::arrival_confirmed: return "arrival_confirmed";
   }
   return "?";
 }
@@ -143,10 +144,19 @@ class MissionRun {
     pose_.update(rover_.read());
     Pose est = pose_.pose();
     leg.start_estimate = est.translation();
-    if (checkArrival(est)) return;
+    // With scan matching the arrival is checked after the scan, on the corrected estimate
+    // (the last leg's drift corrected): one scan more per mission.
+    const bool confirm = o_.confirm_arrival && o_.localization != Localization::odometry;
+    if (!confirm && checkArrival(est)) return;
     const auto compute_start = std::chrono::steady_clock::now();
     scanAndMesh(leg, est);
     est = pose_.pose();  // re-localized by the scan, or as it was
+    if (confirm && checkArrival(est)) {
+      leg.status = LegOutcome::arrival_confirmed;
+      leg.outcome = "arrival confirmed by a scan";
+      leg.compute_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - compute_start).count();
+      return record(std::move(leg), on_leg);
+    }
     chooseLeg(leg, est);
     leg.compute_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - compute_start).count();
     if (!leg.choice.found && xyDistance(est.translation(), goal_) <= o_.near_goal_radius_m) {

@@ -72,6 +72,11 @@ struct MissionOptions {
   /// it replaces the start of the first. 0: all of both maps are merged (decimated) and the
   /// way-point chosen again on them, four times the merge's time (README, "Scan matching").
   double merge_radius_m = 3;
+  /// With scan matching: when the estimate says the rover has arrived, it scans once more and
+  /// re-localizes, and has arrived only if the corrected estimate is still within
+  /// goal_tolerance_m (otherwise the leg goes on from there, on that scan). The last leg's
+  /// odometry drift (up to 1.4 degrees of heading over 5 m) is then not in the final estimate.
+  bool confirm_arrival = true;
   Localization localization = Localization::odometry;
   ScanLocalizerOptions localizer;
 
@@ -79,7 +84,10 @@ struct MissionOptions {
 };
 
 /// How a leg ended.
-enum class LegOutcome { goal_reached, waypoint_reached, rescan, timeout, safety_stop, no_waypoint };
+enum class LegOutcome {
+  goal_reached, waypoint_reached, rescan, timeout, safety_stop, no_waypoint,
+  arrival_confirmed  ///< a scan on arrival (MissionOptions::confirm_arrival), no drive
+};
 /// How a mission ended. The `arrived*` outcomes are the executive's belief (its estimate).
 enum class MissionOutcome {
   arrived,                   ///< the estimate within goal_tolerance_m of the goal
