@@ -122,6 +122,31 @@ TEST(Executive, FlatGroundArrivesAndSaysSo) {
   EXPECT_NEAR((leg.map.worldMesh().vertices[0] - leg.map.pose * leg.map.mesh.vertices[0]).norm(), 0.0, 1e-12);
 }
 
+TEST(Executive, MaxLegTimeHoldsForTheWholeLegSnappedStartIncluded) {
+  // The fake scan sees no ground within 1.19 m of the mast: every plan's start is snapped out of
+  // that blind spot and driven to first. max_leg_time_s bounds the leg, not each of its parts.
+  FakeRover rover(3, 10, 0);
+  navigation::MissionOptions o = options();
+  o.max_leg_time_s = 8.0;  // longer than the drive to the snapped start (~5 s here), shorter than the whole leg
+  o.max_legs = 4;
+  const int max_steps = static_cast<int>(std::lround(o.max_leg_time_s / o.control_dt_s));
+  std::vector<int> steps;
+  int before = 0;
+  rover.rest(1.0);
+  const auto m = navigation::runMission(rover, flatMap(), rover.truePose(), Point(18, 10, NAN), o, [&](const navigation::Leg&) {
+    steps.push_back(rover.drives - before);
+    before = rover.drives;
+  });
+  ASSERT_FALSE(steps.empty()) << m.outcome;
+  int snapped = 0;
+  for (std::size_t k = 0; k < m.legs.size(); ++k) {
+    const auto& leg = m.legs[k];
+    if (leg.choice.found) snapped += (leg.start_estimate - leg.choice.plan.start).head<2>().norm() > 0.05;
+    EXPECT_LE(steps[k], max_steps) << "leg " << k << ": " << leg.outcome;
+  }
+  EXPECT_GE(snapped, 1) << "no leg had a snapped start: the test proves nothing";
+}
+
 TEST(Executive, HaltInTheMiddleOfALegStopsTheMission) {
   FakeRover rover(3, 10, 0);
   rover.halt_after_drives = 30;

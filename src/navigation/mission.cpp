@@ -411,10 +411,13 @@ class MissionRun {
   /// the start onto the spline: the rover arced into a 22 cm rock, MET seed 4).
   void drive(Leg& leg, Pose est) {
     const double distance_at_start = pose_.distance();
+    leg_steps_ = 0;  // max_leg_time_s holds for the whole leg: backing up, the snapped start and the spline
     if (leg.back_up_m > 0) {
       const double speed = 0.5 * o_.controller.max_speed;
+      leg.status = LegOutcome::timeout;
+      leg.outcome = "timeout";
       while (pose_.distance() - distance_at_start < leg.back_up_m)
-        if (!step(leg, -speed, 0)) return;
+        if (legTimeUp() || !step(leg, -speed, 0)) return;
       est = pose_.pose();
     }
     const std::vector<Point>& route = leg.choice.plan.spline;
@@ -439,7 +442,7 @@ class MissionRun {
     leg.status = LegOutcome::timeout;
     leg.outcome = "timeout";
     const double path_length = leg.choice.plan.stats.length_m;
-    for (double t = 0; t < o_.max_leg_time_s; t += o_.control_dt_s) {
+    while (!legTimeUp()) {
       const ControlCommand c = follower.update(pose_.pose());
       if (c.done) {
         if (ends_leg) {
@@ -462,6 +465,7 @@ class MissionRun {
   /// One control step of the drive, odometry updated and recorded; false when the rover halted.
   bool step(Leg& leg, double v, double omega) {
     rover_.drive(v, omega, o_.control_dt_s);
+    ++leg_steps_;
     pose_.update(rover_.read());
     leg.driven_estimate.push_back(pose_.pose().translation());
     m_.odometry_track.push_back(pose_.pose().translation());
@@ -473,6 +477,9 @@ class MissionRun {
     return true;
   }
 
+  /// The leg's control steps so far; it has max_leg_time_s / control_dt_s of them (rounded).
+  bool legTimeUp() const { return leg_steps_ >= std::lround(o_.max_leg_time_s / o_.control_dt_s); }
+  long leg_steps_ = 0;
   RoverInterface& rover_;
   estimation::PoseSource& pose_;
   MapStore& maps_;
