@@ -157,19 +157,30 @@ Delaunay2dResult conformingDelaunay(KeptPoints& kept, double quantum, std::size_
     for (std::size_t i = 0; i < xy.size(); ++i) xy[i] = kept.points[i].head<2>();
     Delaunay2dResult dt = delaunay2d(xy, quantum);
     if (round == kConformRounds) return dt;
-    std::vector<std::uint64_t> edges;
-    edges.reserve(3 * dt.triangles.size());
-    auto key = [](int a, int b) { return std::uint64_t(static_cast<std::uint32_t>(std::min(a, b))) << 32 | static_cast<std::uint32_t>(std::max(a, b)); };
+    // Each point's neighbours in the triangulation (both other corners of each of its
+    // triangles), for "is a-b an edge": linear, where sorting the edges took a third of the merge.
+    std::vector<int> first(kept.points.size() + 1, 0), neighbours(6 * dt.triangles.size());
     for (const Triangle& t : dt.triangles)
-      for (int k = 0; k < 3; ++k) edges.push_back(key(t[k], t[(k + 1) % 3]));
-    std::sort(edges.begin(), edges.end());
+      for (int k = 0; k < 3; ++k) first[static_cast<std::size_t>(t[k]) + 1] += 2;
+    for (std::size_t v = 0; v + 1 < first.size(); ++v) first[v + 1] += first[v];
+    std::vector<int> fill(first.begin(), first.end() - 1);
+    for (const Triangle& t : dt.triangles)
+      for (int k = 0; k < 3; ++k) {
+        int& at = fill[static_cast<std::size_t>(t[k])];
+        neighbours[static_cast<std::size_t>(at++)] = t[(k + 1) % 3];
+        neighbours[static_cast<std::size_t>(at++)] = t[(k + 2) % 3];
+      }
+    auto isEdge = [&](int a, int b) {
+      const auto from = neighbours.begin() + first[static_cast<std::size_t>(a)], to = neighbours.begin() + first[static_cast<std::size_t>(a) + 1];
+      return std::find(from, to, b) != to;
+    };
     auto canonical = [&](int v) { return dt.duplicate_of[static_cast<std::size_t>(v)] >= 0 ? dt.duplicate_of[static_cast<std::size_t>(v)] : v; };
     std::vector<std::array<int, 2>> next;
     bool split = false;
     for (const auto& seg : segments) {
       const int a = canonical(seg[0]), b = canonical(seg[1]);
       if (a == b) continue;
-      if (std::binary_search(edges.begin(), edges.end(), key(a, b)) ||
+      if (isEdge(a, b) ||
           xyDistance(kept.points[static_cast<std::size_t>(a)], kept.points[static_cast<std::size_t>(b)]) < 16 * quantum) {
         next.push_back({a, b});
         continue;
