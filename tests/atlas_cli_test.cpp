@@ -95,7 +95,7 @@ TEST(AtlasCli, AMissionRecordsEveryScanItsItmAndTheOdometryBetweenThem) {
   std::string out;
   ASSERT_EQ(test::runCli("terrain --preset met --seed 2 --out " + dir.file("w"), &out), 0) << out;
   const std::string db = dir.file("site.db");
-  const int rc = test::runCli("mission --world " + dir.file("w") + " --from 5,8 --to 20,9 --out " + dir.file("m") + " --atlas " + db, &out);
+  const int rc = test::runCli("mission --world " + dir.file("w") + " --from 5,8 --to 20,9 --out " + dir.file("m") + " --atlas " + db + " --localization odometry", &out);
   ASSERT_TRUE(rc == 0 || rc == 4) << out;
   std::vector<nlohmann::json> legs;
   {

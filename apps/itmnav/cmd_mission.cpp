@@ -58,7 +58,7 @@ int runMissionCommand(const sim::World& world, const Point& from, const Point& t
 
 void addMissionCommand(CLI::App& app, const GlobalOptions& global) {
   struct Args {
-    std::string world, from, to, out, rover, atlas, localization = "odometry";
+    std::string world, from, to, out, rover, atlas, localization = "scans";
     std::uint64_t seed = 1;
     int max_legs = 60;
     int serve = -1;
@@ -75,8 +75,8 @@ void addMissionCommand(CLI::App& app, const GlobalOptions& global) {
   cmd->add_option("--atlas", a->atlas, "Record every scan, its ITM and the odometry relations into this Atlas (created when missing)");
   cmd->add_option("--max-legs", a->max_legs, "Give up after this many scans (default 60)")->check(wholeIn(1, 100000));
   cmd->add_option("--localization", a->localization,
-                  "odometry (default; the paper's), scans (each scan registered against the previous one) or scans+global (and "
-                  "against the global map, point to triangle)")
+                  "scans (default: each scan registered against the previous one), odometry (the paper's: dead reckoning alone) or "
+                  "scans+global (and against the global map, point to triangle)")
       ->check(CLI::IsMember({"odometry", "scans", "scans+global"}));
   cmd->add_option("--serve", a->serve, "Serve the operator's console on this port while the mission runs (0: any free port), "
                                     "its legs appearing as they finish; after the mission, serve until Ctrl-C")

@@ -141,12 +141,17 @@ nlohmann::json MissionFolder::finish(const sim::World& world, const spatial::Ray
 std::string legLine(const navigation::Leg& leg, const Pose& truth, const Point& goal) {
   const auto& c = leg.choice;
   const Point t = truth.translation();
+  const double to_go = std::hypot(goal.x() - t.x(), goal.y() - t.y());
+  if (leg.status == navigation::LegOutcome::arrival_confirmed) {  // a scan and no plan: no range, no way-point
+    return fmt::format("  leg {:2d}: scan {:6d} returns -> ITM {:6d} triangles ({:.1f} s); {}; {:.1f} m to go", leg.index,
+                       leg.scan_returns, leg.itm_triangles, leg.itm_ms / 1000, leg.outcome, to_go);
+  }
   return fmt::format("  leg {:2d}: scan {:6d} returns -> ITM {:6d} triangles ({:.1f} s); range {:.0f} m (coverage {:.0f}%); "
                      "{} ({:.1f} m path, {:.0f} ms); {}; {:.1f} m to go",
                      leg.index, leg.scan_returns, leg.itm_triangles, leg.itm_ms / 1000, c.range_m, 100 * c.coverage,
                      c.found ? (c.to_goal ? "to the goal" : fmt::format("way-point ({:.1f}, {:.1f})", c.waypoint.x(), c.waypoint.y()))
                              : "no way-point",
-                     c.plan.stats.length_m, c.plan.stats.time_ms, leg.outcome, std::hypot(goal.x() - t.x(), goal.y() - t.y()));
+                     c.plan.stats.length_m, c.plan.stats.time_ms, leg.outcome, to_go);
 }
 
 }  // namespace itmnav::cli

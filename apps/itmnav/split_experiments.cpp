@@ -75,7 +75,7 @@ void addSplitExperimentOptions(CLI::App* cmd, SplitExperimentArgs& a, const std:
         ->check(CLI::ExistingFile);
     cmd->add_option("--min-distance", a.min_distance, "missions: start and goal at least this far apart (default 40 m)")->check(finiteIn(0, 1e6));
     cmd->add_option("--localization", a.localization,
-                    "missions: odometry (default; the paper's), scans (each scan registered against the previous one) or scans+global (and against the global map)")
+                    "missions: scans (default: each scan registered against the previous one), odometry (the paper's: dead reckoning alone) or scans+global (and against the global map)")
         ->check(CLI::IsMember({"odometry", "scans", "scans+global"}));
     cmd->add_option("--missions-dir", a.missions_dir,
                     "missions: also write each mission's folder (as `itmnav mission --out`, without the scans) into "

@@ -28,7 +28,7 @@ struct SplitExperimentArgs {
   std::string cost;               ///< planning: empty: the configuration's
   int count = 20;                 ///< missions
   double min_distance = 40;
-  std::string dem, localization = "odometry";
+  std::string dem, localization = "scans";
   std::string missions_dir;       ///< missions: also write each mission's folder here (empty: none)
   int pairs = 50;                 ///< registration
   double baseline = 5, init_error = 0.3, init_error_deg = 3;

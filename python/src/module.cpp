@@ -231,7 +231,7 @@ PYBIND11_MODULE(_itmnav, m) {
         "A* over the ITM's cells; a dict with status, cells, waypoints, spline and the plan's statistics. Keyword arguments: the "
         "planner options (algorithm, smoothing, start_snap_radius_m, ...); rover: a dict of rover fields or a rover YAML path");
   m.def("run_mission", &runMission, py::arg("world"), py::arg("start"), py::arg("goal"), py::arg("seed") = 1,
-        py::arg("rover") = py::none(), py::arg("localization") = "odometry", py::arg("max_legs") = 60, py::arg("config") = "",
+        py::arg("rover") = py::none(), py::arg("localization") = "scans", py::arg("max_legs") = 60, py::arg("config") = "",
         "An over-the-horizon mission in simulation on a world folder (itmnav terrain --out); the content of mission.json as a dict");
 }
 

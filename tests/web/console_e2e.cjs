@@ -88,7 +88,9 @@ async function missionChecks(browser, missionDir) {
     const legend = await page.evaluate(() => document.getElementById('legend').title);
     check(/cost/.test(legend), `legend names the attribute ('${legend}')`);
 
-    // Click a cell of the local plan; its terms must be the planner's.
+    // Click a cell of the local plan; its terms must be the planner's. Its ITM alone is shown:
+    // the maps, registered, coincide where they overlap, and the click could hit another's cell.
+    await page.evaluate((f) => window.itmnavConsole.soloItm(f), file);
     await page.evaluate(([f, c]) => window.itmnavConsole.focusCell(f, c, 0.3), [file, face]);
     await page.waitForTimeout(300);
     const at = await page.evaluate(([f, c]) => window.itmnavConsole.cellScreenPosition(f, c), [file, face]);
@@ -110,6 +112,7 @@ async function missionChecks(browser, missionDir) {
       const rows = await page.$$eval('#movesin tr', (r) => r.length - 1);
       check(rows === cell.moves_in.length && rows >= 1, `panel lists θ, φ, roughness, α, β, γ, area for ${rows} moves in`);
     }
+    await page.evaluate(() => window.itmnavConsole.soloItm());  // every ITM shown again
 
     // The timeline: a leg shows its scan and, on demand, the triangles its filters removed.
     await page.evaluate(() => window.itmnavConsole.fitAll());

@@ -627,6 +627,11 @@ window.itmnavConsole = {
     return m ? Array.from(m.geometry.getAttribute('color').array.slice(9 * face, 9 * face + 3)) : null;
   },
   topDown: () => $('topdown').click(),
+  /// Only this ITM shown (and picked), or all of them again (no file). Maps registered by scan
+  /// matching coincide where they overlap, and a click there may hit either.
+  soloItm: (file) => {
+    for (const m of groups.itms.children) m.visible = !file || m.userData.file === file;
+  },
   /// Page coordinates of a cell's centroid (for a click), null when not shown.
   cellScreenPosition: (file, face) => {
     const m = groups.itms.children.find((x) => x.userData.file === file);

@@ -77,7 +77,9 @@ struct MissionOptions {
   /// goal_tolerance_m (otherwise the leg goes on from there, on that scan). The last leg's
   /// odometry drift (up to 1.4 degrees of heading over 5 m) is then not in the final estimate.
   bool confirm_arrival = true;
-  Localization localization = Localization::odometry;
+  /// Scan matching by default: on MET, 118 of 120 missions end within 0.5 m of the goal with it,
+  /// 0 of 20 on odometry alone (the paper's; Localization::odometry).
+  Localization localization = Localization::scans;
   ScanLocalizerOptions localizer;
 
   MissionOptions();
