@@ -126,8 +126,10 @@ TEST(Campaign, AFailedUnitIsRecordedReportedAndRetried) {
   }
   test::writeText(dir.file("site.asc"), dem);
   std::string out;
-  ASSERT_EQ(runCli("campaign create --experiment missions --count 2 --seed 1 --min-distance 10 --dem " + dir.file("site.asc") +
-                       " --out " + dir.file("c"), &out), 0) << out;
+  // Odometry: this is about the campaign's bookkeeping, and scan matching (tested with the
+  // default in MissionsMergeIntoTheLocalRunWhateverTheSplit) doubles its time under the sanitizers.
+  ASSERT_EQ(runCli("campaign create --experiment missions --count 2 --seed 1 --min-distance 10 --localization odometry --dem " +
+                       dir.file("site.asc") + " --out " + dir.file("c"), &out), 0) << out;
   fs::rename(dir.file("site.asc"), dir.file("moved.asc"));
   EXPECT_EQ(runCli("campaign run " + dir.file("c"), &out), 4) << out;
   EXPECT_NE(out.find("FAILED"), std::string::npos) << out;
@@ -210,7 +212,8 @@ TEST(Campaign, RefusesWhatItCannotUseAndTouchesNothing) {
 TEST(Campaign, SubmitWritesAJobArrayAndADependentMerge) {
   test::TempDir dir;
   std::string out;
-  ASSERT_EQ(runCli("campaign create --experiment missions --count 2 --min-distance 10 --out " + dir.file("c"), &out), 0) << out;
+  ASSERT_EQ(runCli("campaign create --experiment missions --count 2 --min-distance 10 --localization odometry --out " + dir.file("c"), &out), 0)
+      << out;  // odometry: the job array's bookkeeping is what is tested (see AFailedUnitIsRecordedReportedAndRetried)
   ASSERT_EQ(runCli("campaign submit " + dir.file("c") + " --tasks 2 --cpus-per-task 2 --time 00:30:00 --dry-run", &out), 0) << out;
   EXPECT_NE(out.find("--array=0-1"), std::string::npos) << out;
   EXPECT_NE(out.find("--dependency=afterany:ARRAY_JOB_ID"), std::string::npos) << out;
