@@ -14,6 +14,7 @@
 #include "itmnav/core/planar.h"
 #include "itmnav/terrain/delaunay_2d.h"
 #include "itmnav/terrain/xy_coverage.h"
+#include "vertex_corners.h"
 
 namespace itmnav::terrain {
 namespace {
@@ -157,22 +158,15 @@ Delaunay2dResult conformingDelaunay(KeptPoints& kept, double quantum, std::size_
     for (std::size_t i = 0; i < xy.size(); ++i) xy[i] = kept.points[i].head<2>();
     Delaunay2dResult dt = delaunay2d(xy, quantum);
     if (round == kConformRounds) return dt;
-    // Each point's neighbours in the triangulation (both other corners of each of its
-    // triangles), for "is a-b an edge": linear, where sorting the edges took a third of the merge.
-    std::vector<int> first(kept.points.size() + 1, 0), neighbours(6 * dt.triangles.size());
-    for (const Triangle& t : dt.triangles)
-      for (int k = 0; k < 3; ++k) first[static_cast<std::size_t>(t[k]) + 1] += 2;
-    for (std::size_t v = 0; v + 1 < first.size(); ++v) first[v + 1] += first[v];
-    std::vector<int> fill(first.begin(), first.end() - 1);
-    for (const Triangle& t : dt.triangles)
-      for (int k = 0; k < 3; ++k) {
-        int& at = fill[static_cast<std::size_t>(t[k])];
-        neighbours[static_cast<std::size_t>(at++)] = t[(k + 1) % 3];
-        neighbours[static_cast<std::size_t>(at++)] = t[(k + 2) % 3];
-      }
+    // "Is a-b an edge": among a's corners, linear to build, where sorting the edges took a
+    // third of the merge.
+    const detail::VertexCorners corners(kept.points.size(), dt.triangles);
     auto isEdge = [&](int a, int b) {
-      const auto from = neighbours.begin() + first[static_cast<std::size_t>(a)], to = neighbours.begin() + first[static_cast<std::size_t>(a) + 1];
-      return std::find(from, to, b) != to;
+      for (int c = corners.first[static_cast<std::size_t>(a)]; c < corners.first[static_cast<std::size_t>(a) + 1]; ++c) {
+        const detail::VertexCorners::Corner& corner = corners.around[static_cast<std::size_t>(c)];
+        if (corner.next == b || corner.prev == b) return true;
+      }
+      return false;
     };
     auto canonical = [&](int v) { return dt.duplicate_of[static_cast<std::size_t>(v)] >= 0 ? dt.duplicate_of[static_cast<std::size_t>(v)] : v; };
     std::vector<std::array<int, 2>> next;
