@@ -112,7 +112,7 @@ itmnav_module(navigation
   SOURCES navigation/path_follower.cpp navigation/segmentation.cpp navigation/map_store.cpp navigation/scan_localizer.cpp navigation/attitude_anchor.cpp
           navigation/mission.cpp
   PUBLIC itmnav::core itmnav::terrain itmnav::planning itmnav::estimation itmnav::atlas itmnav::registration
-  PRIVATE itmnav::io)
+  PRIVATE itmnav::io TBB::tbb)
 
 itmnav_module(sim
   SOURCES sim/random.cpp sim/terrain.cpp sim/world_io.cpp sim/lidar.cpp sim/rover_sim.cpp

@@ -257,11 +257,23 @@ TEST(ScanLocalization, AMissionRelocalizedByItsScansKnowsWhereItIsBetterThanOdom
   EXPECT_GE(accepted, 1);
   EXPECT_LT(after, before) << "mean error before " << before / (legs.size() - 1) << " m, after " << after / (legs.size() - 1) << " m";
   // Arrived by its estimate, the rover scanned once more (MissionOptions::confirm_arrival): the
-  // last leg is that scan, with no drive, standing where the leg before it ended.
+  // last leg is that scan, taken where the leg before it ended, with no drive, or with the rest
+  // of the way driven on the corrected estimate (arrival_correction_m), which ends nearer the
+  // true goal than the scan was taken.
   if (rc == 0) {
     const nlohmann::json& last = legs.back();
-    EXPECT_EQ(last["outcome_code"], "arrival_confirmed") << last.dump();
-    EXPECT_LT(xyError(last["true_position"], legs[legs.size() - 2]["true_position"]), 1e-6);
+    const nlohmann::json& scanned_at = legs[legs.size() - 2]["true_position"];
+    const double moved = xyError(last["true_position"], scanned_at);
+    if (last["outcome_code"] == "arrival_confirmed") {
+      EXPECT_LT(moved, 1e-6);
+    } else {
+      ASSERT_EQ(last["outcome_code"], "arrival_corrected") << last.dump();
+      std::ifstream in(dir.file("m/mission.json"));
+      const nlohmann::json mission = nlohmann::json::parse(in);
+      EXPECT_GT(moved, 0.03);
+      EXPECT_LT(moved, 0.55);  // from within goal_tolerance_m of the goal
+      EXPECT_LT(mission["final_error_m"].get<double>(), xyError(scanned_at, mission["to"])) << mission.dump();
+    }
   }
 }
 

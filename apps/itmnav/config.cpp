@@ -298,6 +298,7 @@ void bind(SectionBinder& b, navigation::MissionOptions& o) {  // the executive's
   b.field("merge_when_snapped_m", o.merge_when_snapped_m, closed(0, 1000));
   b.field("merge_radius_m", o.merge_radius_m, closed(0, 1000));
   b.field("confirm_arrival", o.confirm_arrival);
+  b.field("arrival_correction_m", o.arrival_correction_m, closed(0, 1000));
   b.finish();
 }
 

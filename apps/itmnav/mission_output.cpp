@@ -142,7 +142,7 @@ std::string legLine(const navigation::Leg& leg, const Pose& truth, const Point& 
   const auto& c = leg.choice;
   const Point t = truth.translation();
   const double to_go = std::hypot(goal.x() - t.x(), goal.y() - t.y());
-  if (leg.status == navigation::LegOutcome::arrival_confirmed) {  // a scan and no plan: no range, no way-point
+  if (leg.status == navigation::LegOutcome::arrival_confirmed || leg.status == navigation::LegOutcome::arrival_corrected) {  // a scan and no plan: no range, no way-point
     return fmt::format("  leg {:2d}: scan {:6d} returns -> ITM {:6d} triangles ({:.1f} s); {}; {:.1f} m to go", leg.index,
                        leg.scan_returns, leg.itm_triangles, leg.itm_ms / 1000, leg.outcome, to_go);
   }

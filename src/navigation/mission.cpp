@@ -11,6 +11,8 @@
 #include <limits>
 #include <optional>
 
+#include <tbb/parallel_invoke.h>
+
 #include "itmnav/core/planar.h"
 #include "itmnav/terrain/dem_mesh.h"
 #include "itmnav/terrain/itm.h"
@@ -31,6 +33,7 @@ const char* outcomeName(LegOutcome o) {
     case LegOutcome::safety_stop: return "safety_stop";
     case LegOutcome::no_waypoint: return "no_waypoint";
     case LegOutcome::arrival_confirmed: return "arrival_confirmed";
+    case LegOutcome::arrival_corrected: return "arrival_corrected";
   }
   return "?";
 }
@@ -147,14 +150,21 @@ class MissionRun {
     // With scan matching the arrival is checked after the scan, on the corrected estimate
     // (the last leg's drift corrected): one scan more per mission.
     const bool confirm = o_.confirm_arrival && o_.localization != Localization::odometry;
-    if (!confirm && checkArrival(est)) return;
+    if (!confirm) {
+      if (const auto arrived = arrival(est)) return finish(arrived->status, arrived->message);
+    }
     const auto compute_start = std::chrono::steady_clock::now();
     scanAndMesh(leg, est);
     est = pose_.pose();  // re-localized by the scan, or as it was
-    if (confirm && checkArrival(est)) {
+    if (const auto arrived = confirm ? arrival(est) : std::nullopt) {
       leg.status = LegOutcome::arrival_confirmed;
       leg.outcome = "arrival confirmed by a scan";
       leg.compute_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - compute_start).count();
+      if (o_.arrival_correction_m > 0 && xyDistance(est.translation(), arrived->target) > o_.arrival_correction_m) {
+        correctArrival(leg, est, arrived->target);
+      }
+      if (const auto why = rover_.halted()) finish(MissionOutcome::safety_stop, "safety stop: " + *why);
+      else finish(arrived->status, arrived->message);
       return record(std::move(leg), on_leg);
     }
     chooseLeg(leg, est);
@@ -181,18 +191,44 @@ class MissionRun {
     m_.legs.back().scan = PolarScan{};  // seen by on_leg; not kept for the whole mission
   }
 
-  bool checkArrival(const Pose& est) {
-    if (xyDistance(est.translation(), goal_) <= o_.goal_tolerance_m) {
-      finish(MissionOutcome::arrived, "arrived");
-      return true;
-    }
+  /// Where the mission ends and how, once the estimate says the rover is there.
+  struct Arrival {
+    MissionOutcome status;
+    std::string message;
+    Point target;  ///< the goal, or the nearest safe cell to it that the last leg reached
+  };
+
+  std::optional<Arrival> arrival(const Pose& est) const {
+    if (xyDistance(est.translation(), goal_) <= o_.goal_tolerance_m) return Arrival{MissionOutcome::arrived, "arrived", goal_};
     // The goal itself was off limits and the last leg reached the nearest safe cell to it.
     if (!m_.legs.empty() && m_.legs.back().choice.to_goal && m_.legs.back().status == LegOutcome::goal_reached &&
         xyDistance(est.translation(), m_.legs.back().choice.waypoint) <= o_.goal_tolerance_m) {
-      finish(MissionOutcome::arrived_nearest_safe, "arrived at the nearest safe cell to the goal");
-      return true;
+      return Arrival{MissionOutcome::arrived_nearest_safe, "arrived at the nearest safe cell to the goal", m_.legs.back().choice.waypoint};
     }
-    return false;
+    return std::nullopt;
+  }
+
+  /// The rest of the way to `target` on the confirming scan's corrected estimate, straight (the
+  /// last leg's plan ended there, and the rover stands within goal_tolerance_m of it).
+  void correctArrival(Leg& leg, const Pose& est, const Point& target) {
+    leg_steps_ = 0;
+    const Point from = est.translation();
+    const int steps = std::max(1, static_cast<int>(std::ceil(xyDistance(from, target) / local_.spline_spacing_m)));
+    std::vector<Point> segment;
+    for (int k = 0; k <= steps; ++k) segment.push_back(from + (target - from) * (double(k) / steps));
+    ControllerOptions controller = o_.controller;
+    controller.goal_tolerance_m = std::min(controller.goal_tolerance_m, o_.goal_approach_tolerance_m);
+    const double distance_at_start = pose_.distance();
+    const std::string confirmed = leg.outcome;
+    const std::string cm = std::to_string(std::lround(100 * xyDistance(from, target))) + " cm";
+    if (follow(leg, segment, controller, distance_at_start, false)) {
+      leg.status = LegOutcome::arrival_corrected;
+      leg.outcome = confirmed + ", then " + cm + " on its corrected estimate";
+    } else if (!rover_.halted()) {  // timed out: still arrived by the scan (a halt is a safety stop)
+      leg.status = LegOutcome::arrival_confirmed;
+      leg.outcome = confirmed + "; the last " + cm + " not driven (" + leg.outcome + ")";
+    }
+    last_drive_m_ = pose_.distance() - distance_at_start;
   }
 
   /// Scan -> ITM, kept in the sensor frame and placed with the estimated pose.
@@ -210,22 +246,42 @@ class MissionRun {
       leg.itm_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
       return;
     }
-    terrain::ItmPipelineResult built = terrain::buildItmFromScan(scan, o_.itm);
+    // The ITM and the registration against the previous scan need only the scan: side by side
+    // (each is parallel inside, neither on both cores all the time). Neither depends on the
+    // threads, so the leg does not either.
+    const bool matching = o_.localization != Localization::odometry;
+    terrain::ItmPipelineResult built;
+    double built_ms = 0;
+    tbb::parallel_invoke(
+        [&] {
+          built = terrain::buildItmFromScan(scan, o_.itm);
+          built_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+        },
+        [&] {
+          if (matching) match(leg, scan, sensor_estimate);  // its own time: leg.match.ms
+        });
+    const auto t1 = std::chrono::steady_clock::now();
     leg.map_id = maps_.add(std::move(built.decimated.mesh), {built.decimated.sensor_pose, sensor_estimate.covariance}, &scan);
     leg.itm_triangles = maps_.worldItm(leg.map_id).cellCount();
-    leg.itm_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-    if (o_.localization != Localization::odometry) relocalize(leg, scan, sensor_estimate);  // its own time: leg.match.ms
+    leg.itm_ms = built_ms + std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t1).count();
+    if (matching) relocalize(leg, sensor_estimate);
     leg.located = pose_.estimate();
     if (o_.keep_itms) leg.map = maps_.map(leg.map_id);
   }
 
-  /// The scan registered against the previous one; an accepted match becomes an `icp` relation
-  /// in the map store, and the pose the store derives through it corrects the pose source.
-  void relocalize(Leg& leg, const PolarScan& scan, const PoseWithCovariance& sensor_estimate) {
-    std::vector<Point> points;
-    points.reserve(scan.samples.size());
-    for (const auto& sample : scan.samples) points.push_back(polarToCartesian(sample));
-    leg.match = localizer_.match(points, sensor_estimate);
+  /// The scan registered against the previous one (leg.match); its points are kept for the
+  /// global match.
+  void match(Leg& leg, const PolarScan& scan, const PoseWithCovariance& sensor_estimate) {
+    scan_points_.clear();
+    scan_points_.reserve(scan.samples.size());
+    for (const auto& sample : scan.samples) scan_points_.push_back(polarToCartesian(sample));
+    leg.match = localizer_.match(scan_points_, sensor_estimate);
+  }
+
+  /// An accepted match becomes an `icp` relation in the map store, and the pose the store
+  /// derives through it corrects the pose source.
+  void relocalize(Leg& leg, const PoseWithCovariance& sensor_estimate) {
+    const std::vector<Point>& points = scan_points_;
     const int previous = previous_scan_map_;
     previous_scan_map_ = leg.map_id;
     // The attitude read at rest (levelled, compass), independent at every scan.
@@ -267,11 +323,25 @@ class MissionRun {
     if (maps_.map(leg.map_id).mesh.triangles.empty()) {
       leg.choice.message = "the scan has no returns to mesh";
     } else {
-      planning::PlanningContext context(maps_.worldItm(leg.map_id), local_);
-      leg.choice = chooseWaypoint(context, global_path_, est.translation(), goal_, o_.segmentation, &progress_, knowledge_);
+      // The patch around the rover that replanOnPatch plans on when the start is snapped (on
+      // the sick360, nearly every leg: the blind spot under the mast) is merged while the
+      // way-point is chosen, and dropped if it is not needed.
+      const terrain::Itm& itm = maps_.worldItm(leg.map_id);
+      const int earlier = patchMergeNeeded() ? earlierMapCovering(leg.map_id, est.translation()) : -1;
+      const LocalMap* now = &maps_.map(leg.map_id);
+      const LocalMap* before = earlier >= 0 ? &maps_.map(earlier) : nullptr;
+      std::optional<terrain::MergeResult> patch;
+      tbb::parallel_invoke(
+          [&] {
+            planning::PlanningContext context(itm, local_);
+            leg.choice = chooseWaypoint(context, global_path_, est.translation(), goal_, o_.segmentation, &progress_, knowledge_);
+          },
+          [&] {
+            if (before) patch = mergePatch(*now, *before, est.translation());
+          });
       leg.choice.map_id = leg.map_id;
       if (leg.choice.found) {
-        replanOnMerged(leg, est, progress_before);
+        replanOnMerged(leg, est, progress_before, patch ? &*patch : nullptr);
         return;
       }
     }
@@ -290,23 +360,44 @@ class MissionRun {
     }
   }
 
+  /// Whether a snapped start is planned again on a merged patch (replanOnMerged).
+  bool patchMergeNeeded() const {
+    return o_.localization != Localization::odometry && o_.merge_when_snapped_m > 0 && o_.merge_radius_m > 0;
+  }
+
+  /// The newest map other than `map_id` covering `at`, or -1.
+  int earlierMapCovering(int map_id, const Point& at) {
+    for (int id : maps_.mapsCovering(at.x(), at.y()))
+      if (id != map_id) return id;
+    return -1;
+  }
+
+  /// Both maps cropped to merge_radius_m around `rover` and merged (not decimated: the patch
+  /// serves one leg only). Touches neither the store nor the executive: safe beside the
+  /// way-point's choice.
+  terrain::MergeResult mergePatch(const LocalMap& now, const LocalMap& before, const Point& rover) const {
+    terrain::MergeOptions mo;
+    mo.decimate = false;
+    return terrain::mergeScans({terrain::cropSource({now.mesh, now.pose}, rover, o_.merge_radius_m),
+                                terrain::cropSource({before.mesh, before.pose}, rover, o_.merge_radius_m)},
+                               mo);
+  }
+
   /// A start snapped out of the blind spot under the mast is driven to blind. The newest
   /// earlier map covering the rover saw that spot from afar: this scan's ITM merged with it
   /// holds both, and a plan on it that starts nearer the rover replaces the first. All of both
   /// maps are merged, or with merge_radius_m only a patch around the rover (replanOnPatch).
-  void replanOnMerged(Leg& leg, const Pose& est, std::size_t progress_before) {
+  void replanOnMerged(Leg& leg, const Pose& est, std::size_t progress_before, const terrain::MergeResult* patch) {
     const Point rover = est.translation();
     const double snapped = xyDistance(rover, leg.choice.plan.start);
     // Maps placed by odometry alone disagree by centimetres where they meet: merged only once registered.
     if (o_.localization == Localization::odometry || o_.merge_when_snapped_m <= 0 || snapped < o_.merge_when_snapped_m) return;
-    int earlier = -1;
-    for (int id : maps_.mapsCovering(rover.x(), rover.y()))
-      if (id != leg.map_id) {
-        earlier = id;
-        break;
-      }
+    const int earlier = earlierMapCovering(leg.map_id, rover);
     if (earlier < 0) return;
-    if (o_.merge_radius_m > 0) return replanOnPatch(leg, est, earlier, snapped);
+    if (o_.merge_radius_m > 0) {
+      if (patch) replanOnPatch(leg, est, earlier, snapped, *patch);
+      return;
+    }
     const LocalMap &now = maps_.map(leg.map_id), &before = maps_.map(earlier);
     terrain::MergeOptions mo;
     mo.decimation = o_.itm.decimation;
@@ -335,14 +426,8 @@ class MissionRun {
   /// merge_radius_m > 0: both maps cropped to it around the rover and merged (not decimated: the
   /// patch serves this leg only); a plan on the patch from the rover to where the first plan
   /// leaves it, spliced onto the rest of the first plan, replaces that when it starts nearer.
-  void replanOnPatch(Leg& leg, const Pose& est, int earlier, double snapped) {
+  void replanOnPatch(Leg& leg, const Pose& est, int earlier, double snapped, const terrain::MergeResult& merged) {
     const Point rover = est.translation();
-    const LocalMap &now = maps_.map(leg.map_id), &before = maps_.map(earlier);
-    terrain::MergeOptions mo;
-    mo.decimate = false;
-    const terrain::MergeResult merged = terrain::mergeScans({terrain::cropSource({now.mesh, now.pose}, rover, o_.merge_radius_m),
-                                                             terrain::cropSource({before.mesh, before.pose}, rover, o_.merge_radius_m)},
-                                                            mo);
     leg.merge_ms = merged.stats.time_ms;
     if (merged.merged.triangleCount() == 0) return;
     const terrain::Itm itm = terrain::buildItm(terrain::worldFrameMesh(merged.merged));
@@ -497,6 +582,7 @@ class MissionRun {
   bool finished_ = false;
   ScanLocalizer localizer_{o_.localizer};
   AttitudeAnchor anchor_;
+  std::vector<Point> scan_points_;  ///< the leg's scan in its sensor frame (scan matching)
   double last_drive_m_ = 0;  ///< how far the last leg drove (the way back is known clear that far)  ///< the run of maps linked by accepted matches, and their attitudes read at rest
   int previous_scan_map_ = -1;  ///< the map of the scan the localizer holds as its target
 };

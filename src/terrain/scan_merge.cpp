@@ -33,6 +33,7 @@ constexpr int kConformRounds = 3;
 struct KeptPoints {
   std::vector<Point> points;
   std::vector<int> source;
+  std::vector<int> vertex;  ///< its index in its source's mesh; -1 for a point put on an outline edge
   /// Boundary edges of the scans' meshes between two kept points: the edges of the ground seen
   /// that the triangulation should follow.
   std::vector<std::array<int, 2>> outline;
@@ -90,6 +91,7 @@ KeptPoints keptPoints(const std::vector<TriangleMesh>& placed, const std::vector
       index[v] = static_cast<int>(out.points.size());
       out.points.push_back(m.vertices[v]);
       out.source.push_back(static_cast<int>(s));
+      out.vertex.push_back(static_cast<int>(v));
     }
     for (const auto& e : boundaryEdges(m))
       if (index[e[0]] >= 0 && index[e[1]] >= 0) out.outline.push_back({index[e[0]], index[e[1]]});
@@ -138,6 +140,7 @@ void splitEncroachedEdges(KeptPoints& kept, double quantum, std::size_t& inserte
     const int m = static_cast<int>(kept.points.size());
     kept.points.push_back(centre);
     kept.source.push_back(kept.source[static_cast<std::size_t>(a)]);
+    kept.vertex.push_back(-1);
     ++inserted;
     stack.push_back({m, b});
     stack.push_back({a, m});
@@ -182,6 +185,8 @@ Delaunay2dResult conformingDelaunay(KeptPoints& kept, double quantum, std::size_
       const int m = static_cast<int>(kept.points.size());
       kept.points.push_back(0.5 * (kept.points[static_cast<std::size_t>(a)] + kept.points[static_cast<std::size_t>(b)]));
       kept.source.push_back(kept.source[static_cast<std::size_t>(a)]);
+      kept.vertex.push_back(-1);
+    kept.vertex.push_back(-1);
       ++inserted;
       next.push_back({a, m});
       next.push_back({m, b});
@@ -265,11 +270,32 @@ MergeResult mergeScans(const std::vector<MergeSource>& sources, const MergeOptio
   st.triangles_delaunay = dt.triangles.size();
 
   // A triangle stays when the scans' ground together holds all of it (up to rounding).
-  // The scan a triangle's first corner came from is asked first: it mostly covers all of it.
+  // One that is a triangle of a scan's own mesh does (most, near a sensor: there its points are
+  // kept); the others are clipped against the scans' ground, the scan of the first corner asked
+  // first: it mostly covers all of it.
+  std::vector<detail::VertexCorners> corners;
+  corners.reserve(placed.size());
+  for (const TriangleMesh& m : placed) corners.emplace_back(m.vertices.size(), m.triangles);
+  auto sourceTriangle = [&](const Triangle& x) {
+    const int s = kept.source[static_cast<std::size_t>(x[0])];
+    const int u = kept.vertex[static_cast<std::size_t>(x[0])], v = kept.vertex[static_cast<std::size_t>(x[1])],
+              w = kept.vertex[static_cast<std::size_t>(x[2])];
+    if (u < 0 || v < 0 || w < 0 || kept.source[static_cast<std::size_t>(x[1])] != s || kept.source[static_cast<std::size_t>(x[2])] != s) return false;
+    const detail::VertexCorners& vc = corners[static_cast<std::size_t>(s)];
+    for (int c = vc.first[static_cast<std::size_t>(u)]; c < vc.first[static_cast<std::size_t>(u) + 1]; ++c) {
+      const detail::VertexCorners::Corner& k = vc.around[static_cast<std::size_t>(c)];
+      if ((k.next == v && k.prev == w) || (k.next == w && k.prev == v)) return true;
+    }
+    return false;
+  };
   std::vector<char> seen(dt.triangles.size(), 0);
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, dt.triangles.size()), [&](const tbb::blocked_range<std::size_t>& rg) {
     std::vector<const XyCoverage*> ground(coverage.size());
     for (std::size_t t = rg.begin(); t < rg.end(); ++t) {
+      if (sourceTriangle(dt.triangles[t])) {
+        seen[t] = 1;
+        continue;
+      }
       const int first = kept.source[static_cast<std::size_t>(dt.triangles[t][0])];
       ground[0] = &coverage[static_cast<std::size_t>(first)];
       for (std::size_t k = 0, g = 1; k < coverage.size(); ++k)

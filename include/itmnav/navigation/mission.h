@@ -77,6 +77,12 @@ struct MissionOptions {
   /// goal_tolerance_m (otherwise the leg goes on from there, on that scan). The last leg's
   /// odometry drift (up to 1.4 degrees of heading over 5 m) is then not in the final estimate.
   bool confirm_arrival = true;
+  /// With confirm_arrival: when the corrected estimate is more than this from the goal (the
+  /// last leg stopped by its odometry, which the scan has since corrected by 0.1-0.2 m), the
+  /// rover drives the rest straight to the goal (or to the nearest safe cell the last leg
+  /// aimed at) and stops there without another scan: the drive is short, its odometry drift
+  /// millimetres. 0: the mission ends where the scan was taken.
+  double arrival_correction_m = 0.05;
   /// Scan matching by default: on MET, 118 of 120 missions end within 0.5 m of the goal with it,
   /// 0 of 20 on odometry alone (the paper's; Localization::odometry).
   Localization localization = Localization::scans;
@@ -88,7 +94,8 @@ struct MissionOptions {
 /// How a leg ended.
 enum class LegOutcome {
   goal_reached, waypoint_reached, rescan, timeout, safety_stop, no_waypoint,
-  arrival_confirmed  ///< a scan on arrival (MissionOptions::confirm_arrival), no drive
+  arrival_confirmed,  ///< a scan on arrival (MissionOptions::confirm_arrival), no drive
+  arrival_corrected   ///< a scan on arrival, then the rest of the way on its corrected estimate (arrival_correction_m)
 };
 /// How a mission ended. The `arrived*` outcomes are the executive's belief (its estimate).
 enum class MissionOutcome {
