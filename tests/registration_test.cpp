@@ -134,7 +134,9 @@ TEST(ScanLocalization, AGlobalMapWithReliefPlacesTheScanAndAFlatOneIsRefused) {
     ASSERT_TRUE(m.tried);
     if (relief) {
       EXPECT_TRUE(m.accepted) << m.verdict;
-      EXPECT_LT((m.relative.pose.translation() - sensor.translation()).norm(), 1e-4) << m.verdict;
+      // From 0.36 m and 2 degrees off to within a millimetre (the 0.4 m voxels' centroids lie a
+      // fraction of a millimetre off the curved ground: 0.18 mm here).
+      EXPECT_LT((m.relative.pose.translation() - sensor.translation()).norm(), 1e-3) << m.verdict;
     } else {
       EXPECT_FALSE(m.accepted);
       EXPECT_NE(m.verdict.find("degenerate"), std::string::npos) << m.verdict;
@@ -233,7 +235,8 @@ TEST(ScanLocalization, AMissionRelocalizedByItsScansKnowsWhereItIsBetterThanOdom
   test::TempDir dir;
   std::string out;
   ASSERT_EQ(test::runCli("terrain --preset met --seed 2 --out " + dir.file("w"), &out), 0) << out;
-  const int rc = test::runCli("mission --world " + dir.file("w") + " --from 5,8 --to 30,10 --out " + dir.file("m") + " --localization scans", &out);
+  // scans+global: the scan-to-scan matching and, after it, the match against the global map.
+  const int rc = test::runCli("mission --world " + dir.file("w") + " --from 5,8 --to 30,10 --out " + dir.file("m") + " --localization scans+global", &out);
   ASSERT_TRUE(rc == 0 || rc == 4) << out;
   std::vector<nlohmann::json> legs;
   {
@@ -248,6 +251,12 @@ TEST(ScanLocalization, AMissionRelocalizedByItsScansKnowsWhereItIsBetterThanOdom
   };
   double before = 0, after = 0;
   int accepted = 0;
+  for (const nlohmann::json& leg : legs) {  // every scan was matched against the global map too: accepted, or why not
+    ASSERT_FALSE(leg["global_localization"].is_null()) << leg.dump();
+    const std::string verdict = leg["global_localization"]["verdict"];
+    EXPECT_TRUE(verdict == "accepted" || verdict.rfind("rejected: ", 0) == 0) << verdict;
+    EXPECT_GT(leg["global_localization"]["iterations"].get<int>(), 0) << leg.dump();
+  }
   for (std::size_t k = 1; k < legs.size(); ++k) {
     ASSERT_FALSE(legs[k]["localization"].is_null()) << "leg " << k;
     accepted += legs[k]["localization"]["accepted"].get<bool>();

@@ -266,6 +266,7 @@ void bind(SectionBinder& b, estimation::OdometryNoise& o) {
 
 void bind(SectionBinder& b, navigation::ScanLocalizerOptions& o) {  // all but its ICP options (section icp)
   b.field("voxel_m", o.voxel_m, closed(0, 100));
+  b.field("global_voxel_m", o.global_voxel_m, closed(0, 100));
   b.field("min_fitness", o.min_fitness, share());
   b.field("max_disagreement", o.max_disagreement, positive(1e12));
   b.field("fuse_attitude", o.fuse_attitude);

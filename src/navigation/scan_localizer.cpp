@@ -40,7 +40,7 @@ ScanMatch ScanLocalizer::matchGlobal(const std::vector<Point>& points, const Pos
   ScanMatch m;
   if (!global_) return m;
   m.tried = true;
-  m.icp = registration::pointToTriangleIcp(registration::voxelDownsample(points, o_.voxel_m), *global_, sensor_estimate.pose, o_.icp);
+  m.icp = registration::pointToTriangleIcp(registration::voxelDownsample(points, o_.global_voxel_m), *global_, sensor_estimate.pose, o_.icp);
   judge(m, sensor_estimate);
   m.ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   return m;

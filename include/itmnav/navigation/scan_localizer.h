@@ -17,6 +17,12 @@ namespace itmnav::navigation {
 struct ScanLocalizerOptions {
   registration::IcpOptions icp;
   double voxel_m = 0.1;           ///< both clouds thinned to one point per voxel
+  /// The scan thinned to one point per voxel of this size for the match against the global
+  /// map (matchGlobal). A 1 m DEM holds no detail a 10 cm voxel would add, and 10 cm voxels
+  /// keep the scan's dense rings around the mast, which hold height, roll and pitch but not
+  /// x, y and yaw: on MET every match was refused as degenerate, at 100 ms a scan. With 0.4 m
+  /// the distant relief weighs as much as the near ground (README, "Scan matching").
+  double global_voxel_m = 0.4;
   double min_fitness = 0.3;       ///< share of the new scan's points matched
   /// Squared Mahalanobis distance between ICP's and odometry's relative poses, under the sum of
   /// their covariances, above which ICP is rejected (chi-square, 6 degrees of freedom, 0.999).
