@@ -2,7 +2,10 @@
 // its command does not write; a world's files carry one id that readers check.
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <filesystem>
+#include <thread>
+#include <vector>
 
 #include "itmnav/core/errors.h"
 #include "itmnav/io/atomic_file.h"
@@ -33,6 +36,27 @@ TEST(StagedFolder, ReplacesTheOldFolderWholeAndLeavesNoTemporary) {
   EXPECT_EQ(test::readText((target / "a.txt").string()), "new a");
   EXPECT_FALSE(fs::exists(target / "b.txt"));  // the old folder's files go with it: no stale file
   EXPECT_EQ(std::distance(fs::directory_iterator(dir.path()), fs::directory_iterator()), 1);
+}
+
+TEST(WritableChecks, ThreadsCheckingOneFolderAtOnceAreAllAnswered) {
+  // Missions run side by side write into one --missions-dir: each checks it first. Probed under
+  // the process id alone, one of two at once was refused ("File exists").
+  test::TempDir dir;
+  std::atomic<int> refused{0};
+  std::vector<std::thread> threads;
+  for (int t = 0; t < 8; ++t)
+    threads.emplace_back([&, t] {
+      for (int i = 0; i < 200; ++i) {
+        try {
+          io::requireWritableFile(dir.path() / ("f" + std::to_string(t)), "output");
+        } catch (const FileError&) {
+          ++refused;
+        }
+      }
+    });
+  for (auto& t : threads) t.join();
+  EXPECT_EQ(refused.load(), 0);
+  EXPECT_EQ(std::distance(fs::directory_iterator(dir.path()), fs::directory_iterator()), 0);  // no probe left behind
 }
 
 TEST(StagedFolder, WithoutCommitTheOldFolderStaysAndTheTemporaryGoes) {

@@ -38,15 +38,23 @@ void forget(const fs::path& p) {
 std::string why(const std::error_code& ec) { return ec ? ": " + ec.message() : std::string(); }
 
 /// Creates and removes a probe file: the only test of writability that also holds for root
-/// and for file systems such as /proc.
+/// and for file systems such as /proc. Each probe has a name of its own (process and count):
+/// with the process id alone, two missions run side by side into one folder probed it at once
+/// and one was refused ("File exists"). A name left by a process that died is skipped.
 void probeWritable(const fs::path& dir, const fs::path& target, const std::string& what) {
-  const fs::path probe = dir / (".itmnav-probe-" + std::to_string(::getpid()));
-  const int fd = ::open(probe.c_str(), O_CREAT | O_EXCL | O_WRONLY, 0600);
-  if (fd < 0) {
-    throw FileError(target.string(), what + ": cannot create files in folder '" + dir.string() + "': " + std::strerror(errno));
+  static std::atomic<unsigned> count{0};
+  int fd = -1;
+  for (int attempt = 0; attempt < 100 && fd < 0; ++attempt) {
+    const fs::path probe = dir / (".itmnav-probe-" + std::to_string(::getpid()) + "-" + std::to_string(count++));
+    fd = ::open(probe.c_str(), O_CREAT | O_EXCL | O_WRONLY, 0600);
+    if (fd >= 0) {
+      ::close(fd);
+      ::unlink(probe.c_str());
+      return;
+    }
+    if (errno != EEXIST) break;
   }
-  ::close(fd);
-  ::unlink(probe.c_str());
+  throw FileError(target.string(), what + ": cannot create files in folder '" + dir.string() + "': " + std::strerror(errno));
 }
 
 fs::path folderOf(const fs::path& target) {
