@@ -110,7 +110,7 @@ itmnav_module(registration
 
 itmnav_module(navigation
   SOURCES navigation/path_follower.cpp navigation/segmentation.cpp navigation/map_store.cpp navigation/scan_localizer.cpp navigation/attitude_anchor.cpp
-          navigation/mission.cpp
+          navigation/mission.cpp navigation/resolved_drive.cpp
   PUBLIC itmnav::core itmnav::terrain itmnav::planning itmnav::estimation itmnav::atlas itmnav::registration
   PRIVATE itmnav::io TBB::tbb)
 

@@ -27,6 +27,7 @@ add_executable(itmnav_tests
   navigation_test.cpp
   navigation_executive_test.cpp
   navigation_attitude_test.cpp
+  navigation_resolved_drive_test.cpp
   hostile_input_test.cpp
   io_staged_output_test.cpp
   atlas_test.cpp

@@ -294,6 +294,8 @@ void bind(SectionBinder& b, navigation::MissionOptions& o) {  // the executive's
   b.field("max_leg_time_s", o.max_leg_time_s, positive(86400));
   b.field("rest_s", o.rest_s, closed(0,3600));
   b.field("max_drive_m", o.max_drive_m, positive(1000));
+  b.field("min_drive_m", o.min_drive_m, closed(0, 1000));
+  b.field("max_resolved_drive_m", o.max_resolved_drive_m, closed(0, 1000));
   b.field("drift_margin_m", o.drift_margin_m, closed(0,100));
   b.field("keep_itms", o.keep_itms);
   b.field("merge_when_snapped_m", o.merge_when_snapped_m, closed(0, 1000));

@@ -103,6 +103,7 @@ nlohmann::json legJson(const navigation::Leg& leg) {
           {"plan_merged_with_map", c.merged_with},
           {"merge_time_ms", leg.merge_ms},
           {"back_up_m", leg.back_up_m},
+          {"drive_limit_m", leg.drive_limit_m},
           {"plan_cells", c.plan.cells},
           {"plan_edge_costs", c.plan.edge_costs},
           {"outcome", leg.outcome},

@@ -13,6 +13,8 @@
 
 #include <tbb/parallel_invoke.h>
 
+#include "itmnav/navigation/resolved_drive.h"
+
 #include "itmnav/core/planar.h"
 #include "itmnav/terrain/dem_mesh.h"
 #include "itmnav/terrain/itm.h"
@@ -143,6 +145,7 @@ class MissionRun {
     if (const auto why = rover_.halted()) return finish(MissionOutcome::safety_stop, "safety stop: " + *why);
     Leg leg;
     leg.index = leg_index;
+    leg.drive_limit_m = o_.max_drive_m;
     rover_.rest(o_.rest_s);
     pose_.update(rover_.read());
     Pose est = pose_.pose();
@@ -235,6 +238,7 @@ class MissionRun {
   void scanAndMesh(Leg& leg, const Pose& est) {
     PolarScan scan = rover_.scan();
     scan.sensor_pose = est * rover_.sensorMount();
+    elevation_step_ = o_.max_resolved_drive_m > o_.min_drive_m ? scanElevationStep(scan) : 0;
     leg.scan_returns = scan.samples.size();
     leg.scan_estimate = pose_.estimate();
     leg.located = leg.scan_estimate;
@@ -331,10 +335,11 @@ class MissionRun {
       const LocalMap* now = &maps_.map(leg.map_id);
       const LocalMap* before = earlier >= 0 ? &maps_.map(earlier) : nullptr;
       std::optional<terrain::MergeResult> patch;
+      std::optional<planning::PlanningContext> context;
       tbb::parallel_invoke(
           [&] {
-            planning::PlanningContext context(itm, local_);
-            leg.choice = chooseWaypoint(context, global_path_, est.translation(), goal_, o_.segmentation, &progress_, knowledge_);
+            context.emplace(itm, local_);
+            leg.choice = chooseWaypoint(*context, global_path_, est.translation(), goal_, o_.segmentation, &progress_, knowledge_);
           },
           [&] {
             if (before) patch = mergePatch(*now, *before, est.translation());
@@ -342,6 +347,7 @@ class MissionRun {
       leg.choice.map_id = leg.map_id;
       if (leg.choice.found) {
         replanOnMerged(leg, est, progress_before, patch ? &*patch : nullptr);
+        if (leg.choice.map_id == leg.map_id) leg.drive_limit_m = driveLimit(leg, est, *context);
         return;
       }
     }
@@ -488,6 +494,19 @@ class MissionRun {
     }
   }
 
+  /// How far the leg drives before re-scanning: as far as the scan resolved its route, within
+  /// [min_drive_m, max_resolved_drive_m] (resolved_drive.h), else max_drive_m. The route starts
+  /// after backing up and the straight drive to a snapped start (see drive).
+  double driveLimit(const Leg& leg, const Pose& est, planning::PlanningContext& context) const {
+    const std::vector<Point>& route = leg.choice.plan.spline;
+    if (o_.max_resolved_drive_m <= o_.min_drive_m || route.empty()) return o_.max_drive_m;
+    const Point from = (est * Eigen::Translation3d(-leg.back_up_m, 0, 0)).translation();
+    const double approach = xyDistance(from, route.front()) > kSnappedStartM ? xyDistance(from, route.front()) : 0;
+    const Point sensor = maps_.map(leg.map_id).pose.translation();
+    return resolvedDriveLimit(route, leg.back_up_m + approach, sensor, elevation_step_, context, o_.min_drive_m, o_.max_resolved_drive_m)
+        .value_or(o_.max_drive_m);
+  }
+
   /// Drives the spline, open loop between scans (odometry only). A start snapped out of the
   /// blind spot is driven to first, straight and on its own: following the spline from afar cuts
   /// the corner towards the look-ahead target, off the cells whose footprints the plan checked (a
@@ -537,9 +556,10 @@ class MissionRun {
         return true;
       }
       const double driven = pose_.distance() - distance_at_start;
-      if (o_.max_drive_m > 0 && driven >= o_.max_drive_m && path_length - driven > 1.0) {
+      const double limit = leg.drive_limit_m;
+      if (limit > 0 && driven >= limit && path_length - driven > 1.0) {
         leg.status = LegOutcome::rescan;
-        leg.outcome = "re-scan after " + std::to_string(static_cast<int>(o_.max_drive_m)) + " m";
+        leg.outcome = "re-scan after " + std::to_string(static_cast<int>(limit)) + " m";
         return false;
       }
       if (!step(leg, c.v, c.omega)) return false;
@@ -583,6 +603,7 @@ class MissionRun {
   ScanLocalizer localizer_{o_.localizer};
   AttitudeAnchor anchor_;
   std::vector<Point> scan_points_;  ///< the leg's scan in its sensor frame (scan matching)
+  double elevation_step_ = 0;  ///< the leg's scan's (resolved_drive.h; 0 when not needed)
   double last_drive_m_ = 0;  ///< how far the last leg drove (the way back is known clear that far)  ///< the run of maps linked by accepted matches, and their attitudes read at rest
   int previous_scan_map_ = -1;  ///< the map of the scan the localizer holds as its target
 };

@@ -48,9 +48,22 @@ struct MissionOptions {
   double control_dt_s = 0.1;
   double max_leg_time_s = 180;
   double rest_s = 1.0;                      ///< standing still before each scan (compass, levelling)
-  /// Stop and scan again after this much of a local path: far returns are sparse, so a rock
-  /// 9 cm tall seen from 8 m can show only 6 cm of itself; seen again from closer, it is whole.
+  /// Stop and scan again after this much of a local path when the scan's resolution cannot be
+  /// checked (max_resolved_drive_m off, an unorganized scan, a cost other than the footprint's):
+  /// far returns are sparse, so a rock 9 cm tall seen from 8 m can show only 6 cm of itself;
+  /// seen again from closer, it is whole.
   double max_drive_m = 5.0;
+  /// Otherwise a leg drives at least min_drive_m, then on as far as its route lies on ground the
+  /// scan resolved, up to max_resolved_drive_m: every footprint's roughness plus the height a
+  /// rock's top could hide between two rows of the scan there, (range + footprint radius) *
+  /// tan(elevation step), within the rover's roughness limit (navigation/resolved_drive.h).
+  /// A stop is moved back to where the body can turn on the spot. max_resolved_drive_m <=
+  /// min_drive_m: off (max_drive_m), the default for now. With 9 m, on MET: 4.9-5.2 m travelled
+  /// per scan instead of 4.1-4.3, 240 of 240 missions within 0.5 m, no collision; on the HiRISE
+  /// DEM's rougher ground most legs stop after 2 m and 5 of 10 missions arrive, against 8 (README,
+  /// "Fewer stops").
+  double min_drive_m = 2.0;
+  double max_resolved_drive_m = 0;
   /// Added to the local planner's footprint radius: odometry drifts between scans (~2 % of
   /// `max_drive_m`), and a rover turning in place at a re-scan stop 0.6 m from a 26 cm rock,
   /// 0.75 m away in its plan, clipped it (its body reaches 0.42 m from its centre).
@@ -125,6 +138,7 @@ struct Leg {
   std::vector<Point> driven_estimate;  ///< odometry during the leg
   double merge_ms = 0;                 ///< of compute_ms: merging with an earlier map (0 when not merged)
   double back_up_m = 0;                ///< backed straight up this far before following the plan (its spot unfit to turn on)
+  double drive_limit_m = 0;            ///< the leg re-scans after driving this far (max_drive_m, or as far as the scan resolved its route)
   LegOutcome status = LegOutcome::timeout;
   std::string outcome;                 ///< "goal reached", "way-point reached", "timeout", "re-scan after N m", or the halt reason
 };
