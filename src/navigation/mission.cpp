@@ -1,6 +1,7 @@
 #include "itmnav/navigation/mission.h"
 
 #include "itmnav/navigation/attitude_anchor.h"
+#include "itmnav/navigation/resolved_drive.h"
 #include "itmnav/terrain/scan_merge.h"
 
 #include "itmnav/core/errors.h"
@@ -12,8 +13,6 @@
 #include <optional>
 
 #include <tbb/parallel_invoke.h>
-
-#include "itmnav/navigation/resolved_drive.h"
 
 #include "itmnav/core/planar.h"
 #include "itmnav/terrain/dem_mesh.h"
@@ -238,7 +237,7 @@ class MissionRun {
   void scanAndMesh(Leg& leg, const Pose& est) {
     PolarScan scan = rover_.scan();
     scan.sensor_pose = est * rover_.sensorMount();
-    elevation_step_ = o_.max_resolved_drive_m > o_.min_drive_m ? scanElevationStep(scan) : 0;
+    elevation_step_ = resolvedDrives() ? scanElevationStep(scan) : 0;
     leg.scan_returns = scan.samples.size();
     leg.scan_estimate = pose_.estimate();
     leg.located = leg.scan_estimate;
@@ -494,12 +493,15 @@ class MissionRun {
     }
   }
 
+  /// Whether legs drive as far as their scans resolved them (MissionOptions::max_resolved_drive_m).
+  bool resolvedDrives() const { return o_.max_resolved_drive_m > o_.min_drive_m; }
+
   /// How far the leg drives before re-scanning: as far as the scan resolved its route, within
   /// [min_drive_m, max_resolved_drive_m] (resolved_drive.h), else max_drive_m. The route starts
   /// after backing up and the straight drive to a snapped start (see drive).
   double driveLimit(const Leg& leg, const Pose& est, planning::PlanningContext& context) const {
     const std::vector<Point>& route = leg.choice.plan.spline;
-    if (o_.max_resolved_drive_m <= o_.min_drive_m || route.empty()) return o_.max_drive_m;
+    if (!resolvedDrives() || route.empty()) return o_.max_drive_m;
     const Point from = (est * Eigen::Translation3d(-leg.back_up_m, 0, 0)).translation();
     const double approach = xyDistance(from, route.front()) > kSnappedStartM ? xyDistance(from, route.front()) : 0;
     const Point sensor = maps_.map(leg.map_id).pose.translation();
@@ -557,7 +559,7 @@ class MissionRun {
       }
       const double driven = pose_.distance() - distance_at_start;
       const double limit = leg.drive_limit_m;
-      if (limit > 0 && driven >= limit && path_length - driven > 1.0) {
+      if (limit > 0 && driven >= limit && path_length - driven > kDriveOnWithinM) {
         leg.status = LegOutcome::rescan;
         leg.outcome = "re-scan after " + std::to_string(static_cast<int>(limit)) + " m";
         return false;

@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <map>
 
 namespace itmnav::navigation {
 namespace {
@@ -17,16 +16,17 @@ constexpr double kTurnMarginM = 0.05;
 double scanElevationStep(const PolarScan& scan) {
   if (!scan.organized()) return std::numeric_limits<double>::quiet_NaN();
   // Each row's elevation (the mean of its returns: a row is one beam, or one tilt of the SICK).
-  std::map<int, std::pair<double, int>> rows;
+  std::vector<double> sum(static_cast<std::size_t>(scan.rows), 0.0);
+  std::vector<int> count(static_cast<std::size_t>(scan.rows), 0);
   for (const PolarSample& s : scan.samples) {
-    auto& [sum, n] = rows[s.row];
-    sum += s.elevation;
-    ++n;
+    if (s.row < 0 || s.row >= scan.rows) continue;
+    sum[static_cast<std::size_t>(s.row)] += s.elevation;
+    ++count[static_cast<std::size_t>(s.row)];
   }
   std::vector<double> steps;
-  for (auto it = rows.begin(), next = std::next(it); it != rows.end() && next != rows.end(); it = next++) {
-    if (next->first != it->first + 1) continue;  // rows with no returns between them
-    steps.push_back(std::abs(next->second.first / next->second.second - it->second.first / it->second.second));
+  for (std::size_t r = 1; r < sum.size(); ++r) {
+    if (count[r - 1] == 0 || count[r] == 0) continue;  // a row with no returns says nothing of the step
+    steps.push_back(std::abs(sum[r] / count[r] - sum[r - 1] / count[r - 1]));
   }
   if (steps.empty()) return std::numeric_limits<double>::quiet_NaN();
   std::nth_element(steps.begin(), steps.begin() + static_cast<std::ptrdiff_t>(steps.size() / 2), steps.end());
@@ -35,7 +35,7 @@ double scanElevationStep(const PolarScan& scan) {
 
 std::optional<double> resolvedDriveLimit(const std::vector<Point>& route, double offset_m, const Point& sensor, double elevation_step,
                                          planning::PlanningContext& context, double min_m, double max_m) {
-  if (!(elevation_step > 0) || context.options.cost != planning::CostKind::footprint) return std::nullopt;
+  if (!(elevation_step > 0) || context.options.cost != planning::CostKind::footprint) return std::nullopt;  // no footprintTerms
   if (route.empty() || max_m <= min_m) return min_m;
   const planning::RoverModel& rover = context.options.rover;
   const double tan_step = std::tan(elevation_step);
@@ -47,7 +47,7 @@ std::optional<double> resolvedDriveLimit(const std::vector<Point>& route, double
     const int cell = context.locator.locate(route[k].x(), route[k].y(), route[k].z());
     bool resolved = cell >= 0;
     if (resolved) {
-      const double roughness = context.cost->edgeTerms(cell, cell).roughness_m;
+      const double roughness = context.cost->footprintTerms(cell)->roughness_m;
       const double range = (context.itm.centroid[static_cast<std::size_t>(cell)] - sensor).norm() + rover.footprint_radius_m;
       resolved = roughness + range * tan_step <= rover.delta_max_m;
     }
@@ -58,8 +58,7 @@ std::optional<double> resolvedDriveLimit(const std::vector<Point>& route, double
       break;
     }
   }
-  // Within a metre of the route's end the leg drives on to it (its way-point).
-  if (limit >= at.back() - 1.0) return limit;
+  if (limit >= at.back() - kDriveOnWithinM) return limit;  // the leg drives on to its way-point
   // The next leg may start with a turn on the spot: stop where the body can turn, clear of the
   // hard edges (walls, shadows) by its half-diagonal (MET seed 5: a rover stopped 0.75 m from
   // a 16 cm rock hit it turning round).

@@ -93,6 +93,7 @@ class FootprintCost : public CostModel {
     return tilt <= std::max(rover_.theta_max_deg, -rover_.theta_min_deg) * kDegree;
   }
   std::size_t footprintsComputed() const override { return computed_; }
+  std::optional<FootprintTerms> footprintTerms(int cell) override { return terms(cell); }
 
  private:
   const FootprintTerms& terms(int cell) {

@@ -30,6 +30,7 @@ class ClearedCost : public CostModel {
   }
   bool cellTraversable(int cell) override { return centroidClearance(cell) >= half_width_ && inner_->cellTraversable(cell); }
   std::size_t footprintsComputed() const override { return inner_->footprintsComputed(); }
+  std::optional<FootprintTerms> footprintTerms(int cell) override { return inner_->footprintTerms(cell); }
 
  private:
   bool cleared(int i, int j) {

@@ -14,6 +14,10 @@
 
 namespace itmnav::navigation {
 
+/// A leg this close to the end of its route drives on to it (its way-point) rather than stop
+/// for a scan, whatever its drive limit.
+constexpr double kDriveOnWithinM = 1.0;
+
 /// The median elevation step between adjacent rows of an organized scan (radians); NaN when
 /// the scan is not organized or has fewer than two rows with returns (then the hidden height
 /// is unknown).

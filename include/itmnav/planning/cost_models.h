@@ -8,6 +8,7 @@
 #pragma once
 
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -86,6 +87,9 @@ class CostModel {
   virtual bool cellTraversable(int cell) = 0;
   /// Cells whose footprint terms were computed so far (0 for models without a footprint).
   virtual std::size_t footprintsComputed() const { return 0; }
+  /// Eq. 2 and 9 for the footprint centred on `cell` (cached as edgeCost's); nullopt for
+  /// models without a footprint.
+  virtual std::optional<FootprintTerms> footprintTerms(int /*cell*/) { return std::nullopt; }
 };
 
 std::unique_ptr<CostModel> makeCostModel(CostKind kind, const terrain::Itm& itm, const RoverModel& rover,
