@@ -131,6 +131,26 @@ TEST(TextParsing, PlainDecimalsParseToTheSameDoubleAsFromChars) {
     EXPECT_THROW(io::parseDouble(bad, here, "x"), ParseError) << bad;
 }
 
+
+// Fields into a reused vector: trimmed only of spaces and tabs at their ends, empty fields kept,
+// lines with more fields than the vector has room for, and a shorter line after a longer one.
+TEST(TextParsing, SplitFieldsKeepsEveryFieldTrimmedWhateverTheLineBefore) {
+  std::vector<std::string_view> fields;
+  io::splitFields("", ',', fields);
+  EXPECT_EQ(fields, (std::vector<std::string_view>{""}));
+  io::splitFields(" a ,\tb\t, c d ,", ',', fields);
+  EXPECT_EQ(fields, (std::vector<std::string_view>{"a", "b", "c d", ""}));
+  std::string wide;
+  for (int i = 0; i < 40; ++i) wide += (i ? "," : "") + std::to_string(i);
+  io::splitFields(wide, ',', fields);
+  ASSERT_EQ(fields.size(), 40u);
+  for (int i = 0; i < 40; ++i) EXPECT_EQ(fields[static_cast<std::size_t>(i)], std::to_string(i));
+  io::splitFields(",,", ',', fields);
+  EXPECT_EQ(fields, (std::vector<std::string_view>{"", "", ""}));
+  io::splitFields("x;  ; y", ';', fields);
+  EXPECT_EQ(fields, (std::vector<std::string_view>{"x", "", "y"}));
+  EXPECT_EQ(io::splitFields(" 1 , 2 ", ','), (std::vector<std::string_view>{"1", "2"}));
+}
 TEST(ScanIo, DetectsFormatFromContentNotName) {
   TempDir dir;
   io::writeScanBinary(dir.file("looks.csv"), sampleScan(true));

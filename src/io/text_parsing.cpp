@@ -4,7 +4,6 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
-#include <optional>
 #include <sstream>
 #include <type_traits>
 
@@ -95,17 +94,25 @@ bool LineReader::next(std::string_view& line) {
 }
 
 void splitFields(std::string_view line, char sep, std::vector<std::string_view>& out) {
-  out.clear();
+  // Fields are written into the vector's own storage, grown only when a line has more fields
+  // than any before it (a push_back per field, with its capacity check and the trim of every
+  // field, was most of a CSV scan's read time). Trimmed only where a field starts or ends with
+  // a space or tab.
+  std::size_t n = 0;
+  if (out.size() < 16) out.resize(16);
+  const auto blank = [](char c) { return c == ' ' || c == '\t'; };
   const char* start = line.data();
   const char* const end = start + line.size();
-  const auto field = [&](const char* at) {
-    out.push_back(trim(std::string_view(start, static_cast<std::size_t>(at - start))));
-    start = at + 1;
-  };
-  const char* p = start;
-  for (; p != end; ++p)
-    if (*p == sep) field(p);
-  out.push_back(trim(std::string_view(start, static_cast<std::size_t>(end - start))));
+  for (const char* p = start;; ++p) {
+    if (p != end && *p != sep) continue;
+    std::string_view field(start, static_cast<std::size_t>(p - start));
+    if (!field.empty() && (blank(field.front()) || blank(field.back()))) field = trim(field);
+    if (n == out.size()) out.resize(2 * n);
+    out[n++] = field;
+    if (p == end) break;
+    start = p + 1;
+  }
+  out.resize(n);
 }
 
 std::vector<std::string_view> splitFields(std::string_view line, char sep) {
@@ -159,31 +166,32 @@ bool parsePlainDecimal(std::string_view token, double& value) {
   return true;
 }
 
-/// The number in `token`, or nullopt with `expected` set to what it should have been.
+/// The number in `token` into `value`, or false with `expected` set to what it should have been.
+/// (A bool, not a std::optional: the optional's flag, stored as a byte and read back as a word
+/// on return, stalled the store forwarding and was most of a CSV scan's parse time.)
 template <class T>
-std::optional<T> parseNumber(std::string_view& token, const char*& expected) {
+bool parseNumber(std::string_view& token, T& value, const char*& expected) {
   token = trim(token);
   if constexpr (std::is_floating_point_v<T>) {
     if (!token.empty() && token.front() == '+') token.remove_prefix(1);
+    if (parsePlainDecimal(token, value)) return true;
   }
-  T value = 0;
-  if constexpr (std::is_floating_point_v<T>) {
-    if (parsePlainDecimal(token, value)) return value;
-  }
+  value = 0;
   const auto [ptr, ec] = std::from_chars(token.data(), token.data() + token.size(), value);
   expected = std::is_floating_point_v<T> ? "a number" : "an integer";
-  if (token.empty() || ec != std::errc() || ptr != token.data() + token.size()) return std::nullopt;
+  if (token.empty() || ec != std::errc() || ptr != token.data() + token.size()) return false;
   if constexpr (std::is_floating_point_v<T>) {
     expected = "a finite number";
-    if (!std::isfinite(value)) return std::nullopt;
+    if (!std::isfinite(value)) return false;
   }
-  return value;
+  return true;
 }
 
 template <class T, class Where>
 T parseOrThrow(std::string_view token, const Where& where, std::string_view field) {
   const char* expected = nullptr;
-  if (const auto v = parseNumber<T>(token, expected)) return *v;
+  T value;
+  if (parseNumber<T>(token, value, expected)) return value;
   if constexpr (std::is_same_v<Where, LineReader>) {
     throw ParseError(where.location(), std::string(field), expected, std::string(token));
   } else {
