@@ -11,7 +11,6 @@
 #include <limits>
 #include <map>
 #include <memory>
-#include <functional>
 
 #include "itmnav/core/errors.h"
 #include "itmnav/spatial/mesh_distance.h"
@@ -35,6 +34,41 @@ std::unique_ptr<KdTree> buildTree(const CloudAdaptor& cloud) {
   return tree;
 }
 
+}  // namespace
+
+/// A kd-tree over its own copy of the points (so that it stays valid however the cloud it came
+/// with is moved or copied): built once by withNormals, searched again by pointToPlaneIcp.
+struct detail::CloudIndex {
+  explicit CloudIndex(std::vector<Point> pts) : points(std::move(pts)), tree(buildTree(adaptor)) {}
+  CloudIndex(const CloudIndex&) = delete;
+  CloudIndex& operator=(const CloudIndex&) = delete;
+  const std::vector<Point> points;
+  const CloudAdaptor adaptor{points};
+  const std::unique_ptr<KdTree> tree;
+};
+
+namespace {
+
+/// The nearest point strictly within a squared distance (nanoflann's result-set interface): the
+/// search prunes every branch beyond that distance from the start, where an unbounded 1-NN
+/// search first descends to the query's leaf and only then knows how far to look.
+struct NearestWithin {
+  explicit NearestWithin(double max_d2) : worst(max_d2) {}
+  double worst;
+  unsigned index = 0;
+  bool found = false;
+  bool addPoint(double d2, unsigned i) {
+    if (d2 < worst) {
+      worst = d2;
+      index = i;
+      found = true;
+    }
+    return true;  // go on searching
+  }
+  double worstDist() const { return worst; }
+  bool full() const { return found; }
+};
+
 /// A neighbourhood is a plane when its least spread is below this share of the next.
 constexpr double kMaxPlaneSpread = 0.1;
 
@@ -50,6 +84,7 @@ struct Match {
   double residual = 0, distance = 0;
   Tangent6 jacobian = Tangent6::Zero();
   Point at = Point::Zero();  ///< the source point, in the target frame
+  int target_index = -1;     ///< the target point matched (point clouds), a hint for the next search
 };
 
 }  // namespace
@@ -59,8 +94,9 @@ OrientedCloud withNormals(std::vector<Point> points, const Point& viewpoint, int
   out.points = std::move(points);
   out.normals.assign(out.points.size(), Vector::Zero());
   if (out.points.size() < 3) return out;
-  const CloudAdaptor cloud{out.points};
-  const auto tree = buildTree(cloud);
+  auto index = std::make_shared<const detail::CloudIndex>(out.points);
+  const KdTree* tree = index->tree.get();
+  out.index = index;
   const std::size_t k = std::min<std::size_t>(static_cast<std::size_t>(std::max(3, neighbours)), out.points.size());
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, out.points.size(), 1024), [&](const tbb::blocked_range<std::size_t>& range) {
     std::vector<unsigned> index(k);
@@ -132,9 +168,14 @@ struct Correspondence {
   Point point;
   Vector normal;
   double distance;
+  /// In: the target point the source point was matched to in the previous iteration (-1: none);
+  /// out: the one it is matched to now (-1 where the target is not a point cloud).
+  int index = -1;
 };
-using Correspond = std::function<bool(const Point& p, double gate, Correspondence& out)>;
-
+/// `correspond(p, gate, c)`: the target's answer for the source point p (in the target frame),
+/// false when none within the gate. A template parameter, called for every source point in every
+/// iteration: inlined, not through a std::function.
+template <class Correspond>
 IcpResult runIcp(const std::vector<Point>& source, const Correspond& correspond, const Pose& initial, const IcpOptions& o);
 
 }  // namespace
@@ -147,16 +188,27 @@ IcpResult pointToPlaneIcp(const std::vector<Point>& source, const OrientedCloud&
     r.degenerate = true;
     return r;
   }
-  const CloudAdaptor cloud{target.points};
-  const auto tree = buildTree(cloud);
+  // The tree withNormals built, while the points are still the ones it was built over.
+  std::shared_ptr<const detail::CloudIndex> index = target.index;
+  if (!index || index->points != target.points) index = std::make_shared<const detail::CloudIndex>(target.points);
+  const KdTree* tree = index->tree.get();
   return runIcp(
       source,
       [&](const Point& p, double gate, Correspondence& c) {
-        unsigned j = 0;
-        double d2 = 0;
-        if (tree->knnSearch(p.data(), 1, &j, &d2) != 1 || d2 > gate * gate) return false;
+        // Within the gate; and the last iteration's match bounds the search further: the nearest
+        // point is no farther than that one (the source point moved little), so all but a few
+        // leaves are pruned, and the answer is the same nearest point. Widened by a margin above
+        // the rounding of the tree's own distance bounds (squared coordinates of 1e4 m^2 round
+        // at 1e-12): at convergence a point can sit a few nanometres from its match, on a
+        // splitting plane, and a bound of exactly its distance pruned it away.
+        double bound = gate * gate;
+        if (c.index >= 0) bound = std::min(bound, (target.points[static_cast<std::size_t>(c.index)] - p).squaredNorm());
+        NearestWithin nearest(bound * (1 + 1e-9) + 1e-10);
+        tree->findNeighbors(nearest, p.data(), nanoflann::SearchParams());
+        if (!nearest.found || nearest.worst > gate * gate) return false;
+        const unsigned j = nearest.index;
         if (target.normals[j].squaredNorm() < 0.5) return false;
-        c = {target.points[j], target.normals[j], std::sqrt(d2)};
+        c = {target.points[j], target.normals[j], std::sqrt(nearest.worst), static_cast<int>(j)};
         return true;
       },
       initial, o);
@@ -195,6 +247,7 @@ IcpResult pointToTriangleIcp(const std::vector<Point>& source, const TriangleMes
 
 namespace {
 
+template <class Correspond>
 IcpResult runIcp(const std::vector<Point>& source, const Correspond& correspond, const Pose& initial, const IcpOptions& o) {
   if (!(o.max_distance_m > 0) || !(o.min_gate_m > 0) || o.max_iterations < 1) throw InvalidArgument("icp: bad options");
   IcpResult r;
@@ -220,7 +273,10 @@ IcpResult runIcp(const std::vector<Point>& source, const Correspond& correspond,
         m.valid = false;
         const Point p = t * source[i];
         Correspondence c;
+        c.index = m.target_index;
+        m.target_index = -1;
         if (!correspond(p, gate, c)) continue;
+        m.target_index = c.index;
         m.valid = true;
         m.distance = c.distance;
         m.residual = c.normal.dot(p - c.point);

@@ -6,6 +6,7 @@
 // free, never silently accepted).
 #pragma once
 
+#include <memory>
 #include <tuple>
 #include <vector>
 
@@ -14,10 +15,18 @@
 
 namespace itmnav::registration {
 
+namespace detail {
+struct CloudIndex;  // icp.cpp: a kd-tree over its own copy of a cloud's points
+}
+
 /// A target: points with unit normals (zero normals are skipped).
 struct OrientedCloud {
   std::vector<Point> points;
   std::vector<Vector> normals;
+  /// The kd-tree withNormals built over `points` (with its own copy of them): pointToPlaneIcp
+  /// searches it while `points` still equal that copy, and builds its own otherwise (points
+  /// changed, or a cloud assembled by hand). Nothing a caller needs to set.
+  std::shared_ptr<const detail::CloudIndex> index = nullptr;
 };
 
 /// Normals from the `neighbours` nearest points (PCA: the direction of least spread), oriented
