@@ -53,6 +53,26 @@ TEST(Icp, RecoversAKnownMotionOnRollingGroundAndIsDeterministic) {
   EXPECT_TRUE((again.covariance.array() == r.covariance.array()).all());
 }
 
+// withNormals keeps its kd-tree with the cloud for the ICP: the answer is the same as without it,
+// and a cloud whose points were changed afterwards is searched as it is, never as the tree was.
+TEST(Icp, TheTreeKeptWithACloudGivesTheSameAnswerAndIsNotUsedOncePointsChange) {
+  const auto ground = surface([](double x, double y) { return 0.4 * std::sin(x) + 0.3 * std::cos(1.3 * y) + 0.05 * x * y; }, 5000);
+  const OrientedCloud target = withNormals(ground, Point(0, 0, 5));
+  ASSERT_NE(target.index, nullptr);
+  const Pose truth = makePose(Point(0.3, -0.2, 0.05), 4 * kDegree, 1 * kDegree);
+  const std::vector<Point> source = moved(ground, truth.inverse());
+  const OrientedCloud bare{target.points, target.normals, nullptr};
+  const IcpResult with_tree = pointToPlaneIcp(source, target), without = pointToPlaneIcp(source, bare);
+  EXPECT_TRUE((with_tree.transform.matrix().array() == without.transform.matrix().array()).all());
+  EXPECT_EQ(with_tree.correspondences, without.correspondences);
+  OrientedCloud lifted = target;  // the same tree, points moved up 0.2 m in place
+  for (Point& p : lifted.points) p.z() += 0.2;
+  const OrientedCloud lifted_bare{lifted.points, lifted.normals, nullptr};
+  const IcpResult a = pointToPlaneIcp(source, lifted), b = pointToPlaneIcp(source, lifted_bare);
+  EXPECT_TRUE((a.transform.matrix().array() == b.transform.matrix().array()).all());
+  EXPECT_NEAR(a.transform.translation().z() - with_tree.transform.translation().z(), 0.2, 1e-6);
+}
+
 TEST(Icp, PointToTriangleMatchesACoarseItmExactlyWhereItsVertexNormalsCannot) {
   // A coarse ITM of rolling ground (1 m cells, 200 triangles), and a dense cloud lying on its
   // triangles, seen from elsewhere: point to triangle finds the motion to round-off; the
