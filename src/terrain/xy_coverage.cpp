@@ -40,9 +40,10 @@ double orient(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const Eigen::V
   return (b.x() - a.x()) * (c.y() - a.y()) - (b.y() - a.y()) * (c.x() - a.x());
 }
 
-/// The part of `in` on the left of a -> b (keep_left) or on its right.
-ConvexPiece clip(const ConvexPiece& in, const Eigen::Vector2d& a, const Eigen::Vector2d& b, bool keep_left) {
-  ConvexPiece out;
+/// The part of `in` on the left of a line (keep_left) or on its right, into `out`; `d` holds
+/// each corner's orient() against the line.
+void clipInto(const ConvexPiece& in, const double* d, bool keep_left, ConvexPiece& out) {
+  out.n = 0;
   const double s = keep_left ? 1.0 : -1.0;
   auto put = [&](const Eigen::Vector2d& x) {
     if (out.n < 0) return;
@@ -50,12 +51,12 @@ ConvexPiece clip(const ConvexPiece& in, const Eigen::Vector2d& a, const Eigen::V
     else out.v[out.n++] = x;
   };
   for (int i = 0; i < in.n; ++i) {
-    const Eigen::Vector2d &p = in.v[i], &q = in.v[(i + 1) % in.n];
-    const double dp = s * orient(a, b, p), dq = s * orient(a, b, q);
+    const int j = (i + 1) % in.n;
+    const Eigen::Vector2d &p = in.v[i], &q = in.v[j];
+    const double dp = s * d[i], dq = s * d[j];
     if (dp >= 0) put(p);
     if ((dp > 0 && dq < 0) || (dp < 0 && dq > 0)) put(p + (q - p) * (dp / (dp - dq)));
   }
-  return out;
 }
 
 /// Pieces smaller than this (square metres) are rounding, not ground.
@@ -64,14 +65,41 @@ constexpr double kNegligibleArea = 1e-12;
 /// `piece` less triangle t (counter-clockwise), as up to three convex pieces appended to `out`:
 /// outside edge 0; inside edge 0 and outside edge 1; inside edges 0, 1 and outside edge 2.
 /// False when a piece had more corners than it can hold.
+/// A piece wholly inside an edge's line is clipped by it into itself and nothing (its outside
+/// part is at most corners on the line: no area), one wholly outside into itself and nothing
+/// more (what remains inside is on the line, and so is all that later edges cut from it): both
+/// are taken as they are, without clipping, the same pieces as the clipping gives. Pieces are
+/// clipped in place (copying a piece of 32 corners twice for each edge was most of the merge's
+/// coverage test).
 bool subtract(const ConvexPiece& piece, const std::array<Eigen::Vector2d, 3>& t, std::vector<ConvexPiece>& out) {
-  ConvexPiece inside = piece;
-  for (int k = 0; k < 3 && inside.n >= 3; ++k) {
-    const ConvexPiece outside = clip(inside, t[k], t[(k + 1) % 3], false);
-    if (outside.n < 0) return false;
-    if (outside.n >= 3 && outside.area() > kNegligibleArea) out.push_back(outside);
-    inside = clip(inside, t[k], t[(k + 1) % 3], true);
-    if (inside.n < 0) return false;
+  thread_local ConvexPiece scratch[2];
+  const ConvexPiece* inside = &piece;
+  int next = 0;
+  double d[ConvexPiece::kCapacity];
+  for (int k = 0; k < 3 && inside->n >= 3; ++k) {
+    bool all_in = true, all_out = true;
+    for (int i = 0; i < inside->n; ++i) {
+      d[i] = orient(t[k], t[(k + 1) % 3], inside->v[i]);
+      all_in = all_in && d[i] >= 0;
+      all_out = all_out && d[i] <= 0;
+    }
+    if (all_in) continue;
+    if (all_out) {
+      if (inside->area() > kNegligibleArea) out.push_back(*inside);
+      return true;
+    }
+    ConvexPiece& outside = out.emplace_back();
+    clipInto(*inside, d, false, outside);
+    if (outside.n < 0) {
+      out.pop_back();
+      return false;
+    }
+    if (!(outside.n >= 3 && outside.area() > kNegligibleArea)) out.pop_back();
+    ConvexPiece& kept = scratch[next];
+    next ^= 1;
+    clipInto(*inside, d, true, kept);
+    if (kept.n < 0) return false;
+    inside = &kept;
   }
   return true;
 }
@@ -152,12 +180,17 @@ void XyCoverage::trianglesNear(const Point& min, const Point& max, std::vector<i
     if (level->ids.empty()) continue;
     const std::size_t from = out.size();
     const XyGrid& g = level->bins.grid();
+    int bins = 0;
     g.forRange(min.x(), min.y(), max.x(), max.y(), [&](int i, int j) {
       const int bin = g.index(i, j);
+      ++bins;
       for (const int* k = level->bins.begin(bin); k != level->bins.end(bin); ++k) out.push_back(level->ids[static_cast<std::size_t>(*k)]);
     });
-    std::sort(out.begin() + static_cast<long>(from), out.end());
-    out.erase(std::unique(out.begin() + static_cast<long>(from), out.end()), out.end());
+    // One bin's triangles are already in order, each once; several bins share triangles.
+    if (bins > 1) {
+      std::sort(out.begin() + static_cast<long>(from), out.end());
+      out.erase(std::unique(out.begin() + static_cast<long>(from), out.end()), out.end());
+    }
   }
 }
 
@@ -181,12 +214,17 @@ double uncoveredArea(const std::vector<const XyCoverage*>& coverages, const Poin
       if (xt.max_x <= box.min.x() || xt.min_x >= box.max.x() || xt.max_y <= box.min.y() || xt.min_y >= box.max.y()) continue;
       const std::array<Eigen::Vector2d, 3>& t = xt.corner;
       const double tx0 = xt.min_x, tx1 = xt.max_x, ty0 = xt.min_y, ty1 = xt.max_y;
-      next.clear();
-      for (const ConvexPiece& p : pieces) {
+      auto apart = [&](const ConvexPiece& p) {
         double px0 = p.v[0].x(), px1 = px0, py0 = p.v[0].y(), py1 = py0;
         for (int k = 1; k < p.n; ++k)
           px0 = std::min(px0, p.v[k].x()), px1 = std::max(px1, p.v[k].x()), py0 = std::min(py0, p.v[k].y()), py1 = std::max(py1, p.v[k].y());
-        if (px1 <= tx0 || px0 >= tx1 || py1 <= ty0 || py0 >= ty1) next.push_back(p);
+        return px1 <= tx0 || px0 >= tx1 || py1 <= ty0 || py0 >= ty1;
+      };
+      // A triangle whose box meets no piece's leaves them all as they are: not copied.
+      if (std::all_of(pieces.begin(), pieces.end(), apart)) continue;
+      next.clear();
+      for (const ConvexPiece& p : pieces) {
+        if (apart(p)) next.push_back(p);
         else if (!subtract(p, t, next)) return whole;  // cannot tell: count it all as uncovered
       }
       pieces.swap(next);
