@@ -69,8 +69,7 @@ constexpr double kNegligibleArea = 1e-12;
 /// part is at most corners on the line: no area), one wholly outside into itself and nothing
 /// more (what remains inside is on the line, and so is all that later edges cut from it): both
 /// are taken as they are, without clipping, the same pieces as the clipping gives. Pieces are
-/// clipped in place (copying a piece of 32 corners twice for each edge was most of the merge's
-/// coverage test).
+/// clipped in place, not returned (a piece of 32 corners copied twice for each edge).
 bool subtract(const ConvexPiece& piece, const std::array<Eigen::Vector2d, 3>& t, std::vector<ConvexPiece>& out) {
   thread_local ConvexPiece scratch[2];
   const ConvexPiece* inside = &piece;
