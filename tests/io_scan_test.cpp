@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstring>
 #include <fstream>
+#include <limits>
 #include <random>
 #include <thread>
 
@@ -131,6 +132,29 @@ TEST(TextParsing, PlainDecimalsParseToTheSameDoubleAsFromChars) {
     EXPECT_THROW(io::parseDouble(bad, here, "x"), ParseError) << bad;
 }
 
+
+// The same for integers: the readers' fast path gives what std::from_chars gives, and leaves
+// the rest (signs, overflow, junk) to it.
+TEST(TextParsing, PlainIntegersParseAsFromCharsDoes) {
+  std::mt19937_64 rng(11);
+  const FileLocation here{"test.csv", 1, std::nullopt};
+  for (int i = 0; i < 100000; ++i) {
+    std::string token = rng() % 3 == 0 ? "-" : "";
+    const int digits = 1 + static_cast<int>(rng() % 20);  // past 18 and past int64 too
+    for (int d = 0; d < digits; ++d) token += static_cast<char>('0' + rng() % 10);
+    std::int64_t expected = 0;
+    const auto [ptr, ec] = std::from_chars(token.data(), token.data() + token.size(), expected);
+    if (ec == std::errc() && ptr == token.data() + token.size()) {
+      EXPECT_EQ(io::parseInt(token, here, "x"), expected) << token;
+    } else {
+      EXPECT_THROW(io::parseInt(token, here, "x"), ParseError) << token;
+    }
+  }
+  for (const char* bad : {"", "-", "+5", "1.0", "1e3", "--1", "0x10", "1 2", "9223372036854775808"})
+    EXPECT_THROW(io::parseInt(bad, here, "x"), ParseError) << bad;
+  EXPECT_EQ(io::parseInt(" -007 ", here, "x"), -7);
+  EXPECT_EQ(io::parseInt("-9223372036854775808", here, "x"), std::numeric_limits<std::int64_t>::min());
+}
 
 // Fields into a reused vector: trimmed only of spaces and tabs at their ends, empty fields kept,
 // lines with more fields than the vector has room for, and a shorter line after a longer one.

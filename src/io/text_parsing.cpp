@@ -165,6 +165,23 @@ bool parsePlainDecimal(std::string_view token, double& value) {
   return true;
 }
 
+/// A plain integer ("-12": sign, at most 18 digits), exactly as std::from_chars reads it; false
+/// for anything else, which from_chars then parses (or refuses).
+bool parsePlainInteger(std::string_view token, std::int64_t& value) {
+  const char* p = token.data();
+  const char* const end = p + token.size();
+  const bool negative = p != end && *p == '-';
+  if (negative) ++p;
+  if (p == end || end - p > 18) return false;
+  std::int64_t v = 0;
+  for (; p != end; ++p) {
+    if (*p < '0' || *p > '9') return false;
+    v = v * 10 + (*p - '0');
+  }
+  value = negative ? -v : v;
+  return true;
+}
+
 /// The number in `token` into `value`, or false with `expected` set to what it should have been.
 /// (A bool, not a std::optional: the optional's flag, stored as a byte and read back as a word
 /// on return, stalled store forwarding on every number: a fifth of a CSV scan's parse time.)
@@ -174,6 +191,8 @@ bool parseNumber(std::string_view& token, T& value, const char*& expected) {
   if constexpr (std::is_floating_point_v<T>) {
     if (!token.empty() && token.front() == '+') token.remove_prefix(1);
     if (parsePlainDecimal(token, value)) return true;
+  } else if constexpr (std::is_same_v<T, std::int64_t>) {
+    if (parsePlainInteger(token, value)) return true;
   }
   value = 0;
   const auto [ptr, ec] = std::from_chars(token.data(), token.data() + token.size(), value);
