@@ -219,12 +219,14 @@ double uncoveredArea(const std::vector<const XyCoverage*>& coverages, const Poin
           px0 = std::min(px0, p.v[k].x()), px1 = std::max(px1, p.v[k].x()), py0 = std::min(py0, p.v[k].y()), py1 = std::max(py1, p.v[k].y());
         return px1 <= tx0 || px0 >= tx1 || py1 <= ty0 || py0 >= ty1;
       };
-      // A triangle whose box meets no piece's leaves them all as they are: not copied.
-      if (std::all_of(pieces.begin(), pieces.end(), apart)) continue;
-      next.clear();
-      for (const ConvexPiece& p : pieces) {
-        if (apart(p)) next.push_back(p);
-        else if (!subtract(p, t, next)) return whole;  // cannot tell: count it all as uncovered
+      // A triangle whose box meets no piece's leaves them all as they are: not copied. The
+      // pieces before the first it meets are kept as they are, each box looked at once.
+      const auto first = std::find_if_not(pieces.begin(), pieces.end(), apart);
+      if (first == pieces.end()) continue;
+      next.assign(pieces.begin(), first);
+      for (auto p = first; p != pieces.end(); ++p) {
+        if (p != first && apart(*p)) next.push_back(*p);
+        else if (!subtract(*p, t, next)) return whole;  // cannot tell: count it all as uncovered
       }
       pieces.swap(next);
       if (pieces.empty()) return 0;
