@@ -66,7 +66,47 @@ TEST(ScanMerge, ACropKeepsTheTrianglesNearThePointAndAnUndecimatedMergeIsTheFilt
   EXPECT_EQ(m.stats.decimation.triangles_in, 0u);
 }
 
+/// Flat ground over [x0, x1] x [y0, y1] on a grid of `step` metres, seen by a sensor at `sensor`
+/// (its frame: the mesh's vertices are relative to it).
+terrain::MergeSource flatGroundSeenFrom(double x0, double y0, double x1, double y1, double step, const Point& sensor) {
+  terrain::MergeSource s;
+  s.pose = Pose::Identity();
+  s.pose.translation() = sensor;
+  const int nx = static_cast<int>(std::lround((x1 - x0) / step)), ny = static_cast<int>(std::lround((y1 - y0) / step));
+  for (int j = 0; j <= ny; ++j)
+    for (int i = 0; i <= nx; ++i) s.mesh.vertices.push_back(Point(x0 + i * step, y0 + j * step, 0) - sensor);
+  for (int j = 0; j < ny; ++j)
+    for (int i = 0; i < nx; ++i) {
+      const int v = j * (nx + 1) + i;
+      s.mesh.triangles.push_back(Triangle(v, v + 1, v + nx + 2));
+      s.mesh.triangles.push_back(Triangle(v, v + nx + 2, v + nx + 1));
+    }
+  return s;
+}
+
 }  // namespace
+
+// Two scans of flat ground, [0,2]^2 seen from (0,0) and [1,3]^2 from (3,3): their outlines cross
+// at (2,1) and (1,2), on the line where the sensors are equally near. The merge covers all the
+// ground either saw (none is lost where the outlines cross) and none that neither
+// saw; the several-coverage shadow measure says the same.
+TEST(ScanMerge, TwoScansOfFlatGroundMergeIntoTheirUnionAndTheShadowNeitherSawIsMeasured) {
+  const terrain::MergeSource a = flatGroundSeenFrom(0, 0, 2, 2, 0.1, Point(0, 0, 0.8));
+  const terrain::MergeSource b = flatGroundSeenFrom(1, 1, 3, 3, 0.1, Point(3, 3, 0.8));
+  terrain::MergeOptions o;
+  o.decimate = false;
+  const terrain::MergeResult m = terrain::mergeScans({a, b}, o);
+  const terrain::XyCoverage ca(transformed(a.mesh, a.pose)), cb(transformed(b.mesh, b.pose));
+  const terrain::XyCoverage merged(terrain::worldFrameMesh(m.filtered));
+  EXPECT_NEAR(terrain::areaOutside(ca, {&merged}, 0.005) + terrain::areaOutside(cb, {&merged}, 0.005), 0, 1e-4);
+  EXPECT_EQ(terrain::areaOutside(merged, {&ca, &cb}, 0.005), 0.0);
+  // Within 4 m of (1.5, 1.5), inside [0,3]^2: ground neither saw is the two unit squares.
+  Bounds world;
+  world.add(Point(0, 0, 0));
+  world.add(Point(3, 3, 0));
+  EXPECT_NEAR(terrain::uncoveredAreaInDisk({&ca, &cb}, Point(1.5, 1.5, 0), 4, 0.005, &world), 2.0, 0.02);
+  EXPECT_NEAR(terrain::uncoveredAreaInDisk(merged, Point(1.5, 1.5, 0), 4, 0.005, &world), 2.0, 0.02);
+}
 
 TEST(XyCoverage, UncoveredAreaIsTheTrianglesAreaOutsideTheUnion) {
   // Two unit squares side by side, [0,1]x[0,1] and [1,2]x[0,1]: the second's triangles wound

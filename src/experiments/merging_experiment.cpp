@@ -71,6 +71,9 @@ nlohmann::json MergingExperiment::runUnit(int i) const {
   world.add(Point(met_.world().width_m, met_.world().depth_m, 0));
   const double before = terrain::uncoveredAreaInDisk(single, sensor, o_.radius_m, o_.sample_step_m, &world);
   const double after = terrain::uncoveredAreaInDisk(merged_cover, sensor, o_.radius_m, o_.sample_step_m, &world);
+  // The floor any merge of the two scans can reach: ground within the radius that neither
+  // scan's filtered mesh covers (both saw it as shadow, or never saw it).
+  const double neither = terrain::uncoveredAreaInDisk({&seen_a, &seen_b}, sensor, o_.radius_m, o_.sample_step_m, &world);
   const double lost = terrain::areaOutside(single, {&merged_cover}, o_.sample_step_m);
   const double unseen = terrain::areaOutside(merged_cover, {&seen_a, &seen_b}, o_.sample_step_m);
   const spatial::BoundCheck check = spatial::measureBound(terrain::worldFrameMesh(m.filtered), merged, 0.05, 4000000);
@@ -78,6 +81,7 @@ nlohmann::json MergingExperiment::runUnit(int i) const {
             {"registration_translation_error_m", e.head<3>().norm()}, {"registration_rotation_error_deg", e.tail<3>().norm() / kDegree},
             {"registration_degenerate", icp.degenerate}, {"registration_fitness", icp.fitness},
             {"shadow_single_m2", before}, {"shadow_merged_m2", after}, {"shadow_reduction", before > 0 ? 1 - after / before : 0.0},
+            {"shadow_seen_by_neither_m2", neither}, {"shadow_reduction_possible", before > 0 ? 1 - neither / before : 0.0},
             {"unseen_surface_m2", unseen}, {"lost_m2", lost}, {"triangles_single", ia.decimated.triangleCount()},
             {"triangles_merged", m.merged.triangleCount()}, {"triangles_dropped_unseen", m.stats.triangles_unseen},
             {"points_kept", {m.stats.sources[0].points_kept, m.stats.sources[1].points_kept}},
@@ -89,7 +93,7 @@ nlohmann::json MergingExperiment::runUnit(int i) const {
 
 nlohmann::json MergingExperiment::merge(const std::vector<nlohmann::json>& units) const {
   std::vector<double> before, after, reduction, unseen, ms, fwd, rev, lost;
-  int scanned = 0, met_goal = 0;
+  int scanned = 0, met_goal = 0, goal_possible = 0;
   for (const auto& u : units) {
     if (!u.value("scanned", false)) continue;
     ++scanned;
@@ -97,6 +101,7 @@ nlohmann::json MergingExperiment::merge(const std::vector<nlohmann::json>& units
     after.push_back(u["shadow_merged_m2"].get<double>());
     reduction.push_back(u["shadow_reduction"].get<double>());
     met_goal += reduction.back() >= kGoalReduction;
+    goal_possible += u.value("shadow_reduction_possible", reduction.back()) >= kGoalReduction;  // (units of older runs lack it)
     unseen.push_back(u["unseen_surface_m2"].get<double>());
     lost.push_back(u["lost_m2"].get<double>());
     ms.push_back(u["merge_time_ms"].get<double>());
@@ -113,6 +118,7 @@ nlohmann::json MergingExperiment::merge(const std::vector<nlohmann::json>& units
           {"shadow_single_m2_median", stats(before).median}, {"shadow_merged_m2_median", stats(after).median},
           {"shadow_reduction_median", stats(reduction).median}, {"shadow_reduction_min", minOf(reduction)},
           {"goal_reduction", kGoalReduction}, {"pairs_meeting_goal", met_goal},
+          {"pairs_goal_possible", goal_possible},
           {"unseen_surface_m2_total", unseen_total}, {"unseen_surface_m2_max", maxOf(unseen)},
           {"lost_m2_median", stats(lost).median}, {"lost_m2_max", maxOf(lost)},
           {"verified_max_error_m_max", maxOf(fwd)}, {"verified_max_error_reverse_m_max", maxOf(rev)},
@@ -130,7 +136,7 @@ std::string formatMergingExperiment(const nlohmann::json& r) {
   std::snprintf(line, sizeof line,
                 "%d sick360 scan pairs %.0f-%.0f m apart on met (seed %llu), the second registered onto the first and merged\n"
                 "  shadow within %.0f m of the first sensor: median %.1f m^2 alone, %.1f m^2 merged; reduction median %.0f %%, least %.0f %%\n"
-                "  pairs at least %.0f %% smaller: %d/%d\n"
+                "  pairs at least %.0f %% smaller: %d/%d (%d/%d where any merge could: elsewhere neither scan saw enough of the shadow)\n"
                 "  merged surface over ground neither scan saw (sampled every %.2f m): %.4f m^2 in all, %.4f m^2 at most in a pair\n"
                 "  ground the first scan's ITM covered that the merged one does not: median %.2f m^2, at most %.2f m^2\n"
                 "  bound %.3f m (%s): measured at most %.4f m (points to ITM), %.4f m (ITM to points)\n"
@@ -140,6 +146,7 @@ std::string formatMergingExperiment(const nlohmann::json& r) {
                 r["shadow_single_m2_median"].get<double>(), r["shadow_merged_m2_median"].get<double>(),
                 100 * r["shadow_reduction_median"].get<double>(), 100 * r["shadow_reduction_min"].get<double>(),
                 100 * r["goal_reduction"].get<double>(), r["pairs_meeting_goal"].get<int>(), r["scanned"].get<int>(),
+                r["pairs_meeting_goal"].get<int>(), r["pairs_goal_possible"].get<int>(),
                 r["sample_step_m"].get<double>(), r["unseen_surface_m2_total"].get<double>(), r["unseen_surface_m2_max"].get<double>(),
                 r["lost_m2_median"].get<double>(), r["lost_m2_max"].get<double>(), r["max_error_bound_m"].get<double>(), r["bound"].get<std::string>().c_str(), r["verified_max_error_m_max"].get<double>(),
                 r["verified_max_error_reverse_m_max"].get<double>(), r["merge_time_ms_median"].get<double>());

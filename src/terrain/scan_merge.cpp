@@ -186,7 +186,6 @@ Delaunay2dResult conformingDelaunay(KeptPoints& kept, double quantum, std::size_
       kept.points.push_back(0.5 * (kept.points[static_cast<std::size_t>(a)] + kept.points[static_cast<std::size_t>(b)]));
       kept.source.push_back(kept.source[static_cast<std::size_t>(a)]);
       kept.vertex.push_back(-1);
-    kept.vertex.push_back(-1);
       ++inserted;
       next.push_back({a, m});
       next.push_back({m, b});

@@ -261,6 +261,11 @@ double sampledArea(const Bounds& box, double step, Count&& count) {
 }  // namespace
 
 double uncoveredAreaInDisk(const XyCoverage& coverage, const Point& centre, double radius, double step, const Bounds* within) {
+  return uncoveredAreaInDisk(std::vector<const XyCoverage*>{&coverage}, centre, radius, step, within);
+}
+
+double uncoveredAreaInDisk(const std::vector<const XyCoverage*>& coverages, const Point& centre, double radius, double step,
+                           const Bounds* within) {
   Bounds box;
   box.add(Point(centre.x() - radius, centre.y() - radius, 0));
   box.add(Point(centre.x() + radius, centre.y() + radius, 0));
@@ -269,7 +274,12 @@ double uncoveredAreaInDisk(const XyCoverage& coverage, const Point& centre, doub
     box.max = box.max.cwiseMin(Point(within->max.x(), within->max.y(), box.max.z()));
     if (box.min.x() >= box.max.x() || box.min.y() >= box.max.y()) return 0;
   }
-  return sampledArea(box, step, [&](const Point& p) { return xyDistance(p, centre) <= radius && !coverage.covers(p); });
+  return sampledArea(box, step, [&](const Point& p) {
+    if (xyDistance(p, centre) > radius) return false;
+    for (const XyCoverage* c : coverages)
+      if (c->covers(p)) return false;
+    return true;
+  });
 }
 
 double areaOutside(const XyCoverage& surface, const std::vector<const XyCoverage*>& seen, double step) {

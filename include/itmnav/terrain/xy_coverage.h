@@ -64,6 +64,10 @@ double uncoveredArea(const std::vector<const XyCoverage*>& coverages, const Poin
 /// (a world's extent: beyond it there is no terrain to see).
 double uncoveredAreaInDisk(const XyCoverage& coverage, const Point& centre, double radius, double step = 0.02,
                            const Bounds* within = nullptr);
+/// The same for ground that none of `coverages` covers: where several scans together left a
+/// shadow (the least shadow any merge of them can have).
+double uncoveredAreaInDisk(const std::vector<const XyCoverage*>& coverages, const Point& centre, double radius,
+                           double step = 0.02, const Bounds* within = nullptr);
 /// The area `surface` covers that none of `seen` does (surface over ground no scan saw).
 double areaOutside(const XyCoverage& surface, const std::vector<const XyCoverage*>& seen, double step = 0.02);
 
