@@ -239,6 +239,11 @@ double uncoveredArea(const std::vector<const XyCoverage*>& coverages, const Poin
 
 namespace {
 
+/// One of `coverages` covers p.
+bool coveredByAny(const std::vector<const XyCoverage*>& coverages, const Point& p) {
+  return std::any_of(coverages.begin(), coverages.end(), [&](const XyCoverage* c) { return c->covers(p); });
+}
+
 /// step^2 times the number of grid samples (x0 + (i + 1/2) step, y0 + (j + 1/2) step) in the
 /// box for which `count(p)` holds, rows in parallel.
 template <class Count>
@@ -274,21 +279,11 @@ double uncoveredAreaInDisk(const std::vector<const XyCoverage*>& coverages, cons
     box.max = box.max.cwiseMin(Point(within->max.x(), within->max.y(), box.max.z()));
     if (box.min.x() >= box.max.x() || box.min.y() >= box.max.y()) return 0;
   }
-  return sampledArea(box, step, [&](const Point& p) {
-    if (xyDistance(p, centre) > radius) return false;
-    for (const XyCoverage* c : coverages)
-      if (c->covers(p)) return false;
-    return true;
-  });
+  return sampledArea(box, step, [&](const Point& p) { return xyDistance(p, centre) <= radius && !coveredByAny(coverages, p); });
 }
 
 double areaOutside(const XyCoverage& surface, const std::vector<const XyCoverage*>& seen, double step) {
-  return sampledArea(surface.bounds(), step, [&](const Point& p) {
-    if (!surface.covers(p)) return false;
-    for (const XyCoverage* s : seen)
-      if (s->covers(p)) return false;
-    return true;
-  });
+  return sampledArea(surface.bounds(), step, [&](const Point& p) { return surface.covers(p) && !coveredByAny(seen, p); });
 }
 
 }  // namespace itmnav::terrain
