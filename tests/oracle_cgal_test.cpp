@@ -4,6 +4,8 @@
 // decimation bound itself, against CGAL's exact kernel and its AABB tree.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <filesystem>
 #include <random>
@@ -11,6 +13,7 @@
 #include <vector>
 
 #include "itmnav/core/distance.h"
+#include "itmnav/terrain/delaunay_2d.h"
 #include "itmnav/terrain/artifact_filters.h"
 #include "itmnav/terrain/decimation.h"
 #include "itmnav/io/scan_io.h"
@@ -24,6 +27,9 @@
 #include <CGAL/AABB_traits.h>
 #include <CGAL/AABB_tree.h>
 #include <CGAL/AABB_triangle_primitive.h>
+#include <CGAL/Delaunay_triangulation_2.h>
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Triangulation_vertex_base_with_info_2.h>
 #include <CGAL/Exact_predicates_exact_constructions_kernel.h>
 #include <CGAL/Simple_cartesian.h>
 #endif
@@ -60,6 +66,50 @@ TEST(OracleCgal, PointTriangleDistanceMatchesTheExactKernel) {
     ASSERT_NEAR(mine, exact, 1e-9 * (1 + exact)) << "draw " << i;
   }
   EXPECT_EQ(slivers, 5000);
+#endif
+}
+
+TEST(OracleCgal, DelaunayMatchesCgalAcrossTheWholeLattice) {
+#ifndef ITMNAV_HAVE_CGAL
+  GTEST_SKIP() << "CGAL not found at configure time (scripts/install-deps.sh installs it)";
+#else
+  // Points in general position (no four co-circular: the triangulation is unique) on integer
+  // lattice nodes spanning the whole 2^29 that delaunay2d accepts: the sweep's squared
+  // distances then reach 2^59 (64-bit keys) and the in-circle products 2^118. Two rows (y 0 and 1)
+  // make a nearly collinear seed whose circumcentre lies far outside the span (128-bit
+  // keys).
+  using K = CGAL::Exact_predicates_inexact_constructions_kernel;
+  using Vb = CGAL::Triangulation_vertex_base_with_info_2<int, K>;
+  using Dt = CGAL::Delaunay_triangulation_2<K, CGAL::Triangulation_data_structure_2<Vb>>;
+  const double span = double(1 << 29);
+  std::mt19937_64 rng(29);
+  for (const auto& [height, count] : {std::pair{span, 3000}, std::pair{1.0, 300}}) {
+    SCOPED_TRACE("height " + std::to_string(height));
+    std::uniform_int_distribution<long long> x(0, (1ll << 29)), y(0, static_cast<long long>(height));
+    std::vector<Eigen::Vector2d> pts;
+    std::vector<std::pair<K::Point_2, int>> cgal_pts;
+    for (int i = 0; i < count; ++i) {
+      pts.emplace_back(double(x(rng)), double(y(rng)));
+      cgal_pts.emplace_back(K::Point_2(pts.back().x(), pts.back().y()), i);
+    }
+    pts.emplace_back(0, 0), pts.emplace_back(span, 0);  // the span in x is the whole lattice
+    cgal_pts.emplace_back(K::Point_2(0, 0), count), cgal_pts.emplace_back(K::Point_2(span, 0), count + 1);
+    const terrain::Delaunay2dResult ours = terrain::delaunay2d(pts, 1.0);
+    ASSERT_TRUE(std::all_of(ours.duplicate_of.begin(), ours.duplicate_of.end(), [](int d) { return d < 0; }));
+    Dt dt(cgal_pts.begin(), cgal_pts.end());
+    auto sorted = [](std::array<int, 3> t) {
+      std::sort(t.begin(), t.end());
+      return t;
+    };
+    std::vector<std::array<int, 3>> mine, theirs;
+    for (const auto& t : ours.triangles) mine.push_back(sorted({t[0], t[1], t[2]}));
+    for (auto f = dt.finite_faces_begin(); f != dt.finite_faces_end(); ++f)
+      theirs.push_back(sorted({f->vertex(0)->info(), f->vertex(1)->info(), f->vertex(2)->info()}));
+    std::sort(mine.begin(), mine.end());
+    std::sort(theirs.begin(), theirs.end());
+    EXPECT_EQ(mine.size(), theirs.size());
+    EXPECT_TRUE(mine == theirs);
+  }
 #endif
 }
 

@@ -1,10 +1,14 @@
 #include "itmnav/terrain/delaunay_2d.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
+#include <cstdlib>
 #include <limits>
 #include <numeric>
+#include <type_traits>
+#include <utility>
 
 #include "half_edge.h"
 #include "itmnav/core/errors.h"
@@ -15,48 +19,64 @@ namespace {
 using i64 = std::int64_t;
 __extension__ typedef __int128 i128;  // GCC/Clang extension, exact in-circle tests
 
+/// A lattice node: coordinates below 2^29 (delaunay2d checks), so 32 bits hold them and the
+/// points' array, read at every predicate, is half the size it would be in 64 bits.
 struct P {
-  i64 x, y;
+  std::int32_t x, y;
 };
 
-/// > 0 when a, b, c turn counter-clockwise.
-i64 orient(const P& a, const P& b, const P& c) { return (b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x); }
+/// > 0 when a, b, c turn counter-clockwise (exact: differences below 2^30, products below 2^61).
+i64 orient(const P& a, const P& b, const P& c) {
+  return (i64(b.x) - a.x) * (i64(c.y) - a.y) - (i64(b.y) - a.y) * (i64(c.x) - a.x);
+}
 
 /// True when d lies inside the circle through the counter-clockwise triangle a, b, c. Exact ties
 /// (co-circular points) are broken by simulation of simplicity: each point's lift x^2 + y^2 is
 /// raised by an infinitesimal that is larger for a smaller rank, so the lowest-ranked point with
 /// a non-zero coefficient decides. Only the lift is perturbed, so collinear points stay
 /// collinear (no slivers on straight boundaries) and a point and its translate with the same
-/// rank are treated alike.
-bool inCircle(const P& a, const P& b, const P& c, const P& d, int ra, int rb, int rc, int rd) {
-  const i64 adx = a.x - d.x, ady = a.y - d.y, bdx = b.x - d.x, bdy = b.y - d.y, cdx = c.x - d.x, cdy = c.y - d.y;
-  {
-    // Floating-point filter (Shewchuk's static bound for the in-circle determinant; the
-    // differences are exact integers below 2^30): a clear sign needs no 128-bit arithmetic.
-    const double fadx = double(adx), fady = double(ady), fbdx = double(bdx), fbdy = double(bdy), fcdx = double(cdx), fcdy = double(cdy);
-    const double bc = fbdx * fcdy - fbdy * fcdx, ca = fcdx * fady - fcdy * fadx, ab = fadx * fbdy - fady * fbdx;
-    const double alift = fadx * fadx + fady * fady, blift = fbdx * fbdx + fbdy * fbdy, clift = fcdx * fcdx + fcdy * fcdy;
-    const double det = alift * bc + blift * ca + clift * ab;
-    const double permanent = (std::abs(fbdx * fcdy) + std::abs(fbdy * fcdx)) * alift + (std::abs(fcdx * fady) + std::abs(fcdy * fadx)) * blift +
-                             (std::abs(fadx * fbdy) + std::abs(fady * fbdx)) * clift;
-    constexpr double kBound = (10.0 + 96.0 * 1.1102230246251565e-16) * 1.1102230246251565e-16;
-    if (det > kBound * permanent) return true;
-    if (-det > kBound * permanent) return false;
-  }
-  const i128 al = i128(adx) * adx + i128(ady) * ady;
-  const i128 bl = i128(bdx) * bdx + i128(bdy) * bdy;
-  const i128 cl = i128(cdx) * cdx + i128(cdy) * cdy;
-  const i128 ka = i128(bdx) * cdy - i128(bdy) * cdx;
-  const i128 kb = -(i128(adx) * cdy - i128(ady) * cdx);
-  const i128 kc = i128(adx) * bdy - i128(ady) * bdx;
-  const i128 det = al * ka + bl * kb + cl * kc;
+/// rank are treated alike; the ranks (`rank`, indexed by the point numbers ia..id) are read only
+/// for such a tie. All in integers, with no floating-point filter: on the lattice every difference is at most
+/// 2^29 in magnitude (delaunay2d checks the span), so the 2 x 2 minors and the lifts fit 64 bits
+/// (below 2^60) and each of the three products 128 (below 2^119): fifteen integer
+/// multiplications, no branch, cheaper than a filter (Shewchuk's bound) with an exact fallback.
+bool inCircle(const P& a, const P& b, const P& c, const P& d, const int* rank, int ia, int ib, int ic, int id) {
+  const i64 adx = i64(a.x) - d.x, ady = i64(a.y) - d.y, bdx = i64(b.x) - d.x, bdy = i64(b.y) - d.y, cdx = i64(c.x) - d.x,
+            cdy = i64(c.y) - d.y;
+  const i64 ka = bdx * cdy - bdy * cdx, kb = cdx * ady - cdy * adx, kc = adx * bdy - ady * bdx;
+  const i64 al = adx * adx + ady * ady, bl = bdx * bdx + bdy * bdy, cl = cdx * cdx + cdy * cdy;
+  const i128 det = i128(al) * ka + i128(bl) * kb + i128(cl) * kc;
   if (det != 0) return det > 0;
   // The lowest-ranked point with a non-zero coefficient decides.
-  const std::pair<int, i128> terms[4] = {{ra, ka}, {rb, kb}, {rc, kc}, {rd, -(ka + kb + kc)}};
+  const std::pair<int, i64> terms[4] = {{rank[ia], ka}, {rank[ib], kb}, {rank[ic], kc}, {rank[id], -(ka + kb + kc)}};
   int best = -1;
   for (int k = 0; k < 4; ++k)
     if (terms[k].second != 0 && (best < 0 || terms[k].first < terms[best].first)) best = k;
   return best >= 0 && terms[best].second > 0;
+}
+
+/// Sorts `items` by `key(item)` (an unsigned integer), ties in their order before (stable):
+/// least significant digit first, 11 bits a pass, one histogram pass for all digits, and a
+/// pass skipped where every item has the same digit. A million points' sweep keys sort several
+/// times faster than std::sort does.
+template <class T, class KeyOf>
+void radixSort(std::vector<T>& items, KeyOf key) {
+  constexpr int kBits = 11, kBuckets = 1 << kBits, kPasses = (64 + kBits - 1) / kBits;
+  std::vector<std::array<std::size_t, kBuckets>> count(kPasses);
+  for (auto& c : count) c.fill(0);
+  for (const T& item : items) {
+    const std::uint64_t k = key(item);
+    for (int pass = 0; pass < kPasses; ++pass) ++count[pass][(k >> (pass * kBits)) & (kBuckets - 1)];
+  }
+  std::vector<T> other(items.size());
+  for (int pass = 0; pass < kPasses; ++pass) {
+    auto& c = count[pass];
+    if (std::find(c.begin(), c.end(), items.size()) != c.end()) continue;  // one digit for all
+    std::size_t sum = 0;
+    for (std::size_t& n : c) sum += std::exchange(n, sum);
+    for (const T& item : items) other[c[(key(item) >> (pass * kBits)) & (kBuckets - 1)]++] = item;
+    items.swap(other);
+  }
 }
 
 using detail::kNone;
@@ -101,10 +121,10 @@ class Triangulator {
   bool seed(const std::vector<int>& ids, std::vector<int>& duplicate_of) {
     i64 minx = std::numeric_limits<i64>::max(), miny = minx, maxx = std::numeric_limits<i64>::min(), maxy = maxx;
     for (int i : ids) {
-      minx = std::min(minx, p_[i].x);
-      maxx = std::max(maxx, p_[i].x);
-      miny = std::min(miny, p_[i].y);
-      maxy = std::max(maxy, p_[i].y);
+      minx = std::min(minx, i64(p_[i].x));
+      maxx = std::max(maxx, i64(p_[i].x));
+      miny = std::min(miny, i64(p_[i].y));
+      maxy = std::max(maxy, i64(p_[i].y));
     }
     const double cx = 0.5 * (double(minx) + double(maxx)), cy = 0.5 * (double(miny) + double(maxy));
     auto d2 = [](double ax, double ay, double bx, double by) { return (ax - bx) * (ax - bx) + (ay - by) * (ay - by); };
@@ -132,44 +152,24 @@ class Triangulator {
     // Exact squared distances from an integer centre: every later point is then outside the
     // hull of the points before it, except possibly points inside the seed's circumcircle.
     centre_ = {static_cast<i64>(std::llround(ccx)), static_cast<i64>(std::llround(ccy))};
-    std::vector<std::pair<i128, int>> keyed;
-    keyed.reserve(ids.size());
-    for (int i : ids) {
-      const i128 dx = p_[i].x - centre_.x, dy = p_[i].y - centre_.y;
-      keyed.emplace_back(dx * dx + dy * dy, i);
-    }
-    std::sort(keyed.begin(), keyed.end());
-    // Duplicates lie at the same distance: within each run of equal distances, points sorted by
-    // position then number, so the first of each position is kept (the lowest-numbered).
-    auto samePlace = [this](int a, int b) { return p_[a].x == p_[b].x && p_[a].y == p_[b].y; };
-    for (std::size_t a = 0; a < keyed.size();) {
-      std::size_t b = a + 1;
-      while (b < keyed.size() && keyed[b].first == keyed[a].first) ++b;
-      if (b - a > 1) {
-        std::sort(keyed.begin() + static_cast<long>(a), keyed.begin() + static_cast<long>(b), [this](const auto& u, const auto& v) {
-          const P &pu = p_[u.second], &pv = p_[v.second];
-          return pu.x != pv.x ? pu.x < pv.x : pu.y != pv.y ? pu.y < pv.y : u.second < v.second;
-        });
-        for (std::size_t k = a + 1; k < b; ++k) {
-          const int keep = duplicate_of[keyed[k - 1].second] >= 0 ? duplicate_of[keyed[k - 1].second] : keyed[k - 1].second;
-          if (samePlace(keyed[k].second, keep)) duplicate_of[keyed[k].second] = keep;
-        }
-      }
-      a = b;
-    }
+    // Squared distances fit 64 bits unless the centre lies far outside the lattice's span
+    // (a nearly collinear seed): then 128. Both sort the same way.
+    i64 reach = 0;
+    for (int i : ids) reach = std::max({reach, std::abs(p_[i].x - centre_.x), std::abs(p_[i].y - centre_.y)});
+    const std::vector<int> swept =
+        reach < (i64{1} << 31) ? sweepOrder<std::uint64_t>(ids, duplicate_of) : sweepOrder<i128>(ids, duplicate_of);
     auto kept = [&duplicate_of](int i) { return duplicate_of[i] >= 0 ? duplicate_of[i] : i; };
     s0_ = kept(s0_), s1_ = kept(s1_), s2_ = kept(s2_);
     // Renumber the points in sweep order: the arrays below are then read nearly in sequence
     // (a shuffled export would make every access a cache miss). Triangles are mapped back at the end.
     original_.clear();
-    original_.reserve(keyed.size());
+    original_.reserve(swept.size());
     std::vector<P> p;
     std::vector<int> rank;
-    p.reserve(keyed.size());
-    rank.reserve(keyed.size());
+    p.reserve(swept.size());
+    rank.reserve(swept.size());
     int n0 = kNone, n1 = kNone, n2 = kNone;
-    for (const auto& k : keyed) {
-      const int old = k.second;
+    for (const int old : swept) {
       if (duplicate_of[old] >= 0) continue;
       const int now = static_cast<int>(original_.size());
       original_.push_back(old);
@@ -202,6 +202,51 @@ class Triangulator {
     opp_.reserve(6 * ids.size());
     addTriangle(s0_, s1_, s2_, kNone, kNone, kNone);
     return true;
+  }
+
+  /// The points `ids` by exact squared distance from centre_ (then by number), duplicates
+  /// marked: they lie at the same distance, so within each run of equal distances the points
+  /// are sorted by position then number, and the first of each position is kept (the
+  /// lowest-numbered).
+  template <class Key>
+  std::vector<int> sweepOrder(const std::vector<int>& ids, std::vector<int>& duplicate_of) const {
+    struct Keyed {
+      Key key;
+      int id;
+      bool operator<(const Keyed& o) const { return key != o.key ? key < o.key : id < o.id; }
+    };
+    std::vector<Keyed> keyed;
+    keyed.reserve(ids.size());
+    for (int i : ids) {
+      const Key dx = static_cast<Key>(p_[i].x - centre_.x), dy = static_cast<Key>(p_[i].y - centre_.y);
+      keyed.push_back({dx * dx + dy * dy, i});  // unsigned: the wrapped square of a negative difference is still its square
+    }
+    // Ordered by key, then number: the ids come in increasing order (a stable sort keeps it).
+    if constexpr (std::is_same_v<Key, std::uint64_t>) {
+      if (std::is_sorted(ids.begin(), ids.end())) radixSort(keyed, [](const Keyed& k) { return k.key; });
+      else std::sort(keyed.begin(), keyed.end());
+    } else {
+      std::sort(keyed.begin(), keyed.end());
+    }
+    auto samePlace = [this](int a, int b) { return p_[a].x == p_[b].x && p_[a].y == p_[b].y; };
+    for (std::size_t a = 0; a < keyed.size();) {
+      std::size_t b = a + 1;
+      while (b < keyed.size() && keyed[b].key == keyed[a].key) ++b;
+      if (b - a > 1) {
+        std::sort(keyed.begin() + static_cast<long>(a), keyed.begin() + static_cast<long>(b), [this](const Keyed& u, const Keyed& v) {
+          const P &pu = p_[u.id], &pv = p_[v.id];
+          return pu.x != pv.x ? pu.x < pv.x : pu.y != pv.y ? pu.y < pv.y : u.id < v.id;
+        });
+        for (std::size_t k = a + 1; k < b; ++k) {
+          const int keep = duplicate_of[keyed[k - 1].id] >= 0 ? duplicate_of[keyed[k - 1].id] : keyed[k - 1].id;
+          if (samePlace(keyed[k].id, keep)) duplicate_of[keyed[k].id] = keep;
+        }
+      }
+      a = b;
+    }
+    std::vector<int> out(keyed.size());
+    for (std::size_t k = 0; k < keyed.size(); ++k) out[k] = keyed[k].id;
+    return out;
   }
 
   double circumradius2(int a, int b, int c, double& ux, double& uy) const {
@@ -246,8 +291,9 @@ class Triangulator {
   /// Point p strictly inside segment ab.
   bool onSegment(int a, int b, int p) const {
     if (orient(p_[a], p_[b], p_[p]) != 0) return false;
-    const i64 dot = (p_[p].x - p_[a].x) * (p_[b].x - p_[a].x) + (p_[p].y - p_[a].y) * (p_[b].y - p_[a].y);
-    const i64 len = (p_[b].x - p_[a].x) * (p_[b].x - p_[a].x) + (p_[b].y - p_[a].y) * (p_[b].y - p_[a].y);
+    const i64 ax = p_[a].x, ay = p_[a].y, bx = i64(p_[b].x) - ax, by = i64(p_[b].y) - ay;
+    const i64 dot = (p_[p].x - ax) * bx + (p_[p].y - ay) * by;
+    const i64 len = bx * bx + by * by;
     return dot > 0 && dot < len;
   }
 
@@ -399,7 +445,7 @@ class Triangulator {
       if (b == kNone) continue;
       const int an = nextHalf(a), ap = prevHalf(a), bn = nextHalf(b), bp = prevHalf(b);
       const int p0 = v_[a], p1 = v_[an], pl = v_[ap], pr = v_[bp];
-      if (!inCircle(p_[p0], p_[p1], p_[pl], p_[pr], rank_[p0], rank_[p1], rank_[pl], rank_[pr])) continue;
+      if (!inCircle(p_[p0], p_[p1], p_[pl], p_[pr], rank_.data(), p0, p1, pl, pr)) continue;
       // (p0, p1, pl) + (p1, p0, pr) -> (pr, p1, pl) + (pl, p0, pr)
       v_[a] = pr;
       v_[b] = pl;
@@ -419,7 +465,9 @@ class Triangulator {
   std::vector<int> original_;  // input index of each point, in sweep order
   std::vector<int> order_, v_, opp_, hull_next_, hull_prev_, hull_tri_, hash_, stack_;
   int s0_ = kNone, s1_ = kNone, s2_ = kNone, hull_start_ = kNone, hash_size_ = 1;
-  P centre_{0, 0};
+  struct {
+    i64 x, y;
+  } centre_{0, 0};  // may lie outside the lattice's span
 };
 
 }  // namespace
@@ -441,8 +489,8 @@ Delaunay2dResult delaunay2d(const std::vector<Eigen::Vector2d>& points, double q
   }
   std::vector<P> q(points.size());
   for (std::size_t i = 0; i < points.size(); ++i) {
-    q[i] = {static_cast<i64>(std::llround((points[i].x() - lo.x()) / quantum)),
-            static_cast<i64>(std::llround((points[i].y() - lo.y()) / quantum))};
+    q[i] = {static_cast<std::int32_t>(std::llround((points[i].x() - lo.x()) / quantum)),
+            static_cast<std::int32_t>(std::llround((points[i].y() - lo.y()) / quantum))};
   }
   std::vector<int> ids(points.size());
   std::iota(ids.begin(), ids.end(), 0);

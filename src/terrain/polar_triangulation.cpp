@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdint>
+#include <limits>
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
@@ -343,14 +344,30 @@ void triangulateGrid(PolarMesh& m, const GridLayout& g) {
 
 bool coversFullTurn(const std::vector<Direction>& dirs) {
   if (dirs.size() < 3) return false;
-  std::vector<double> az;
-  az.reserve(dirs.size());
-  for (const auto& d : dirs) az.push_back(d.az);
-  std::sort(az.begin(), az.end());
-  double gap = az.front() + 2 * M_PI - az.back();
-  for (std::size_t i = 1; i < az.size(); ++i) gap = std::max(gap, az[i] - az[i - 1]);
   // Any azimuth gap narrower than this is bridged by triangles that the filters judge.
-  return gap < 15.0 * M_PI / 180;
+  constexpr double kMaxGap = 15.0 * M_PI / 180;
+  // The widest gap between azimuths without sorting them (a million-point scan's sort took
+  // 60 ms): n - 1 equal buckets over [lo, hi] (a gap of at least their width exists, so the
+  // widest lies between two buckets), each keeping its least and greatest azimuth.
+  double lo = dirs[0].az, hi = lo;
+  for (const auto& d : dirs) lo = std::min(lo, d.az), hi = std::max(hi, d.az);
+  double gap = lo + 2 * M_PI - hi;  // across the turn's seam
+  if (gap >= kMaxGap) return false;
+  const std::size_t buckets = dirs.size() - 1;
+  const double scale = hi > lo ? static_cast<double>(buckets) / (hi - lo) : 0;
+  std::vector<double> least(buckets + 1, std::numeric_limits<double>::infinity()), most(buckets + 1, -std::numeric_limits<double>::infinity());
+  for (const auto& d : dirs) {
+    const auto b = std::min(buckets, static_cast<std::size_t>((d.az - lo) * scale));
+    least[b] = std::min(least[b], d.az);
+    most[b] = std::max(most[b], d.az);
+  }
+  double previous = most[0];
+  for (std::size_t b = 1; b <= buckets; ++b) {
+    if (least[b] > most[b]) continue;  // empty
+    gap = std::max(gap, least[b] - previous);
+    previous = most[b];
+  }
+  return gap < kMaxGap;
 }
 
 /// Interiors of two parameter-space triangles overlap (shared edges/vertices only touch).
