@@ -8,6 +8,11 @@
 // Usage: bench_delaunay [--sizes 100000,400000,1000000,4000000] [--runs 3] [--json FILE]
 // Prints the median wall time of each (1 thread: both are serial), the ratio CGAL / ours and
 // ours in ns per n log2 n. GPL CGAL is linked into this benchmark only.
+// The heap is the CLI's (one arena, large blocks advised for huge pages: apps/itmnav/heap.h), for
+// ours and CGAL alike, as in bench_terrain_peers: `itmnav mesh` triangulates under it. Under
+// glibc's default heap every million-point run faults in its arrays afresh, 4 KB at a time
+// (measured 2026-12-24: ours 666 ms, CGAL 864 ms at 1 M jittered points; under this heap 386
+// and 533).
 #include <CGAL/Delaunay_triangulation_2.h>
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 
@@ -26,6 +31,7 @@
 #include <nlohmann/json.hpp>
 
 #include "bench_timing.h"
+#include "heap.h"
 
 #include "itmnav/terrain/delaunay_2d.h"
 
@@ -52,6 +58,7 @@ std::vector<Eigen::Vector2d> scanDirections(std::size_t n, bool jitter, double s
 }  // namespace
 
 int main(int argc, char** argv) {
+  itmnav::cli::tuneHeap();  // the CLI's heap, for both (see above)
   std::vector<std::size_t> sizes = {100000, 400000, 1000000, 4000000};
   int runs = 3;
   std::string json_path;
@@ -71,7 +78,7 @@ int main(int argc, char** argv) {
   }
   using K = CGAL::Exact_predicates_inexact_constructions_kernel;
   nlohmann::json out = nlohmann::json::array();
-  std::printf("general Delaunay, 1 thread each, median of %d\n", runs);
+  std::printf("general Delaunay, 1 thread each, median of %d, the CLI's heap for both\n", runs);
   std::printf("%-9s %9s %11s %11s %9s %14s %11s\n", "input", "points", "ours ms", "CGAL ms", "CGAL/ours", "ours ns/nlogn", "triangles");
   for (bool jitter : {false, true}) {
     for (std::size_t n : sizes) {
