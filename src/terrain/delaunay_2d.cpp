@@ -1,7 +1,6 @@
 #include "itmnav/terrain/delaunay_2d.h"
 
 #include <algorithm>
-#include <array>
 #include <cmath>
 #include <cstdint>
 #include <cstdlib>
@@ -11,6 +10,7 @@
 #include <utility>
 
 #include "half_edge.h"
+#include "radix_sort.h"
 #include "itmnav/core/errors.h"
 
 namespace itmnav::terrain {
@@ -53,30 +53,6 @@ bool inCircle(const P& a, const P& b, const P& c, const P& d, const int* rank, i
   for (int k = 0; k < 4; ++k)
     if (terms[k].second != 0 && (best < 0 || terms[k].first < terms[best].first)) best = k;
   return best >= 0 && terms[best].second > 0;
-}
-
-/// Sorts `items` by `key(item)` (an unsigned integer), ties in their order before (stable):
-/// least significant digit first, 11 bits a pass, one histogram pass for all digits, and a
-/// pass skipped where every item has the same digit. A million points' sweep keys sort several
-/// times faster than std::sort does.
-template <class T, class KeyOf>
-void radixSort(std::vector<T>& items, KeyOf key) {
-  constexpr int kBits = 11, kBuckets = 1 << kBits, kPasses = (64 + kBits - 1) / kBits;
-  std::vector<std::array<std::size_t, kBuckets>> count(kPasses);
-  for (auto& c : count) c.fill(0);
-  for (const T& item : items) {
-    const std::uint64_t k = key(item);
-    for (int pass = 0; pass < kPasses; ++pass) ++count[pass][(k >> (pass * kBits)) & (kBuckets - 1)];
-  }
-  std::vector<T> other(items.size());
-  for (int pass = 0; pass < kPasses; ++pass) {
-    auto& c = count[pass];
-    if (std::find(c.begin(), c.end(), items.size()) != c.end()) continue;  // one digit for all
-    std::size_t sum = 0;
-    for (std::size_t& n : c) sum += std::exchange(n, sum);
-    for (const T& item : items) other[c[(key(item) >> (pass * kBits)) & (kBuckets - 1)]++] = item;
-    items.swap(other);
-  }
 }
 
 using detail::kNone;
@@ -223,7 +199,7 @@ class Triangulator {
     }
     // Ordered by key, then number: the ids come in increasing order (a stable sort keeps it).
     if constexpr (std::is_same_v<Key, std::uint64_t>) {
-      if (std::is_sorted(ids.begin(), ids.end())) radixSort(keyed, [](const Keyed& k) { return k.key; });
+      if (std::is_sorted(ids.begin(), ids.end())) detail::radixSort(keyed, [](const Keyed& k) { return k.key; });
       else std::sort(keyed.begin(), keyed.end());
     } else {
       std::sort(keyed.begin(), keyed.end());

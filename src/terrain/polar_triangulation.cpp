@@ -15,6 +15,7 @@
 #include "itmnav/core/geometry.h"
 #include "itmnav/terrain/delaunay_2d.h"
 #include "grid_recovery.h"
+#include "radix_sort.h"
 
 namespace itmnav::terrain {
 namespace {
@@ -52,7 +53,6 @@ std::vector<Direction> uniqueDirections(const PolarScan& scan, double quantum, R
   struct Keyed {
     std::uint64_t key;
     std::uint32_t sample;
-    bool operator<(const Keyed& o) const { return key < o.key || (key == o.key && sample < o.sample); }
   };
   const std::size_t n = scan.samples.size();
   std::vector<Keyed> keyed(n);
@@ -71,7 +71,8 @@ std::vector<Direction> uniqueDirections(const PolarScan& scan, double quantum, R
   for (std::size_t i = 0; i < n; ++i)
     if (valid[i]) keyed[kept++] = keyed[i];
   keyed.resize(kept);
-  tbb::parallel_sort(keyed.begin(), keyed.end());
+  // By key, then sample: the samples are in increasing order and the sort is stable.
+  detail::radixSort(keyed, [](const Keyed& k) { return k.key; });
   // Per direction, at its first return: the return chosen (-1 elsewhere).
   std::vector<std::int32_t> chosen(n, -1);
   for (std::size_t g = 0; g < kept;) {
