@@ -36,10 +36,11 @@ i64 orient(const P& a, const P& b, const P& c) {
 /// a non-zero coefficient decides. Only the lift is perturbed, so collinear points stay
 /// collinear (no slivers on straight boundaries) and a point and its translate with the same
 /// rank are treated alike; the ranks (`rank`, indexed by the point numbers ia..id) are read only
-/// for such a tie. All in integers, with no floating-point filter: on the lattice every difference is at most
-/// 2^29 in magnitude (delaunay2d checks the span), so the 2 x 2 minors and the lifts fit 64 bits
-/// (below 2^60) and each of the three products 128 (below 2^119): fifteen integer
-/// multiplications, no branch, cheaper than a filter (Shewchuk's bound) with an exact fallback.
+/// for such a tie. All in integers, with no floating-point filter: on the lattice every
+/// difference is at most 2^29 in magnitude (delaunay2d checks the span), so the 2 x 2 minors and
+/// the lifts fit 64 bits (below 2^60) and each of the three products 128 (below 2^119): fifteen
+/// integer multiplications, no branch, cheaper than a filter (Shewchuk's bound) with an exact
+/// fallback.
 bool inCircle(const P& a, const P& b, const P& c, const P& d, const int* rank, int ia, int ib, int ic, int id) {
   const i64 adx = i64(a.x) - d.x, ady = i64(a.y) - d.y, bdx = i64(b.x) - d.x, bdy = i64(b.y) - d.y, cdx = i64(c.x) - d.x,
             cdy = i64(c.y) - d.y;

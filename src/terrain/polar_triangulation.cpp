@@ -356,7 +356,8 @@ bool coversFullTurn(const std::vector<Direction>& dirs) {
   if (gap >= kMaxGap) return false;
   const std::size_t buckets = dirs.size() - 1;
   const double scale = hi > lo ? static_cast<double>(buckets) / (hi - lo) : 0;
-  std::vector<double> least(buckets + 1, std::numeric_limits<double>::infinity()), most(buckets + 1, -std::numeric_limits<double>::infinity());
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  std::vector<double> least(buckets + 1, kInf), most(buckets + 1, -kInf);
   for (const auto& d : dirs) {
     const auto b = std::min(buckets, static_cast<std::size_t>((d.az - lo) * scale));
     least[b] = std::min(least[b], d.az);
