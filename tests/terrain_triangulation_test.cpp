@@ -131,6 +131,32 @@ TEST(PolarTriangulation, ReturnsRuleChoosesAmongEchoesOfOneDirection) {
   EXPECT_THROW(terrain::triangulatePolar(scan, bad), InvalidArgument);
 }
 
+TEST(PolarTriangulation, TheGeneralPathTellsAFullTurnFromOneWithAGap) {
+  // 4 degree steps; a gap in azimuth up to 15 degrees is bridged (a full turn), a wider one is not.
+  auto fullTurn = [](double gap_from_deg, double gap_to_deg) {
+    PolarScan scan = planeScan(6, 90, -10, 3, 0.0, 1);
+    auto& v = scan.samples;
+    v.erase(std::remove_if(v.begin(), v.end(),
+                           [&](const PolarSample& s) {
+                             const double az = s.azimuth * 180 / M_PI;
+                             return az >= gap_from_deg && az < gap_to_deg;
+                           }),
+            v.end());
+    scan.rows = scan.cols = 0;  // unorganized: the general path
+    terrain::TriangulationOptions o;
+    o.method = "delaunay";
+    terrain::TriangulationStats st;
+    terrain::triangulatePolar(scan, o, &st);
+    EXPECT_EQ(st.method, "delaunay");
+    return st.full_turn;
+  };
+  EXPECT_TRUE(fullTurn(0, 0));        // no gap
+  EXPECT_TRUE(fullTurn(100, 108));    // 12 degrees from 96 to 108
+  EXPECT_FALSE(fullTurn(100, 120));   // 24 degrees from 96 to 120
+  EXPECT_FALSE(fullTurn(300, 360));   // the gap across the turn's seam
+  EXPECT_TRUE(fullTurn(350, 360));    // 12 degrees across the seam, from 348
+}
+
 TEST(PolarTriangulation, GridAndDelaunayAgreeAndNeverOverlap) {
   for (double holes : {0.0, 0.15}) {
     SCOPED_TRACE("holes " + std::to_string(holes));
