@@ -274,6 +274,24 @@ class Triangulator {
     return dot > 0 && dot < len;
   }
 
+  /// The first hull edge, from `start` on, that `id` sees (kNone: none). The edges a point
+  /// outside the (convex) hull sees are one run; when `start` is not in it, the run is searched
+  /// for both ways at once, and found from its far end walked back to its first edge. The
+  /// answer is the forward walk's, in fewer steps where the run lies just behind `start` (on
+  /// grids, whose collinear hull points the hash lands beyond: a forward walk of 14 edges a
+  /// point on average at 1 M points, thousands at times).
+  int firstVisible(int start, int id) const {
+    if (visible(start, id)) return start;
+    for (int f = hull_next_[start], b = hull_prev_[start]; f != start; f = hull_next_[f], b = hull_prev_[b]) {
+      if (visible(f, id)) return f;
+      if (visible(b, id)) {
+        while (visible(hull_prev_[b], id)) b = hull_prev_[b];
+        return b;
+      }
+    }
+    return kNone;
+  }
+
   /// Sweep step: `id` outside the current hull. Hull half-edges are kept in hull_tri_ before
   /// every legalize(), so flips can move them (see flip()).
   bool addOutside(int id) {
@@ -286,22 +304,20 @@ class Triangulator {
     }
     if (start == kNone) start = hull_start_;
     start = hull_prev_[start];
-    int e = start;
-    while (!visible(e, id)) {
-      e = hull_next_[e];
-      if (e == start) {
-        // Seen by no hull edge: on one (lattice points collinear with a long hull edge are
-        // common on grids) or inside. An edge it lies on is split where it stands.
-        do {
-          if (onSegment(e, hull_next_[e], id)) {
-            splitEdge(hull_tri_[e], id);
-            hashInsert(id);
-            return true;
-          }
-          e = hull_next_[e];
-        } while (e != start);
-        return false;  // inside the hull
-      }
+    int e = firstVisible(start, id);
+    if (e == kNone) {
+      // Seen by no hull edge: on one (lattice points collinear with a long hull edge are
+      // common on grids) or inside. An edge it lies on is split where it stands.
+      e = start;
+      do {
+        if (onSegment(e, hull_next_[e], id)) {
+          splitEdge(hull_tri_[e], id);
+          hashInsert(id);
+          return true;
+        }
+        e = hull_next_[e];
+      } while (e != start);
+      return false;  // inside the hull
     }
     int t = addTriangle(e, id, hull_next_[e], kNone, kNone, hull_tri_[e]);
     hull_tri_[id] = t + 1;
