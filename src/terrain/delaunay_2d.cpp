@@ -64,8 +64,8 @@ class Triangulator {
  public:
   Triangulator(std::vector<P> pts, std::vector<int> rank) : p_(std::move(pts)), rank_(std::move(rank)) {}
 
-  /// Triangulates the points `ids`; points at the same lattice node as a lower-numbered one are
-  /// recorded in `duplicate_of` and left out.
+  /// Triangulates the points `ids` (in increasing order); points at the same lattice node as a
+  /// lower-numbered one are recorded in `duplicate_of` and left out.
   std::vector<Triangle> run(const std::vector<int>& ids, std::vector<int>& duplicate_of) {
     if (ids.size() < 3 || !seed(ids, duplicate_of)) {
       markDuplicates(ids, duplicate_of);  // no triangles, but the duplicates are still reported
@@ -198,13 +198,10 @@ class Triangulator {
       const Key dx = static_cast<Key>(p_[i].x - centre_.x), dy = static_cast<Key>(p_[i].y - centre_.y);
       keyed.push_back({dx * dx + dy * dy, i});  // unsigned: the wrapped square of a negative difference is still its square
     }
-    // Ordered by key, then number: the ids come in increasing order (a stable sort keeps it).
-    if constexpr (std::is_same_v<Key, std::uint64_t>) {
-      if (std::is_sorted(ids.begin(), ids.end())) detail::radixSort(keyed, [](const Keyed& k) { return k.key; });
-      else std::sort(keyed.begin(), keyed.end());
-    } else {
-      std::sort(keyed.begin(), keyed.end());
-    }
+    // Ordered by key, then number: the ids come in increasing order, which the stable radix
+    // sort keeps.
+    if constexpr (std::is_same_v<Key, std::uint64_t>) detail::radixSort(keyed, [](const Keyed& k) { return k.key; });
+    else std::sort(keyed.begin(), keyed.end());
     auto samePlace = [this](int a, int b) { return p_[a].x == p_[b].x && p_[a].y == p_[b].y; };
     for (std::size_t a = 0; a < keyed.size();) {
       std::size_t b = a + 1;
