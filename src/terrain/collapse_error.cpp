@@ -51,12 +51,15 @@ double CollapseError::measure(CollapsePlan& plan, int w, double sign, double lim
   const bool boundary = plan.star.boundary;
   const double bound = std::min(limit, o_.max_error_m);
   if (boundary && boundaryChainError(plan.star.ring.back(), plan.star.ring.front(), bound) > bound) return kInfinity;
+  // The plane is read only along the line of sight (onRay): with that bound, or next to the boundary.
+  const bool line_of_sight = o_.bound == DecimationBound::line_of_sight;
   for (FanTriangle& t : plan.fan) {
+    t.at_boundary = topology_.onBoundary(t.corners[0]) || topology_.onBoundary(t.corners[1]) || topology_.onBoundary(t.corners[2]);
+    if (!line_of_sight && !t.at_boundary) continue;
     const Point &a = m_.mesh.vertices[t.corners[0]], &b = m_.mesh.vertices[t.corners[1]], &c = m_.mesh.vertices[t.corners[2]];
     t.normal = (b - a).cross(c - a);
     t.normal_norm = t.normal.norm();
     t.normal_dot_a = t.normal.dot(a);
-    t.at_boundary = topology_.onBoundary(t.corners[0]) || topology_.onBoundary(t.corners[1]) || topology_.onBoundary(t.corners[2]);
   }
   double worst = 0;
   const double az = m_.azimuth[w];

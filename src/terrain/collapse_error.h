@@ -27,8 +27,9 @@
 namespace itmnav::terrain::detail {
 
 /// A triangle of a candidate's fan: its vertices, its corners in the parameter plane with its
-/// signed doubled area there, and (once the fan is valid) its plane, which every error
-/// against it reads.
+/// signed doubled area there, and (once the fan is valid) its plane, which the errors along the
+/// line of sight read (so it is set only where they are taken: at the boundary, or with the
+/// line-of-sight bound).
 struct FanTriangle {
   std::array<int, 3> corners;
   Eigen::Vector2d a, b, c;

@@ -17,7 +17,9 @@ class SegmentWalk {
  public:
   /// The original mesh, its corners and its half-edge twins (-1 on the boundary).
   SegmentWalk(const PolarMesh& m, const VertexCorners& corners, const std::vector<int>& opposite)
-      : m_(m), first_(corners.first), around_(corners.around), opp_(opposite) {
+      : m_(m), first_(corners.first), around_(corners.around), opp_(opposite), polar_(m.vertexCount()) {
+    // (azimuth, elevation) side by side: every orientation test reads both (one cache line, not two).
+    for (std::size_t v = 0; v < polar_.size(); ++v) polar_[v] = {m.azimuth[v], m.elevation[v]};
     const std::size_t nt = m.triangleCount();
     if (nt > 0) {
       const double az = m.azimuth[m.mesh.triangles[0][0]];
@@ -111,10 +113,11 @@ class SegmentWalk {
   /// Vertex v in the parameter plane, its azimuth unwrapped to within pi of az_ref (which lies
   /// in [0, 2 pi), as every azimuth does).
   Eigen::Vector2d param(int v, double az_ref) const {
-    double d = m_.azimuth[v] - az_ref;
+    const Eigen::Vector2d& p = polar_[static_cast<std::size_t>(v)];
+    double d = p.x() - az_ref;
     if (d > M_PI) d -= 2 * M_PI;
     else if (d <= -M_PI) d += 2 * M_PI;
-    return {az_ref + d, m_.elevation[v]};
+    return {az_ref + d, p.y()};
   }
 
  private:
@@ -123,6 +126,7 @@ class SegmentWalk {
   const std::vector<int>& first_;
   const std::vector<VertexCorners::Corner>& around_;
   const std::vector<int>& opp_;
+  std::vector<Eigen::Vector2d> polar_;  ///< per vertex, (azimuth, elevation)
   double sign_ = 1;
 };
 
