@@ -75,7 +75,7 @@ double CollapseError::measure(CollapsePlan& plan, int w, double sign, double lim
     plan.point_fan.push_back(which);  // within the bound, e is exact
     plan.point_error.push_back(e);
   }
-  worst = std::max(worst, crossingError(plan.fan, w, az, bound, s));
+  worst = std::max(worst, crossingError(plan.fan, w, boundary, az, bound, s));
   if (worst > bound) return worst;
   // The link condition (topology) last: with the fan valid in the parameter plane it holds
   // (an edge from w to a ring vertex outside v's star would be the new edge's own segment),
@@ -108,7 +108,8 @@ double CollapseError::boundaryChainError(int from, int to, double bound) const {
 /// check) and so do the points where original edges cross the new triangles' edges. Those
 /// crossings are listed exactly by walking the original mesh along each new edge and
 /// measured against both triangles sharing the crossed new edge.
-double CollapseError::crossingError(const std::vector<FanTriangle>& tris, int w, double az, double bound, MeasureScratch& s) const {
+double CollapseError::crossingError(const std::vector<FanTriangle>& tris, int w, bool boundary_star, double az, double bound,
+                                    MeasureScratch& s) const {
   s.edges.clear();
   s.w_edges.clear();
   for (std::size_t i = 0; i < tris.size(); ++i) {
@@ -141,8 +142,19 @@ double CollapseError::crossingError(const std::vector<FanTriangle>& tris, int w,
   std::partition(s.edges.begin(), s.edges.end(), [](const CrossEdge& e) { return e.right != kNone; });
   auto cross2 = [](const Eigen::Vector2d& a, const Eigen::Vector2d& b) { return a.x() * b.y() - a.y() * b.x(); };
   double worst = 0;
+  const bool both = o_.bound == DecimationBound::both;
   for (const auto& e : s.edges) {
-    if (e.right == kNone && walk_.originalEdge(e.a, e.b)) continue;
+    if (e.right == kNone) {
+      // An edge the mesh already has (on the rim; at w, beside an inner star's two lost
+      // triangles: a boundary star's new boundary edge is not one) had every crossing
+      // measured when it was made, or has none (an original edge). With the bound both ways
+      // that measure does not depend on the triangles on either side (the two surfaces at
+      // the crossing, and the original triangles there), so it stands; only along the line
+      // of sight, next to the boundary, does the new fan triangle change it.
+      const bool existing = (e.a != w && e.b != w) || !boundary_star;
+      if (existing && both && !tris[static_cast<std::size_t>(e.left)].at_boundary) continue;
+      if (walk_.originalEdge(e.a, e.b)) continue;
+    }
     const Eigen::Vector2d A = param(e.a, az), B = param(e.b, az), ab = B - A;
     const bool inside = walk_.crossings(e.a, e.b, az, [&](int p, int q) {
       const Eigen::Vector2d P = param(p, az), d = param(q, az) - P;

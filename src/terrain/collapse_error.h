@@ -84,7 +84,7 @@ class CollapseError {
  private:
   bool buildFan(const CollapsePlan& plan, int w, double sign, std::vector<FanTriangle>& out) const;
   double boundaryChainError(int from, int to, double bound) const;
-  double crossingError(const std::vector<FanTriangle>& tris, int w, double az, double bound, MeasureScratch& s) const;
+  double crossingError(const std::vector<FanTriangle>& tris, int w, bool boundary_star, double az, double bound, MeasureScratch& s) const;
   double errorAgainst(const Point& x, double range, const FanTriangle& t, double bound = std::numeric_limits<double>::infinity(),
                       double upper = -1) const;
   double onRay(const Point& x, double range, const FanTriangle& t) const;
