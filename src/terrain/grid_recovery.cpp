@@ -1,11 +1,14 @@
 #include "grid_recovery.h"
 
 #include <tbb/parallel_for.h>
-#include <tbb/parallel_sort.h>
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
+#include <cstring>
+
+#include "radix_sort.h"
 
 namespace itmnav::terrain {
 namespace {
@@ -17,6 +20,17 @@ constexpr double kMinRowSeparation = 8;
 constexpr double kStepTolerance = 0.2;
 /// ... for this share of the gaps (a few stray returns may fall off the lattice).
 constexpr double kOnLatticeShare = 0.995;
+
+/// Sorts angles (finite doubles) by value: radix-sorted by their bits, ordered as the values
+/// are (the sign bit flipped for positives, every bit for negatives). A million angles sort in
+/// a fraction of the time tbb::parallel_sort takes on two threads.
+void sortAngles(std::vector<double>& values) {
+  detail::radixSort(values, [](double x) {
+    std::uint64_t bits;
+    std::memcpy(&bits, &x, sizeof bits);
+    return bits >> 63 ? ~bits : bits | (std::uint64_t{1} << 63);
+  });
+}
 
 std::string degrees(double rad) {
   char t[32];
@@ -31,7 +45,7 @@ bool recoverGrid(const std::vector<double>& az, const std::vector<double>& el, R
   if (n < 64) return why = "too few returns to find angular steps", false;
   // Rows: the widest gaps between sorted elevations, where the widest ones end and jitter begins.
   std::vector<double> sorted = el;
-  tbb::parallel_sort(sorted.begin(), sorted.end());
+  sortAngles(sorted);
   auto gap = [&](std::size_t i) { return sorted[i + 1] - sorted[i]; };
   const std::size_t top = std::min<std::size_t>(n - 1, kMaxRows);
   std::vector<double> widest(n - 1);  // its first `top`: the widest gaps, widest first
@@ -122,7 +136,7 @@ bool recoverGrid(const std::vector<double>& az, const std::vector<double>& el, R
   const int turn_cols = static_cast<int>(std::lround(2 * M_PI / step));
   // Where the data starts: after the widest empty arc (none of note on a full turn).
   std::vector<double> all(az);
-  tbb::parallel_sort(all.begin(), all.end());
+  sortAngles(all);
   double widest_arc = all.front() + 2 * M_PI - all.back(), origin = all.front();
   for (std::size_t i = 1; i < all.size(); ++i)
     if (all[i] - all[i - 1] > widest_arc) widest_arc = all[i] - all[i - 1], origin = all[i];
