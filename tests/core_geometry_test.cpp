@@ -1,6 +1,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
+#include <random>
+#include <vector>
 
 #include "itmnav/core/dem.h"
 #include "itmnav/core/geometry.h"
@@ -25,6 +28,26 @@ TEST(Geometry, WrapAngles) {
   EXPECT_GE(wrapTwoPi(-1e-18), 0.0);
   EXPECT_LT(wrapTwoPi(-1e-18), 2 * M_PI);
   EXPECT_NEAR(wrapPi(3 * M_PI / 2), -M_PI / 2, 1e-12);
+}
+
+// wrapTwoPi's shortcuts within a turn either side return, bit for bit, what fmod leads to.
+TEST(Geometry, WrapTwoPiShortcutsMatchFmod) {
+  auto byFmod = [](double angle) {
+    double a = std::fmod(angle, 2 * M_PI);
+    if (a < 0) a += 2 * M_PI;
+    if (a >= 2 * M_PI) a = 0;
+    return a;
+  };
+  auto same = [](double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; };
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> turns(-2.5, 2.5);
+  std::vector<double> angles = {-2 * M_PI, std::nextafter(-2 * M_PI, 0.0), -1e-300, -4.9e-324, -1e-18, 2 * M_PI,
+                                std::nextafter(4 * M_PI, 0.0), 4 * M_PI, -M_PI, M_PI - 1e-16};
+  for (int i = 0; i < 200000; ++i) angles.push_back(turns(rng) * 2 * M_PI * (i % 4 == 0 ? 1e-9 : 1.0));
+  for (double x : angles) {
+    if (x >= 0 && x < 2 * M_PI) continue;  // returned unchanged, as fmod would
+    ASSERT_TRUE(same(wrapTwoPi(x), byFmod(x))) << x;
+  }
 }
 
 TEST(Geometry, PoseFromYaw) {

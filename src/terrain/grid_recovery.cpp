@@ -103,8 +103,22 @@ bool recoverGrid(const std::vector<double>& az, const std::vector<double>& el, R
   if (!uniform) for (int r = 0; r < clusters; ++r) lattice[r] = r;
   g.rows = lattice.back() + 1;
   g.row.resize(n);
+  // Each return's row: the number of bounds at or below its elevation (as upper_bound counts
+  // them), looked up in a table of even elevation steps from the lowest and then corrected by
+  // the few bounds between (a binary search over a thousand bounds per return took longer).
+  const double el_lo = sorted.front(), el_span = sorted.back() - sorted.front();
+  const std::size_t slots = 4 * bounds.size() + 1;
+  std::vector<std::uint32_t> below(slots);
+  for (std::size_t k = 0; k < slots; ++k)
+    below[k] = static_cast<std::uint32_t>(std::upper_bound(bounds.begin(), bounds.end(), el_lo + el_span * static_cast<double>(k) / static_cast<double>(slots)) -
+                                          bounds.begin());
   tbb::parallel_for(std::size_t{0}, n, [&](std::size_t i) {
-    g.row[i] = lattice[static_cast<std::size_t>(std::upper_bound(bounds.begin(), bounds.end(), el[i]) - bounds.begin())];
+    const double e = el[i];
+    const double at = el_span > 0 ? (e - el_lo) / el_span * static_cast<double>(slots) : 0;
+    std::size_t r = below[at > 0 ? (at < static_cast<double>(slots - 1) ? static_cast<std::size_t>(at) : slots - 1) : 0];
+    while (r > 0 && bounds[r - 1] > e) --r;
+    while (r < bounds.size() && bounds[r] <= e) ++r;
+    g.row[i] = lattice[r];
   });
   // Each row's azimuths, sorted.
   std::vector<std::size_t> start(static_cast<std::size_t>(g.rows) + 1, 0);

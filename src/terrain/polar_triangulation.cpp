@@ -9,7 +9,6 @@
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
-#include <tbb/parallel_sort.h>
 
 #include "itmnav/core/errors.h"
 #include "itmnav/core/geometry.h"
@@ -512,7 +511,7 @@ PolarMesh triangulatePolar(const PolarScan& scan, const TriangulationOptions& op
         const std::uint64_t cell = static_cast<std::uint64_t>(rg.row[i]) * static_cast<std::uint64_t>(rg.cols) + static_cast<std::uint64_t>(rg.col[i]);
         order[i] = cell << 32 | i;
       });
-      tbb::parallel_sort(order.begin(), order.end());
+      detail::radixSort(order, [](std::uint64_t k) { return k; });
       std::vector<Direction> reordered(dirs.size());
       recovered = {rg.rows, rg.cols, std::vector<int>(dirs.size()), std::vector<int>(dirs.size())};
       tbb::parallel_for(std::size_t{0}, order.size(), [&](std::size_t i) {
