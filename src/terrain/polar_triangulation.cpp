@@ -413,23 +413,35 @@ void triangulateGeneral(PolarMesh& m, double quantum) {
       }
     }
   }
-  const Delaunay2dResult dt = delaunay2d(pts, 1.0, owner);
+  Delaunay2dResult dt = delaunay2d(pts, 1.0, owner);
   const double to_rad = quantum;
+  // Each triangle kept (in the owners' numbering, in place) or not, in parallel; then the kept
+  // ones in order.
+  enum : std::uint8_t { kDropped, kKept, kKeptNearSeam };
+  std::vector<std::uint8_t> kind(dt.triangles.size());
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, dt.triangles.size(), 16384), [&](const tbb::blocked_range<std::size_t>& r) {
+    for (std::size_t i = r.begin(); i != r.end(); ++i) {
+      Triangle& t = dt.triangles[i];
+      kind[i] = kDropped;
+      if (m.full_turn) {
+        const double x0 = pts[t[0]].x() * to_rad, x1 = pts[t[1]].x() * to_rad, x2 = pts[t[2]].x() * to_rad;
+        const double centroid = (x0 + x1 + x2) / 3;
+        if (centroid < 0.5 * band || centroid >= 2 * M_PI + 0.5 * band) continue;
+        // Triangles wider than half the ghost band depend on points outside it: not seamless.
+        if (std::max({x0, x1, x2}) - std::min({x0, x1, x2}) > 0.5 * band) continue;
+      }
+      const int a = owner[t[0]], b = owner[t[1]], c = owner[t[2]];
+      if (a == b || b == c || a == c) continue;
+      kind[i] = m.full_turn && std::abs(wrapPi(m.azimuth[a] - 0.5 * band)) < 0.3 * band ? kKeptNearSeam : kKept;
+      t = Triangle(a, c, b);  // Delaunay gives counter-clockwise; reversed, the normal faces the sensor
+    }
+  });
   std::vector<int> near_seam;
   m.mesh.triangles.reserve(dt.triangles.size());
-  for (const auto& t : dt.triangles) {
-    if (m.full_turn) {
-      const double x0 = pts[t[0]].x() * to_rad, x1 = pts[t[1]].x() * to_rad, x2 = pts[t[2]].x() * to_rad;
-      const double centroid = (x0 + x1 + x2) / 3;
-      if (centroid < 0.5 * band || centroid >= 2 * M_PI + 0.5 * band) continue;
-      // Triangles wider than half the ghost band depend on points outside it: not seamless.
-      if (std::max({x0, x1, x2}) - std::min({x0, x1, x2}) > 0.5 * band) continue;
-    }
-    const int a = owner[t[0]], b = owner[t[1]], c = owner[t[2]];
-    if (a == b || b == c || a == c) continue;
-    // Delaunay gives counter-clockwise; reverse so the normal faces the sensor.
-    if (m.full_turn && std::abs(wrapPi(m.azimuth[a] - 0.5 * band)) < 0.3 * band) near_seam.push_back(static_cast<int>(m.mesh.triangles.size()));
-    m.mesh.triangles.emplace_back(a, c, b);
+  for (std::size_t i = 0; i < dt.triangles.size(); ++i) {
+    if (kind[i] == kDropped) continue;
+    if (kind[i] == kKeptNearSeam) near_seam.push_back(static_cast<int>(m.mesh.triangles.size()));
+    m.mesh.triangles.push_back(dt.triangles[i]);
   }
   if (near_seam.empty()) return;
   // Where both sides still disagree (big empty circles at the data's edge), drop the larger
