@@ -174,7 +174,7 @@ class BodyReader {
     token_ = 0;
   }
 
-  void endRecord(const std::string& element) {
+  void endRecord(const char* element) {
     if (format_ == Format::Ascii && token_ != tokens_.size()) {
       throw ParseError({path_, line_, std::nullopt}, element,
                        std::to_string(token_) + " values on the line",
@@ -287,6 +287,15 @@ void readVertices(BodyReader& body, const Element& e, TriangleMesh& mesh) {
   }
   mesh.vertices.resize(e.count);
   for (auto& [name, attr] : mesh.vertex_attributes) attr.values.reserve(e.count);
+  // Where each property's values go, found once (by name per value, the lookups were a third of
+  // reading a million-point cloud): a coordinate (0-2), or an attribute's values.
+  std::vector<int> coordinate(e.properties.size(), -1);
+  std::vector<std::vector<double>*> values(e.properties.size(), nullptr);
+  for (std::size_t i = 0; i < e.properties.size(); ++i) {
+    const auto& p = e.properties[i];
+    if (isCoordinate(p.name)) coordinate[i] = p.name[0] - 'x';
+    else if (!p.is_list) values[i] = &mesh.vertex_attributes[p.name].values;
+  }
   for (std::size_t v = 0; v < e.count; ++v) {
     body.beginRecord();
     for (std::size_t i = 0; i < e.properties.size(); ++i) {
@@ -297,12 +306,15 @@ void readVertices(BodyReader& body, const Element& e, TriangleMesh& mesh) {
         continue;
       }
       const double value = body.read(p.type, p.name);
-      if (isCoordinate(p.name) && std::abs(value) > kMaxCoordinate) {
+      if (coordinate[i] < 0) {
+        values[i]->push_back(value);
+        continue;
+      }
+      if (std::abs(value) > kMaxCoordinate) {
         throw ParseError(body.location(), p.name, "a coordinate within +-1e8 m (vertex " + std::to_string(v) + ")",
                          std::to_string(value));
       }
-      if (isCoordinate(p.name)) mesh.vertices[v][p.name[0] - 'x'] = value;
-      else mesh.vertex_attributes[p.name].values.push_back(value);
+      mesh.vertices[v][coordinate[i]] = value;
     }
     body.endRecord("vertex");
   }
@@ -367,7 +379,7 @@ void skipElement(BodyReader& body, const Element& e) {
       const std::size_t n = p.is_list ? listLength(body, p) : 1;
       for (std::size_t k = 0; k < n; ++k) body.read(p.type, p.name);
     }
-    body.endRecord(e.name);
+    body.endRecord(e.name.c_str());
   }
 }
 

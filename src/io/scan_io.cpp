@@ -9,6 +9,7 @@
 #include "itmnav/core/geometry.h"
 #include "itmnav/io/ply.h"
 #include "itmnav/io/text_parsing.h"
+#include "plain_threads.h"
 #include "scan_format.h"
 
 namespace itmnav::io {
@@ -220,13 +221,19 @@ PolarScan scanFromPointCloud(const TriangleMesh& cloud, const Point& origin) {
   scan.sensor_pose = Pose::Identity();
   scan.sensor_pose.translation() = origin;
   const auto* in = cloud.vertex_attributes.count("intensity") ? &cloud.vertex_attributes.at("intensity").values : nullptr;
-  scan.samples.reserve(cloud.vertices.size());
-  for (std::size_t i = 0; i < cloud.vertices.size(); ++i) {
-    PolarSample s = cartesianToPolar(cloud.vertices[i] - origin);
-    if (!(s.range > 0)) continue;
-    if (in) s.intensity = static_cast<float>((*in)[i]);
-    scan.samples.push_back(s);
-  }
+  // Every point's direction (an arc tangent and an arc sine each: most of reading a large
+  // cloud) in stretches on several threads, then the points with a range kept in order.
+  const std::size_t n = cloud.vertices.size();
+  std::vector<PolarSample>& all = scan.samples;
+  all.resize(n);
+  constexpr std::size_t kStretch = 1 << 16;
+  forEachOnPlainThreads((n + kStretch - 1) / kStretch, [&](std::size_t k) {
+    for (std::size_t i = k * kStretch; i < std::min(n, (k + 1) * kStretch); ++i) {
+      all[i] = cartesianToPolar(cloud.vertices[i] - origin);
+      if (in) all[i].intensity = static_cast<float>((*in)[i]);
+    }
+  });
+  all.erase(std::remove_if(all.begin(), all.end(), [](const PolarSample& s) { return !(s.range > 0); }), all.end());
   return scan;
 }
 
