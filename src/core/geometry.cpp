@@ -22,25 +22,11 @@ PolarSample cartesianToPolar(const Point& p) {
   return s;
 }
 
-double wrapTwoPi(double angle) {
-  if (angle >= 0 && angle < 2 * M_PI) return angle;  // the common case; fmod would return it unchanged
-  // Within one turn either side (a difference of two azimuths) fmod is exact and these return
-  // what it leads to: below, the angle itself plus 2 pi; above, the angle less 2 pi (exact:
-  // Sterbenz). fmod was a tenth of a grid triangulation's time.
-  if (angle < 0 && angle > -2 * M_PI) {
-    const double a = angle + 2 * M_PI;
-    return a >= 2 * M_PI ? 0 : a;
-  }
-  if (angle >= 2 * M_PI && angle < 4 * M_PI) return angle - 2 * M_PI;
+double detail::wrapTwoPiByFmod(double angle) {
   double a = std::fmod(angle, 2 * M_PI);
   if (a < 0) a += 2 * M_PI;
   if (a >= 2 * M_PI) a = 0;  // fmod of a tiny negative value can round up to 2*pi
   return a;
-}
-
-double wrapPi(double angle) {
-  double a = wrapTwoPi(angle);
-  return a > M_PI ? a - 2 * M_PI : a;
 }
 
 Bounds meshBounds(const TriangleMesh& mesh) {

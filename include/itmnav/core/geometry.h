@@ -16,10 +16,30 @@ Vector polarDirection(double azimuth, double elevation);
 Point polarToCartesian(const PolarSample& sample);
 /// Polar coordinates of a sensor-frame point; azimuth wrapped to [0, 2*pi).
 PolarSample cartesianToPolar(const Point& p);
-/// Wraps an angle to [0, 2*pi).
-double wrapTwoPi(double angle);
+namespace detail {
+double wrapTwoPiByFmod(double angle);
+}  // namespace detail
+
+/// Wraps an angle to [0, 2*pi). Inline: the triangulations and the decimation call it per
+/// triangle and per edge.
+inline double wrapTwoPi(double angle) {
+  if (angle >= 0 && angle < 2 * M_PI) return angle;  // the common case; fmod would return it unchanged
+  // Within one turn either side (a difference of two azimuths) fmod is exact and these return
+  // what it leads to: below, the angle itself plus 2 pi; above, the angle less 2 pi (exact:
+  // Sterbenz). fmod was a tenth of a grid triangulation's time.
+  if (angle < 0 && angle > -2 * M_PI) {
+    const double a = angle + 2 * M_PI;
+    return a >= 2 * M_PI ? 0 : a;
+  }
+  if (angle >= 2 * M_PI && angle < 4 * M_PI) return angle - 2 * M_PI;
+  return detail::wrapTwoPiByFmod(angle);
+}
+
 /// Wraps an angle to (-pi, pi].
-double wrapPi(double angle);
+inline double wrapPi(double angle) {
+  const double a = wrapTwoPi(angle);
+  return a > M_PI ? a - 2 * M_PI : a;
+}
 
 Bounds meshBounds(const TriangleMesh& mesh);
 /// A copy of `mesh` with its vertices moved by `pose` (attributes copied unchanged).
