@@ -127,10 +127,10 @@ double paramOrient(const PolarMesh& m, int a, int b, int c) {
   return ab * ec - eb * ac;
 }
 
-/// Appends (a, b, c) clockwise in (azimuth, elevation), i.e. with its normal facing the sensor.
-void addFacingSensor(PolarMesh& m, int a, int b, int c) {
+/// Appends (a, b, c) to `out` clockwise in (azimuth, elevation), i.e. with its normal facing the sensor.
+void addFacingSensor(const PolarMesh& m, int a, int b, int c, std::vector<Triangle>& out) {
   if (paramOrient(m, a, b, c) > 0) std::swap(b, c);
-  m.mesh.triangles.emplace_back(a, b, c);
+  out.emplace_back(a, b, c);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -290,9 +290,12 @@ bool buildGrid(const GridCells& declared, const std::vector<Direction>& dirs, Gr
 
 void triangulateGrid(PolarMesh& m, const GridLayout& g) {
   const int col_quads = g.full_turn ? g.cols : g.cols - 1;
-  m.mesh.triangles.reserve(2 * m.vertexCount());
   auto at = [&](int r, int c) { return g.cell[static_cast<std::size_t>(r) * g.cols + (c % g.cols)]; };
-  for (int r = 0; r + 1 < g.rows; ++r) {
+  // Each row of quads on its own (in parallel), the rows' triangles then joined in order.
+  const int quad_rows = std::max(0, g.rows - 1);
+  std::vector<std::vector<Triangle>> by_row(static_cast<std::size_t>(quad_rows));
+  tbb::parallel_for(0, quad_rows, [&](int r) {
+    std::vector<Triangle>& out = by_row[static_cast<std::size_t>(r)];
     for (int c = 0; c < col_quads; ++c) {
       const int a = at(r, c), b = at(r, c + 1), cc = at(r + 1, c + 1), d = at(r + 1, c);
       const int valid = (a >= 0) + (b >= 0) + (cc >= 0) + (d >= 0);
@@ -300,7 +303,7 @@ void triangulateGrid(PolarMesh& m, const GridLayout& g) {
       if (valid == 3) {
         int t[3], k = 0;
         for (int v : {a, b, cc, d}) if (v >= 0) t[k++] = v;
-        addFacingSensor(m, t[0], t[1], t[2]);
+        addFacingSensor(m, t[0], t[1], t[2], out);
         continue;
       }
       // Both diagonals: keep the valid one; of two valid ones the Delaunay one in (az, el),
@@ -327,14 +330,18 @@ void triangulateGrid(PolarMesh& m, const GridLayout& g) {
         else use_ac = det < 0;  // d outside circle(a, b, c): diagonal a-c is Delaunay
       }
       if (use_ac) {
-        addFacingSensor(m, a, b, cc);
-        addFacingSensor(m, a, cc, d);
+        addFacingSensor(m, a, b, cc, out);
+        addFacingSensor(m, a, cc, d, out);
       } else if (bd_ok) {
-        addFacingSensor(m, a, b, d);
-        addFacingSensor(m, b, cc, d);
+        addFacingSensor(m, a, b, d, out);
+        addFacingSensor(m, b, cc, d, out);
       }
     }
-  }
+  });
+  std::size_t total = 0;
+  for (const auto& row : by_row) total += row.size();
+  m.mesh.triangles.reserve(total);
+  for (const auto& row : by_row) m.mesh.triangles.insert(m.mesh.triangles.end(), row.begin(), row.end());
 }
 
 // ---------------------------------------------------------------------------------------------
