@@ -13,11 +13,17 @@ ItmPipelineResult buildItmFromScan(const PolarScan& scan, const ItmPipelineOptio
   ItmPipelineResult r;
   ItmReport& rep = r.report;
   const auto t0 = Clock::now();
-  const PolarMesh full = triangulatePolar(scan, o.triangulation, &rep.triangulation);
-  rep.timings_ms.triangulate = msSince(t0);
-  const auto t1 = Clock::now();
-  r.filtered = filterArtifacts(full, o.filters, &rep.removed_by_filter);
-  rep.timings_ms.filter = msSince(t1);
+  {
+    // The full mesh is freed once filtered: the decimation's arrays then reuse its memory
+    // instead of faulting in fresh pages (on a million-point scan, 76 MB; its azimuth order
+    // took ~28 ms instead of ~37).
+    const PolarMesh full = triangulatePolar(scan, o.triangulation, &rep.triangulation);
+    rep.timings_ms.triangulate = msSince(t0);
+    rep.triangles_delaunay = full.triangleCount();
+    const auto t1 = Clock::now();
+    r.filtered = filterArtifacts(full, o.filters, &rep.removed_by_filter);
+    rep.timings_ms.filter = msSince(t1);
+  }
   const auto t2 = Clock::now();
   DecimationStats ds;
   r.decimated = decimate(r.filtered, o.decimation, &ds);
@@ -25,7 +31,6 @@ ItmPipelineResult buildItmFromScan(const PolarScan& scan, const ItmPipelineOptio
   rep.timings_ms.total = msSince(t0);
 
   rep.input_points = scan.samples.size();
-  rep.triangles_delaunay = full.triangleCount();
   rep.vertices_filtered = r.filtered.vertexCount();
   rep.triangles_filtered = r.filtered.triangleCount();
   rep.vertices_out = r.decimated.vertexCount();
