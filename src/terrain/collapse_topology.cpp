@@ -8,15 +8,11 @@ namespace itmnav::terrain::detail {
 
 CollapseTopology::CollapseTopology(const PolarMesh& m, const VertexCorners& corners) : m_(m), corners_(corners) {
   const std::size_t nv = m.vertexCount(), nt = m.triangleCount();
-  v_.resize(3 * nt);
-  opp_.assign(3 * nt, kNone);
+  fillInParallel(v_, 3 * nt, [&](std::size_t h) { return m.mesh.triangles[h / 3][h % 3]; });
+  fillInParallel(opp_, 3 * nt, [](std::size_t) { return kNone; });
   alive_.assign(nt, 1);
   vhe_.assign(nv, kNone);
   locked_.assign(nv, 0);
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, nt), [&](const tbb::blocked_range<std::size_t>& r) {
-    for (std::size_t t = r.begin(); t < r.end(); ++t)
-      for (int k = 0; k < 3; ++k) v_[3 * t + k] = m.mesh.triangles[t][k];
-  });
   linkOpposites();
   on_boundary_.assign(nv, 0);
   boundary_next_.assign(nv, kNone);
@@ -32,7 +28,7 @@ CollapseTopology::CollapseTopology(const PolarMesh& m, const VertexCorners& corn
         boundary_next_[a] = boundary_next_[a] == kNone ? v_[nextHalf(h)] : kAmbiguous;
       }
   });
-  original_opp_ = opp_;
+  fillInParallel(original_opp_, opp_.size(), [&](std::size_t h) { return opp_[h]; });
 }
 
 void CollapseTopology::linkOpposites() {

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "azimuth_order.h"
+#include "fresh_array.h"
 #include "half_edge.h"
 #include "itmnav/terrain/polar_mesh.h"
 #include "segment_walk.h"
@@ -63,7 +64,7 @@ class CollapseTopology {
   /// The next vertex along the original boundary (kNone inside, kAmbiguous at a pinch).
   int boundaryNext(int v) const { return boundary_next_[static_cast<std::size_t>(v)]; }
   /// The original mesh's twins (the segment walk reads them).
-  const std::vector<int>& originalTwins() const { return original_opp_; }
+  const FreshArray<int>& originalTwins() const { return original_opp_; }
   std::size_t triangleSlots() const { return alive_.size(); }
   static constexpr int kAmbiguous = -2;
 
@@ -75,9 +76,10 @@ class CollapseTopology {
   }
   const PolarMesh& m_;
   const VertexCorners& corners_;
-  std::vector<int> v_, opp_, vhe_;
+  FreshArray<int> v_, opp_;
+  std::vector<int> vhe_;
   std::vector<char> alive_, locked_, on_boundary_;
-  std::vector<int> original_opp_;
+  FreshArray<int> original_opp_;
   std::vector<int> boundary_next_;
 };
 

@@ -7,6 +7,7 @@
 #include <Eigen/Core>
 #include <vector>
 
+#include "fresh_array.h"
 #include "half_edge.h"
 #include "vertex_corners.h"
 #include "itmnav/terrain/polar_mesh.h"
@@ -16,10 +17,12 @@ namespace itmnav::terrain::detail {
 class SegmentWalk {
  public:
   /// The original mesh, its corners and its half-edge twins (-1 on the boundary).
-  SegmentWalk(const PolarMesh& m, const VertexCorners& corners, const std::vector<int>& opposite)
+  SegmentWalk(const PolarMesh& m, const VertexCorners& corners, const FreshArray<int>& opposite)
       : m_(m), first_(corners.first), around_(corners.around), opp_(opposite), polar_(m.vertexCount()) {
     // (azimuth, elevation) side by side: every orientation test reads both (one cache line, not two).
-    for (std::size_t v = 0; v < polar_.size(); ++v) polar_[v] = {m.azimuth[v], m.elevation[v]};
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, polar_.size(), 1 << 16), [&](const tbb::blocked_range<std::size_t>& r) {
+      for (std::size_t v = r.begin(); v != r.end(); ++v) polar_[v] = {m.azimuth[v], m.elevation[v]};
+    });
     const std::size_t nt = m.triangleCount();
     if (nt > 0) {
       const double az = m.azimuth[m.mesh.triangles[0][0]];
@@ -125,7 +128,7 @@ class SegmentWalk {
   const PolarMesh& m_;
   const std::vector<int>& first_;
   const std::vector<VertexCorners::Corner>& around_;
-  const std::vector<int>& opp_;
+  const FreshArray<int>& opp_;
   std::vector<Eigen::Vector2d> polar_;  ///< per vertex, (azimuth, elevation)
   double sign_ = 1;
 };
