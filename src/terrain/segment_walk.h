@@ -5,6 +5,8 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
 #include <vector>
 
 #include "fresh_array.h"

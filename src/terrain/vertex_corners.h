@@ -21,7 +21,7 @@ struct VertexCorners {
   /// A corner of a vertex: the triangle's next and previous vertices, and the half-edge between
   /// them (opposite the vertex).
   struct Corner {
-    Corner() {}  // left unset when the array is sized: its parallel fill is the first touch (fresh_array.h)
+    Corner() {}  // left unset when `around` is sized: its parallel fill below is the first touch
     Corner(int n, int p, int o) : next(n), prev(p), opposite(o) {}
     int next, prev, opposite;
   };
