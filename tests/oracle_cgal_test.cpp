@@ -74,10 +74,9 @@ TEST(OracleCgal, DelaunayMatchesCgalAcrossTheWholeLattice) {
   GTEST_SKIP() << "CGAL not found at configure time (scripts/install-deps.sh installs it)";
 #else
   // Points in general position (no four co-circular: the triangulation is unique) on integer
-  // lattice nodes spanning the whole 2^29 that delaunay2d accepts: the sweep's squared
-  // distances then reach 2^59 (64-bit keys) and the in-circle products 2^118. Two rows (y 0 and 1)
-  // make a nearly collinear seed whose circumcentre lies far outside the span (128-bit
-  // keys).
+  // lattice nodes spanning the whole 2^29 that delaunay2d accepts: the in-circle products then
+  // reach 2^118 and the Hilbert keys use every level. Two rows (y 0 and 1) make a nearly
+  // collinear set whose first triangles are long slivers and whose hull edges are long.
   using K = CGAL::Exact_predicates_inexact_constructions_kernel;
   using Vb = CGAL::Triangulation_vertex_base_with_info_2<int, K>;
   using Dt = CGAL::Delaunay_triangulation_2<K, CGAL::Triangulation_data_structure_2<Vb>>;

@@ -1,6 +1,9 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
+#include <map>
+#include <numeric>
 #include <cmath>
 #include <random>
 
@@ -67,6 +70,62 @@ TEST(Delaunay2d, RegularGridWithDuplicatesAndCollinearHull) {
   EXPECT_EQ(r.duplicate_of[pts.size() - 2], 37);
   EXPECT_GE(r.duplicate_of.back(), 0);
   expectDelaunay(pts, r, 4 * (n - 1));
+}
+
+/// The triangles as sets of corners, sorted: what two triangulations of one point set share
+/// whatever order they list them in.
+std::vector<std::array<int, 3>> triangleSet(const std::vector<Triangle>& triangles, const std::vector<int>& renumber = {}) {
+  std::vector<std::array<int, 3>> out;
+  for (const auto& t : triangles) {
+    std::array<int, 3> c = {t[0], t[1], t[2]};
+    if (!renumber.empty())
+      for (int& v : c) v = renumber[v];
+    std::sort(c.begin(), c.end());
+    out.push_back(c);
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+TEST(Delaunay2d, CoCircularTiesGiveOneTriangulationWhateverTheOrderOfThePoints) {
+  // A grid (every cell's four corners co-circular) with duplicates and a jittered patch. The
+  // insertion order follows the points' numbers (their rounds) and places; with the tie ranks
+  // carried along, a shuffled copy must give the same triangles: the tie-breaking is one
+  // consistent perturbation, whose triangulation is unique.
+  std::vector<Eigen::Vector2d> pts;
+  sim::Rng rng(7);
+  for (int j = 0; j < 40; ++j)
+    for (int i = 0; i < 60; ++i) pts.emplace_back(i, j);
+  for (int k = 0; k < 300; ++k) pts.emplace_back(70 + rng.uniform(0, 20), rng.uniform(0, 39));
+  for (int k = 0; k < 50; ++k) pts.push_back(pts[static_cast<std::size_t>(rng.uniform(0, 2399))]);  // duplicates
+  const auto first = delaunay2d(pts, 1e-3);
+  std::vector<int> order(pts.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::mt19937 shuffle_rng(11);
+  std::shuffle(order.begin(), order.end(), shuffle_rng);
+  std::size_t duplicates = 0;
+  for (int d : first.duplicate_of) duplicates += d >= 0;
+  EXPECT_EQ(duplicates, 50u);
+  // The shuffled copy keeps another point of each duplicate group (its lowest number there),
+  // so points are compared by place: each by the first point at its place, whose rank every
+  // copy at that place carries.
+  std::vector<int> by_place(pts.size());
+  for (std::size_t i = 0; i < pts.size(); ++i) by_place[i] = first.duplicate_of[i] >= 0 ? first.duplicate_of[i] : static_cast<int>(i);
+  std::vector<Eigen::Vector2d> shuffled;
+  std::vector<int> rank;
+  for (int i : order) shuffled.push_back(pts[i]), rank.push_back(by_place[i]);
+  const auto second = delaunay2d(shuffled, 1e-3, rank);
+  std::vector<int> back(order.size());
+  for (std::size_t k = 0; k < order.size(); ++k) back[k] = by_place[order[k]];
+  EXPECT_EQ(triangleSet(first.triangles, by_place), triangleSet(second.triangles, back));
+  // And it is a Delaunay triangulation of the convex hull (its boundary: the edges only one
+  // triangle has).
+  std::map<std::pair<int, int>, int> edges;
+  for (const auto& t : first.triangles)
+    for (int k = 0; k < 3; ++k) ++edges[std::minmax(t[k], t[(k + 1) % 3])];
+  std::size_t hull = 0;
+  for (const auto& [edge, count] : edges) hull += count == 1;
+  expectDelaunay(pts, first, hull);
 }
 
 TEST(Delaunay2d, DegenerateInputs) {

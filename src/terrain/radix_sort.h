@@ -12,7 +12,7 @@ namespace itmnav::terrain::detail {
 
 /// Sorts `items` by `key(item)` (an unsigned integer), ties in their order before (stable):
 /// least significant digit first, 11 bits a pass, one histogram pass for all digits, and a
-/// pass skipped where every item has the same digit. A million points' sweep keys sort several
+/// pass skipped where every item has the same digit. A million points' curve keys sort several
 /// times faster than std::sort does (delaunay_2d.cpp), a scan's direction keys faster than
 /// tbb::parallel_sort on two threads (polar_triangulation.cpp).
 template <class T, class KeyOf>

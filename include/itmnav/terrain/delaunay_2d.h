@@ -18,8 +18,11 @@ struct Delaunay2dResult {
   std::vector<int> duplicate_of;    ///< per input point: -1, or the point it duplicates
 };
 
-/// Sweep-hull Delaunay (points added in order of distance from a seed, hull repaired by edge
-/// flips). Fewer than 3 distinct or all-collinear points give no triangles.
+/// Incremental Delaunay: points inserted in a biased randomized order along a Hilbert curve,
+/// each located by a walk and joined in by edge flips (delaunay_2d.cpp). The triangles are
+/// the unique Delaunay triangulation under the tie-breaking below, whatever the order of the
+/// input; the order in which they are listed is not part of the contract. Fewer than 3
+/// distinct or all-collinear points give no triangles.
 /// `quantum` must be > 0 and the coordinate span / quantum below 2^29. Co-circular ties are
 /// broken by `tie_rank` (default: the point index), so equal ranks on translated copies of
 /// the same points give translated copies of the same triangles.
