@@ -1,5 +1,6 @@
-// Internal to terrain: the half-edge conventions the triangulator, the decimator and the
-// segment walk share. Half-edge 3t + k runs from corner k to corner k + 1 of triangle t.
+// Internal to terrain: the half-edge conventions the decimator and the segment walk share.
+// Half-edge 3t + k runs from corner k to corner k + 1 of triangle t. (The Delaunay triangulator
+// shares kNone and numbers its own half-edges 4t + k: delaunay_2d.cpp.)
 #pragma once
 
 #include <Eigen/Core>
