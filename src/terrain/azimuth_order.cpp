@@ -50,17 +50,15 @@ AzimuthOrder azimuthOrder(const PolarMesh& in) {
   m.mesh.vertices.resize(nv);
   m.azimuth.resize(nv);
   m.elevation.resize(nv);
-  const bool has_range = in.range.size() == nv, has_sample = in.sample.size() == nv;
-  m.range.resize(has_range ? nv : 0);
-  m.sample.resize(has_sample ? nv : 0);
+  // Not the ranges and sample indices: the decimation never reads them (its output is in the
+  // input's numbering, with the input's), and on a million points they are 12 MB of fresh
+  // memory to fault in.
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, nv), [&](const tbb::blocked_range<std::size_t>& r) {
     for (std::size_t i = r.begin(); i < r.end(); ++i) {
       const int v = out.to_input[i];
       m.mesh.vertices[i] = in.mesh.vertices[v];
       m.azimuth[i] = in.azimuth[v];
       m.elevation[i] = in.elevation[v];
-      if (has_range) m.range[i] = in.range[v];
-      if (has_sample) m.sample[i] = in.sample[v];
     }
   });
 

@@ -14,7 +14,7 @@
 namespace itmnav::terrain::detail {
 
 struct AzimuthOrder {
-  PolarMesh mesh;                ///< the input, vertices renumbered, triangles reordered
+  PolarMesh mesh;                ///< the input, vertices renumbered, triangles reordered (no range, no sample)
   std::vector<int> to_input;     ///< per vertex of `mesh`, the input's vertex
   double least = 0, span = 1;    ///< the least azimuth of the vertices with triangles, and greatest - least (> 0)
   /// A vertex's place along the azimuth range, in [0, 1] for the vertices with triangles.
