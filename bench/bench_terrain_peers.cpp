@@ -38,6 +38,7 @@
 #include <tbb/global_control.h>
 
 #include "itmnav/io/scan_io.h"
+#include "itmnav/terrain/delaunay_2d.h"
 #include "itmnav/sim/lidar.h"
 #include "itmnav/sim/terrain.h"
 #include "itmnav/terrain/artifact_filters.h"
@@ -192,7 +193,18 @@ int run(int argc, char** argv) {
   row("vtkDelaunay2D on (az, el)", vtk_tri, vtk_tris, ours_tf);
   row("CGAL Delaunay_triangulation_2", cgal_tri, cgal_tris, ours_tf);
   std::printf("%-34s %10s %10s %7.1fx %7.1fx  (vtkDelaunay2D, CGAL over ours at 1 thread)\n", "", "", "", vtk_tri / ours_tf_1, cgal_tri / ours_tf_1);
-  out["triangulation"] = {{"ours_ms", ours_tf}, {"ours_1_thread_ms", ours_tf_1}, {"ours_general_ms", ours_general}, {"vtk_ms", vtk_tri},
+  // The Delaunay alone on CGAL's input (the same (az, el) points, snapped to the product's
+  // 1 µrad lattice): the goal's ratio (issue 19: ours at least 2x faster). Serial, as CGAL's.
+  std::vector<Eigen::Vector2d> directions(full.vertexCount());
+  for (std::size_t i = 0; i < full.vertexCount(); ++i) directions[i] = {full.azimuth[i], full.elevation[i]};
+  std::size_t delaunay_tris = 0;
+  const double delaunay_ms = medianMs(runs, [&] {
+    delaunay_tris = terrain::delaunay2d(directions, terrain::TriangulationOptions{}.direction_quantum_rad).triangles.size();
+  });
+  row("ours: delaunay2d on CGAL's points", delaunay_ms, delaunay_tris, ours_tf);
+  std::printf("goal: CGAL / ours on the same points %.2fx (goal >= 2x; both serial)\n", cgal_tri / delaunay_ms);
+  out["triangulation"] = {{"ours_ms", ours_tf}, {"ours_1_thread_ms", ours_tf_1}, {"ours_general_ms", ours_general},
+                          {"ours_delaunay2d_ms", delaunay_ms}, {"cgal_over_ours_delaunay2d", cgal_tri / delaunay_ms}, {"vtk_ms", vtk_tri},
                           {"cgal_ms", cgal_tri}, {"vtk_over_ours", vtk_tri / ours_tf}, {"cgal_over_ours", cgal_tri / ours_tf},
                           {"vtk_over_ours_1_thread", vtk_tri / ours_tf_1}, {"cgal_over_ours_1_thread", cgal_tri / ours_tf_1}};
 
