@@ -1,9 +1,7 @@
 #include "itmnav/terrain/delaunay_2d.h"
 
 #include <algorithm>
-#include <cmath>
 #include <cstdint>
-#include <limits>
 #include <memory>
 #include <numeric>
 #include <utility>
