@@ -16,6 +16,14 @@ double CollapseError::meshSign(int t) const {
   return orient2d(param(a, az), param(b, az), param(c, az)) > 0 ? 1.0 : -1.0;
 }
 
+/// The original points assigned to v's star's triangles, after v itself.
+void CollapseError::gatherPoints(CollapsePlan& plan) const {
+  plan.points.resize(1);
+  for (int h : plan.star.half_edges)
+    for (int p = head_[h / 3]; p != kNone; p = next_point_[p]) plan.points.push_back(p);
+  plan.points_gathered = true;
+}
+
 /// New fan triangles of collapse v -> w (corner order kept), or false if invalid.
 bool CollapseError::buildFan(const CollapsePlan& plan, int w, double sign, std::vector<FanTriangle>& out) const {
   const int v = plan.v;
@@ -31,7 +39,7 @@ bool CollapseError::buildFan(const CollapsePlan& plan, int w, double sign, std::
     const Eigen::Vector2d p0 = param(tri[0], az), p1 = param(tri[1], az), p2 = param(tri[2], az);
     const double area = orient2d(p0, p1, p2);
     if (area * sign <= 1e-6 * std::max((p1 - p0).squaredNorm(), (p2 - p0).squaredNorm())) return false;  // flipped or a sliver
-    out.push_back({tri, p0, p1, p2, area});
+    out.push_back({tri, p0, p1, p2, area, 1.0 / area});
   }
   if (out.empty()) return false;
   if (plan.star.boundary) {
@@ -65,7 +73,8 @@ double CollapseError::measure(CollapsePlan& plan, int w, double sign, double lim
   const double az = m_.azimuth[w];
   plan.point_fan.clear();
   plan.point_error.clear();
-  for (int p : plan.points) {
+  for (std::size_t i = 0; i < plan.points.size(); ++i) {
+    const int p = plan.points[i];
     int which = -1;
     const double e = pointError(p, plan.fan, az, &which, bound);
     // Only points cut off by a boundary collapse may lie outside every new triangle.
@@ -74,6 +83,7 @@ double CollapseError::measure(CollapsePlan& plan, int w, double sign, double lim
     if (worst > bound) return worst;
     plan.point_fan.push_back(which);  // within the bound, e is exact
     plan.point_error.push_back(e);
+    if (!plan.points_gathered) gatherPoints(plan);  // v passed: the star's points follow it
   }
   worst = std::max(worst, crossingError(plan.fan, w, boundary, az, bound, s));
   if (worst > bound) return worst;
@@ -261,7 +271,7 @@ double CollapseError::pointError(int p, const std::vector<FanTriangle>& tris, do
   double best_d = kInfinity;
   for (std::size_t i = 0; i < tris.size(); ++i) {
     const FanTriangle& t = tris[i];
-    const double l0 = orient2d(t.b, t.c, q) / t.area, l1 = orient2d(t.c, t.a, q) / t.area, l2 = 1 - l0 - l1;
+    const double l0 = orient2d(t.b, t.c, q) * t.inv_area, l1 = orient2d(t.c, t.a, q) * t.inv_area, l2 = 1 - l0 - l1;
     if (l0 >= -1e-9 && l1 >= -1e-9 && l2 >= -1e-9) {
       if (which) *which = static_cast<int>(i);
       const Point here = l0 * m_.mesh.vertices[t.corners[0]] + l1 * m_.mesh.vertices[t.corners[1]] + l2 * m_.mesh.vertices[t.corners[2]];
