@@ -16,14 +16,6 @@ double CollapseError::meshSign(int t) const {
   return orient2d(param(a, az), param(b, az), param(c, az)) > 0 ? 1.0 : -1.0;
 }
 
-/// The original points assigned to v's star's triangles, after v itself.
-void CollapseError::gatherPoints(CollapsePlan& plan) const {
-  plan.points.resize(1);
-  for (int h : plan.star.half_edges)
-    for (int p = head_[h / 3]; p != kNone; p = next_point_[p]) plan.points.push_back(p);
-  plan.points_gathered = true;
-}
-
 /// New fan triangles of collapse v -> w (corner order kept), or false if invalid.
 bool CollapseError::buildFan(const CollapsePlan& plan, int w, double sign, std::vector<FanTriangle>& out) const {
   const int v = plan.v;
@@ -73,8 +65,7 @@ double CollapseError::measure(CollapsePlan& plan, int w, double sign, double lim
   const double az = m_.azimuth[w];
   plan.point_fan.clear();
   plan.point_error.clear();
-  for (std::size_t i = 0; i < plan.points.size(); ++i) {
-    const int p = plan.points[i];
+  for (int p : plan.points) {
     int which = -1;
     const double e = pointError(p, plan.fan, az, &which, bound);
     // Only points cut off by a boundary collapse may lie outside every new triangle.
@@ -83,7 +74,6 @@ double CollapseError::measure(CollapsePlan& plan, int w, double sign, double lim
     if (worst > bound) return worst;
     plan.point_fan.push_back(which);  // within the bound, e is exact
     plan.point_error.push_back(e);
-    if (!plan.points_gathered) gatherPoints(plan);  // v passed: the star's points follow it
   }
   worst = std::max(worst, crossingError(plan.fan, w, boundary, az, bound, s));
   if (worst > bound) return worst;

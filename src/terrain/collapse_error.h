@@ -53,8 +53,7 @@ struct CollapsePlan {
   int v = kNone, w = kNone;
   double error = std::numeric_limits<double>::infinity();
   Star star;                       ///< v's
-  std::vector<int> points;         ///< v itself, then (once v passed a candidate) the points assigned to its star's triangles
-  bool points_gathered = false;    ///< the points after v are in `points`
+  std::vector<int> points;         ///< v itself, then the points assigned to its star's triangles
   std::vector<int> point_fan;      ///< per point, the fan triangle it lies in (negative: -1 - the nearest, none covers it)
   std::vector<double> point_error; ///< ... and its error (exact: within the bound)
   std::vector<FanTriangle> fan;    ///< the new triangles, in the order of v's surviving star triangles
@@ -70,23 +69,20 @@ struct MeasureScratch {
 class CollapseError {
  public:
   /// `outside[p]`: point p was cut off by an earlier boundary collapse (it may lie outside
-  /// every new triangle). `head[t]`: the first original point assigned to triangle t,
-  /// `next_point[p]` the next (kNone ends the list).
+  /// every new triangle).
   CollapseError(const PolarMesh& mesh, const CollapseTopology& topology, const SegmentWalk& walk, const DecimationOptions& options,
-                const std::vector<char>& outside, const std::vector<int>& head, const std::vector<int>& next_point)
-      : m_(mesh), topology_(topology), walk_(walk), o_(options), outside_(outside), head_(head), next_point_(next_point) {}
+                const std::vector<char>& outside)
+      : m_(mesh), topology_(topology), walk_(walk), o_(options), outside_(outside) {}
 
   /// Sign of the mesh's triangles in the parameter plane (all share it).
   double meshSign(int t) const;
 
-  /// The worst error of collapsing plan.v into w (its star and ring already in the plan, and
-  /// its points from v on: the rest are gathered once v is within the bound, as most
-  /// candidates that fail fail at v), or infinity when the collapse is invalid (flips, leaves the mesh, breaks the link
+  /// The worst error of collapsing plan.v into w (its star, ring and points already in the
+  /// plan), or infinity when the collapse is invalid (flips, leaves the mesh, breaks the link
   /// condition). Within `limit` the plan's fan, point_fan and point_error are those of w.
   double measure(CollapsePlan& plan, int w, double sign, double limit, MeasureScratch& s) const;
 
  private:
-  void gatherPoints(CollapsePlan& plan) const;
   bool buildFan(const CollapsePlan& plan, int w, double sign, std::vector<FanTriangle>& out) const;
   double boundaryChainError(int from, int to, double bound) const;
   double crossingError(const std::vector<FanTriangle>& tris, int w, bool boundary_star, double az, double bound, MeasureScratch& s) const;
@@ -104,8 +100,6 @@ class CollapseError {
   const SegmentWalk& walk_;
   const DecimationOptions& o_;
   const std::vector<char>& outside_;
-  const std::vector<int>& head_;
-  const std::vector<int>& next_point_;
 };
 
 }  // namespace itmnav::terrain::detail

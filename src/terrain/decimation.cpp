@@ -58,7 +58,7 @@ class Decimator {
   Decimator(const detail::AzimuthOrder& ordered, const PolarMesh& input, const DecimationOptions& o)
       : m_(ordered.mesh), input_(input), ordered_(ordered), to_input_(ordered.to_input), o_(o), corners_(ordered.mesh),
         topology_(ordered.mesh, corners_), walk_(ordered.mesh, corners_, topology_.originalTwins()),
-        error_(ordered.mesh, topology_, walk_, o, outside_, head_, next_point_) {
+        error_(ordered.mesh, topology_, walk_, o, outside_) {
     const std::size_t nv = m_.vertexCount(), nt = m_.triangleCount();
     head_.assign(nt, kNone);
     next_point_.assign(nv, kNone);
@@ -235,8 +235,7 @@ class Decimator {
     plan.w = kNone;
     if (!topology_.star(v, plan.star)) return {};
     const bool boundary = plan.star.boundary;
-    plan.points.assign(1, v);  // the star's points are gathered once v passes a candidate
-    plan.points_gathered = false;
+    gatherPoints(v, plan);
     const double sign = error_.meshSign(plan.star.half_edges[0] / 3);
     std::vector<std::pair<double, int>>& order = s.order;
     order.clear();
@@ -264,6 +263,14 @@ class Decimator {
       none.error = std::min(none.error, e);
     }
     return none;
+  }
+
+  /// v itself and the original points assigned to its star's triangles.
+  void gatherPoints(int v, detail::CollapsePlan& plan) const {
+    plan.points.clear();
+    plan.points.push_back(v);
+    for (int h : plan.star.half_edges)
+      for (int p = head_[h / 3]; p != kNone; p = next_point_[p]) plan.points.push_back(p);
   }
 
   /// Applies `plan` (an accepted evaluation): the topology's collapse, then the star's points
@@ -314,8 +321,8 @@ class Decimator {
   detail::CollapseTopology topology_;
   detail::SegmentWalk walk_;
   std::vector<char> outside_;      ///< the point was cut off by a boundary collapse (declared before error_, which reads it)
-  std::vector<int> head_, next_point_;  ///< per triangle, its first assigned point; per point, the next (read by error_ too)
   detail::CollapseError error_;
+  std::vector<int> head_, next_point_;  ///< per triangle, its first assigned point; per point, the next
   std::vector<char> removed_;
   static constexpr unsigned char kMaxFailures = 2;
   std::vector<unsigned char> failures_;
