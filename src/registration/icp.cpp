@@ -8,9 +8,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <map>
 #include <memory>
+#include <unordered_map>
 
 #include "itmnav/core/errors.h"
 #include "itmnav/spatial/mesh_distance.h"
@@ -37,7 +39,9 @@ std::unique_ptr<KdTree> buildTree(const CloudAdaptor& cloud) {
 }  // namespace
 
 /// A kd-tree over its own copy of the points (so that it stays valid however the cloud it came
-/// with is moved or copied): built once by withNormals, searched again by pointToPlaneIcp.
+/// with is moved or copied): built once by withNormals, searched again by pointToPlaneIcp. With
+/// it, when withNormals made it, each point's k nearest points (itself among them) and the
+/// squared distance to the farthest of them: the graph pointToPlaneIcp walks (see nearestByWalk).
 struct detail::CloudIndex {
   explicit CloudIndex(std::vector<Point> pts) : points(std::move(pts)), tree(buildTree(adaptor)) {}
   CloudIndex(const CloudIndex&) = delete;
@@ -45,6 +49,9 @@ struct detail::CloudIndex {
   const std::vector<Point> points;
   const CloudAdaptor adaptor{points};
   const std::unique_ptr<KdTree> tree;
+  std::size_t k = 0;                   ///< neighbours per point in `neighbours` (0: no graph)
+  std::vector<unsigned> neighbours;    ///< point i's are [i k, (i + 1) k)
+  std::vector<double> reach2;          ///< squared distance to point i's k-th neighbour (infinite: all points are)
 };
 
 namespace {
@@ -69,10 +76,55 @@ struct NearestWithin {
   bool full() const { return found; }
 };
 
+struct VoxelKeyHash {
+  std::size_t operator()(const VoxelKey& k) const {
+    const auto mix = [](std::uint64_t h, long long v) { return (h ^ static_cast<std::uint64_t>(v)) * 0x100000001b3ULL; };
+    return static_cast<std::size_t>(mix(mix(mix(0xcbf29ce484222325ULL, std::get<0>(k)), std::get<1>(k)), std::get<2>(k)));
+  }
+};
+
+/// The squared distance as nanoflann's L2_Simple_Adaptor sums it (the same rounding, so that a
+/// nearest point found either way compares equal).
+inline double distance2(const Point& p, const Point& q) {
+  double d = 0;
+  for (int i = 0; i < 3; ++i) {
+    const double diff = p[i] - q[i];
+    d += diff * diff;
+  }
+  return d;
+}
+
+/// The nearest point to p found by walking the k-nearest-neighbour graph from `start` (to the
+/// closest neighbour, while one is closer), or -1 when the walk cannot prove its answer. The
+/// proof: the walk ends at j with distance d, none of j's k neighbours closer; any point x closer
+/// to p than d lies within d(x, j) <= d(x, p) + d(p, j) < 2 d of j, so when 2 d <= j's reach (the
+/// distance to its k-th neighbour) x would be one of them: there is none, and j is the nearest.
+/// A walk of a few steps from the last iteration's match replaces a kd-tree search for most
+/// points of an ICP near convergence; the rest (no proof) are searched in the tree.
+long nearestByWalk(const detail::CloudIndex& index, const Point& p, unsigned start, double& best_d2) {
+  unsigned best = start;
+  best_d2 = distance2(p, index.points[start]);
+  for (int steps = 0; steps < 64; ++steps) {
+    const unsigned* n = index.neighbours.data() + static_cast<std::size_t>(best) * index.k;
+    unsigned next = best;
+    for (std::size_t j = 0; j < index.k; ++j) {
+      const double d2 = distance2(p, index.points[n[j]]);
+      if (d2 < best_d2) {
+        best_d2 = d2;
+        next = n[j];
+      }
+    }
+    if (next == best) return 4 * best_d2 <= index.reach2[best] ? static_cast<long>(best) : -1;
+    best = next;
+  }
+  return -1;
+}
+
 /// A neighbourhood is a plane when its least spread is below this share of the next.
 constexpr double kMaxPlaneSpread = 0.1;
 
-double medianOf(std::vector<double> v) {
+/// The median of v (reordered).
+double medianOf(std::vector<double>& v) {
   if (v.empty()) return 0;
   const auto mid = v.begin() + static_cast<long>(v.size() / 2);
   std::nth_element(v.begin(), mid, v.end());
@@ -94,22 +146,27 @@ OrientedCloud withNormals(std::vector<Point> points, const Point& viewpoint, int
   out.points = std::move(points);
   out.normals.assign(out.points.size(), Vector::Zero());
   if (out.points.size() < 3) return out;
-  auto index = std::make_shared<const detail::CloudIndex>(out.points);
+  auto index = std::make_shared<detail::CloudIndex>(out.points);
   const KdTree* tree = index->tree.get();
-  out.index = index;
   const std::size_t k = std::min<std::size_t>(static_cast<std::size_t>(std::max(3, neighbours)), out.points.size());
+  index->k = k;
+  index->neighbours.resize(out.points.size() * k);
+  index->reach2.resize(out.points.size());
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, out.points.size(), 1024), [&](const tbb::blocked_range<std::size_t>& range) {
-    std::vector<unsigned> index(k);
     std::vector<double> d2(k);
     for (std::size_t i = range.begin(); i != range.end(); ++i) {
-      const std::size_t found = tree->knnSearch(out.points[i].data(), k, index.data(), d2.data());
+      unsigned* found_index = index->neighbours.data() + i * k;
+      const std::size_t found = tree->knnSearch(out.points[i].data(), k, found_index, d2.data());
+      // Fewer than k (a cloud of fewer points): every point is a neighbour, the reach infinite.
+      index->reach2[i] = found == k ? d2[k - 1] : std::numeric_limits<double>::infinity();
+      for (std::size_t j = found; j < k; ++j) found_index[j] = static_cast<unsigned>(i);
       if (found < 3) continue;
       Point mean = Point::Zero();
-      for (std::size_t j = 0; j < found; ++j) mean += out.points[index[j]];
+      for (std::size_t j = 0; j < found; ++j) mean += out.points[found_index[j]];
       mean /= static_cast<double>(found);
       Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
       for (std::size_t j = 0; j < found; ++j) {
-        const Vector d = out.points[index[j]] - mean;
+        const Vector d = out.points[found_index[j]] - mean;
         cov += d * d.transpose();
       }
       Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig;
@@ -122,6 +179,7 @@ OrientedCloud withNormals(std::vector<Point> points, const Point& viewpoint, int
       out.normals[i] = n;
     }
   });
+  out.index = std::move(index);
   return out;
 }
 
@@ -168,8 +226,10 @@ struct Correspondence {
   Point point;
   Vector normal;
   double distance;
-  /// In: the target point the source point was matched to in the previous iteration (-1: none);
-  /// out: the one it is matched to now (-1 where the target is not a point cloud).
+  /// In: a target point near the source point to start from (its match in the previous
+  /// iteration, or its neighbour's), -1: none; out: the nearest target point found (the one it
+  /// is matched to, when matched), a start for the next search. -1 where the target is not a
+  /// point cloud.
   int index = -1;
 };
 /// `correspond(p, gate, c)`: the target's answer for the source point p (in the target frame),
@@ -202,13 +262,28 @@ IcpResult pointToPlaneIcp(const std::vector<Point>& source, const OrientedCloud&
         // at 1e-12): at convergence a point can sit a few nanometres from its match, on a
         // splitting plane, and a bound of exactly its distance pruned it away.
         double bound = gate * gate;
-        if (c.index >= 0) bound = std::min(bound, (target.points[static_cast<std::size_t>(c.index)] - p).squaredNorm());
-        NearestWithin nearest(bound * (1 + 1e-9) + 1e-10);
-        tree->findNeighbors(nearest, p.data(), nanoflann::SearchParams());
-        if (!nearest.found || nearest.worst > gate * gate) return false;
-        const unsigned j = nearest.index;
+        unsigned j = 0;
+        long walked = -1;
+        if (c.index >= 0 && index->k > 0) {
+          walked = nearestByWalk(*index, p, static_cast<unsigned>(c.index), bound);
+          if (walked >= 0) c.index = static_cast<int>(walked);
+          if (walked >= 0 && bound > gate * gate) return false;
+        } else if (c.index >= 0) {
+          bound = std::min(bound, distance2(p, target.points[static_cast<std::size_t>(c.index)]));
+        }
+        if (walked >= 0) {
+          j = static_cast<unsigned>(walked);
+        } else {
+          bound = std::min(bound, gate * gate);
+          NearestWithin nearest(bound * (1 + 1e-9) + 1e-10);
+          tree->findNeighbors(nearest, p.data(), nanoflann::SearchParams());
+          if (!nearest.found || nearest.worst > gate * gate) return false;
+          j = nearest.index;
+          bound = nearest.worst;
+        }
+        c.index = static_cast<int>(j);
         if (target.normals[j].squaredNorm() < 0.5) return false;
-        c = {target.points[j], target.normals[j], std::sqrt(nearest.worst), static_cast<int>(j)};
+        c = {target.points[j], target.normals[j], std::sqrt(bound), static_cast<int>(j)};
         return true;
       },
       initial, o);
@@ -266,17 +341,22 @@ IcpResult runIcp(const std::vector<Point>& source, const Correspond& correspond,
 
   std::vector<Match> matches(source.size());
   double gate = o.max_distance_m;
+  // In fixed blocks of source points, each block in order: a point that has no target point to
+  // start its search from (the first iteration) starts from the one before it, its neighbour
+  // in the cloud, the same way on any number of threads.
+  constexpr std::size_t kMatchBlock = 256;
   auto match = [&](const Pose& t) {
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, source.size(), 2048), [&](const tbb::blocked_range<std::size_t>& range) {
-      for (std::size_t i = range.begin(); i != range.end(); ++i) {
+    tbb::parallel_for(std::size_t{0}, (source.size() + kMatchBlock - 1) / kMatchBlock, [&](std::size_t block) {
+      int previous = -1;
+      for (std::size_t i = block * kMatchBlock, end = std::min(source.size(), i + kMatchBlock); i < end; ++i) {
         Match& m = matches[i];
         m.valid = false;
         const Point p = t * source[i];
         Correspondence c;
-        c.index = m.target_index;
-        m.target_index = -1;
-        if (!correspond(p, gate, c)) continue;
-        m.target_index = c.index;
+        c.index = m.target_index >= 0 ? m.target_index : previous;
+        const bool found = correspond(p, gate, c);
+        m.target_index = previous = c.index;
+        if (!found) continue;
         m.valid = true;
         m.distance = c.distance;
         m.residual = c.normal.dot(p - c.point);
@@ -294,12 +374,13 @@ IcpResult runIcp(const std::vector<Point>& source, const Correspond& correspond,
     double huber_k = 0;  ///< the Huber kernel's k the weights were taken with
     int count = 0;
   };
+  std::vector<double> scratch;  // for medians
   auto system = [&]() {
-    std::vector<double> abs_r;
+    scratch.clear();
     for (const Match& m : matches)
-      if (m.valid) abs_r.push_back(std::abs(m.residual));
+      if (m.valid) scratch.push_back(std::abs(m.residual));
     System s;
-    const double k = s.huber_k = std::max(1e-4, 1.345 * 1.4826 * medianOf(abs_r));
+    const double k = s.huber_k = std::max(1e-4, 1.345 * 1.4826 * medianOf(scratch));
     for (const Match& m : matches) {
       if (!m.valid) continue;
       const double a = std::abs(m.residual), w = a <= k ? 1.0 : k / a;
@@ -322,10 +403,10 @@ IcpResult runIcp(const std::vector<Point>& source, const Correspond& correspond,
     if (!step.allFinite()) break;
     r.transform = se3Exp(step) * r.transform;  // a left perturbation: the Jacobian is in the target frame
     // The gate follows the matches: three robust sigmas of their distances, within [min, max].
-    std::vector<double> d;
+    scratch.clear();
     for (const Match& m : matches)
-      if (m.valid) d.push_back(m.distance);
-    gate = std::clamp(3 * 1.4826 * medianOf(d), o.min_gate_m, o.max_distance_m);
+      if (m.valid) scratch.push_back(m.distance);
+    gate = std::clamp(3 * 1.4826 * medianOf(scratch), o.min_gate_m, o.max_distance_m);
     if (step.head<3>().norm() + step.tail<3>().norm() * radius < o.convergence_m) {
       r.converged = true;
       break;
@@ -369,13 +450,17 @@ IcpResult runIcp(const std::vector<Point>& source, const Correspond& correspond,
     // stone, the same voxelization bias), residuals of different blocks are taken as
     // independent. A pair held by little overlap, or by a pattern of residuals that pulls
     // one way, gets the larger covariance it deserves. Blocks in index order: deterministic.
-    std::map<VoxelKey, Tangent6> blocks;
+    // Each block's gradient summed in a hash map (a few hundred blocks for 20,000 points), the
+    // blocks then taken in key order.
+    std::unordered_map<VoxelKey, Tangent6, VoxelKeyHash> gradients;
     for (const Match& m : matches) {
       if (!m.valid) continue;
       const double a = std::abs(m.residual), w = a <= s.huber_k ? 1.0 : s.huber_k / a;
-      auto [it, added] = blocks.try_emplace(voxelKey(m.at, o.covariance_block_m), Tangent6::Zero());
+      auto [it, added] = gradients.try_emplace(voxelKey(m.at, o.covariance_block_m), Tangent6::Zero());
       it->second += w * m.residual * m.jacobian;
     }
+    std::vector<std::pair<VoxelKey, Tangent6>> blocks(gradients.begin(), gradients.end());
+    std::sort(blocks.begin(), blocks.end(), [](const auto& x, const auto& y) { return x.first < y.first; });
     Matrix6 meat = Matrix6::Zero();
     for (const auto& [key, g] : blocks) meat += g * g.transpose();
     const double groups = static_cast<double>(blocks.size());
