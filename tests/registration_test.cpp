@@ -9,6 +9,7 @@
 #include <functional>
 #include <fstream>
 #include <random>
+#include <tuple>
 
 #include "itmnav/core/geometry.h"
 #include "itmnav/experiments/registration_experiment.h"
@@ -71,6 +72,44 @@ TEST(Icp, TheTreeKeptWithACloudGivesTheSameAnswerAndIsNotUsedOncePointsChange) {
   const IcpResult a = pointToPlaneIcp(source, lifted), b = pointToPlaneIcp(source, lifted_bare);
   EXPECT_TRUE((a.transform.matrix().array() == b.transform.matrix().array()).all());
   EXPECT_NEAR(a.transform.translation().z() - with_tree.transform.translation().z(), 0.2, 1e-6);
+}
+
+// The matches walk the normals' k-NN graph (withNormals keeps it with the tree): a walk that
+// cannot prove its nearest point searches the tree. Where the walk is hardest -- islands of
+// ground with gaps between them, of very different densities, seen by a source sampled apart
+// from the target, from far off -- the answer is bit for bit the one of the tree alone; and a
+// cloud of fewer points than neighbours (every point is every point's neighbour) as well.
+TEST(Icp, TheGraphWalkFindsTheNearestPointsTheTreeFinds) {
+  const auto z = [](double x, double y) { return 0.4 * std::sin(x) + 0.3 * std::cos(1.3 * y) + 0.05 * x * y; };
+  std::vector<Point> ground, seen;
+  for (int island = 0; island < 4; ++island) {
+    const double cx = 3.0 * island - 4.5, half = 1.0;
+    for (auto [cloud, seed, n] : {std::tuple{&ground, 10u + island, 400 + 900 * island}, {&seen, 20u + island, 300 + 500 * island}}) {
+      for (Point p : surface(z, n, half, seed)) {
+        p.x() += cx;
+        p.z() = z(p.x(), p.y());
+        cloud->push_back(p);
+      }
+    }
+  }
+  const OrientedCloud target = withNormals(ground, Point(0, 0, 5));
+  const OrientedCloud bare{target.points, target.normals, nullptr};
+  for (const Pose& truth : {makePose(Point(0.3, -0.2, 0.05), 4 * kDegree, 1 * kDegree), makePose(Point(-0.8, 0.6, 0.2), -9 * kDegree)}) {
+    const std::vector<Point> source = moved(seen, truth.inverse());
+    IcpOptions o;
+    o.max_distance_m = 1.5;
+    const IcpResult walked = pointToPlaneIcp(source, target, Pose::Identity(), o), searched = pointToPlaneIcp(source, bare, Pose::Identity(), o);
+    EXPECT_TRUE((walked.transform.matrix().array() == searched.transform.matrix().array()).all());
+    EXPECT_TRUE((walked.covariance.array() == searched.covariance.array()).all());
+    EXPECT_EQ(walked.correspondences, searched.correspondences);
+    EXPECT_EQ(walked.iterations, searched.iterations);
+  }
+  const std::vector<Point> few(ground.begin(), ground.begin() + 9);
+  const OrientedCloud small = withNormals(few, Point(0, 0, 5), 12);
+  const OrientedCloud small_bare{small.points, small.normals, nullptr};
+  const std::vector<Point> near = moved(few, makePose(Point(0.02, 0.01, 0), 0.5 * kDegree));
+  const IcpResult a = pointToPlaneIcp(near, small), b = pointToPlaneIcp(near, small_bare);
+  EXPECT_TRUE((a.transform.matrix().array() == b.transform.matrix().array()).all());
 }
 
 TEST(Icp, PointToTriangleMatchesACoarseItmExactlyWhereItsVertexNormalsCannot) {
