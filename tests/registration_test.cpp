@@ -104,6 +104,12 @@ TEST(Icp, TheGraphWalkFindsTheNearestPointsTheTreeFinds) {
     EXPECT_EQ(walked.correspondences, searched.correspondences);
     EXPECT_EQ(walked.iterations, searched.iterations);
   }
+  // Neighbourhoods too large to walk (the graph is not kept): the tree alone, the same answer.
+  const OrientedCloud wide = withNormals(ground, Point(0, 0, 5), 40);
+  const OrientedCloud wide_bare{wide.points, wide.normals, nullptr};
+  const std::vector<Point> seen_moved = moved(seen, makePose(Point(0.1, 0.1, 0), 2 * kDegree));
+  const IcpResult w = pointToPlaneIcp(seen_moved, wide), wb = pointToPlaneIcp(seen_moved, wide_bare);
+  EXPECT_TRUE((w.transform.matrix().array() == wb.transform.matrix().array()).all());
   const std::vector<Point> few(ground.begin(), ground.begin() + 9);
   const OrientedCloud small = withNormals(few, Point(0, 0, 5), 12);
   const OrientedCloud small_bare{small.points, small.normals, nullptr};

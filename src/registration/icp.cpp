@@ -120,6 +120,9 @@ long nearestByWalk(const detail::CloudIndex& index, const Point& p, unsigned sta
   return -1;
 }
 
+/// withNormals keeps its k-NN graph for the matches to walk up to this many neighbours.
+constexpr std::size_t kMaxWalkNeighbours = 32;
+
 /// A neighbourhood is a plane when its least spread is below this share of the next.
 constexpr double kMaxPlaneSpread = 0.1;
 
@@ -149,17 +152,25 @@ OrientedCloud withNormals(std::vector<Point> points, const Point& viewpoint, int
   auto index = std::make_shared<detail::CloudIndex>(out.points);
   const KdTree* tree = index->tree.get();
   const std::size_t k = std::min<std::size_t>(static_cast<std::size_t>(std::max(3, neighbours)), out.points.size());
-  index->k = k;
-  index->neighbours.resize(out.points.size() * k);
-  index->reach2.resize(out.points.size());
+  // The graph is kept for the matches to walk unless the neighbourhoods are so large that a
+  // walk's step costs more than a search (and the graph more memory than the cloud is worth).
+  const bool keep_graph = k <= kMaxWalkNeighbours;
+  if (keep_graph) {
+    index->k = k;
+    index->neighbours.resize(out.points.size() * k);
+    index->reach2.resize(out.points.size());
+  }
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, out.points.size(), 1024), [&](const tbb::blocked_range<std::size_t>& range) {
     std::vector<double> d2(k);
+    std::vector<unsigned> own(keep_graph ? 0 : k);
     for (std::size_t i = range.begin(); i != range.end(); ++i) {
-      unsigned* found_index = index->neighbours.data() + i * k;
+      unsigned* found_index = keep_graph ? index->neighbours.data() + i * k : own.data();
       const std::size_t found = tree->knnSearch(out.points[i].data(), k, found_index, d2.data());
-      // Fewer than k (a cloud of fewer points): every point is a neighbour, the reach infinite.
-      index->reach2[i] = found == k ? d2[k - 1] : std::numeric_limits<double>::infinity();
-      for (std::size_t j = found; j < k; ++j) found_index[j] = static_cast<unsigned>(i);
+      if (keep_graph) {
+        // Fewer than k (a cloud of fewer points): every point is a neighbour, the reach infinite.
+        index->reach2[i] = found == k ? d2[k - 1] : std::numeric_limits<double>::infinity();
+        for (std::size_t j = found; j < k; ++j) found_index[j] = static_cast<unsigned>(i);
+      }
       if (found < 3) continue;
       Point mean = Point::Zero();
       for (std::size_t j = 0; j < found; ++j) mean += out.points[found_index[j]];

@@ -23,9 +23,10 @@ struct CloudIndex;  // icp.cpp: a kd-tree over its own copy of a cloud's points
 struct OrientedCloud {
   std::vector<Point> points;
   std::vector<Vector> normals;
-  /// The kd-tree withNormals built over `points` (with its own copy of them): pointToPlaneIcp
-  /// searches it while `points` still equal that copy, and builds its own otherwise (points
-  /// changed, or a cloud assembled by hand). Nothing a caller needs to set.
+  /// The kd-tree withNormals built over `points` (with its own copy of them), and for up to 32
+  /// neighbours their k-NN graph (k indices a point): pointToPlaneIcp walks the graph and
+  /// searches the tree while `points` still equal that copy, and builds a tree of its own
+  /// otherwise (points changed, or a cloud assembled by hand). Nothing a caller needs to set.
   std::shared_ptr<const detail::CloudIndex> index = nullptr;
 };
 
