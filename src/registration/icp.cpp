@@ -266,12 +266,14 @@ IcpResult pointToPlaneIcp(const std::vector<Point>& source, const OrientedCloud&
   return runIcp(
       source,
       [&](const Point& p, double gate, Correspondence& c) {
-        // Within the gate; and the last iteration's match bounds the search further: the nearest
-        // point is no farther than that one (the source point moved little), so all but a few
-        // leaves are pruned, and the answer is the same nearest point. Widened by a margin above
-        // the rounding of the tree's own distance bounds (squared coordinates of 1e4 m^2 round
-        // at 1e-12): at convergence a point can sit a few nanometres from its match, on a
-        // splitting plane, and a bound of exactly its distance pruned it away.
+        // From the start point (the last iteration's match, or the previous source point's):
+        // the walk of the k-NN graph, where it proves the nearest point (nearestByWalk). Else
+        // the tree, its search bounded by the gate and by the nearest point known so far (where
+        // the walk ended, or the start): the nearest is no farther, so all but a few leaves are
+        // pruned, and the answer is the same. Widened by a margin above the rounding of the
+        // tree's own distance bounds (squared coordinates of 1e4 m^2 round at 1e-12): at
+        // convergence a point can sit a few nanometres from its match, on a splitting plane, and
+        // a bound of exactly its distance pruned it away.
         double bound = gate * gate;
         unsigned j = 0;
         long walked = -1;
