@@ -72,7 +72,7 @@ int main(int argc, char** argv) {
   o3d_target_points.points_ = target;
   const Pose perturbed = truth * makePose(Point(0.25, -0.15, 0.05), 3 * kDegree);
   for (const auto& [label, init] : {std::pair<const char*, Pose>{"from the truth", truth}, {"from 0.3 m, 3 deg off", perturbed}}) {
-    std::vector<double> ours_ms, normals_ms, peer_ms;
+    std::vector<double> ours_ms, normals_ms, peer_ms, peer_normals_ms;
     Errors ours{}, peer{};
     int ours_iterations = 0;
     for (int run = 0; run < runs; ++run) {
@@ -89,6 +89,7 @@ int main(int argc, char** argv) {
       t = Clock::now();
       open3d::geometry::PointCloud o3d_target = o3d_target_points;
       o3d_target.EstimateNormals(open3d::geometry::KDTreeSearchParamKNN(12));
+      peer_normals_ms.push_back(msSince(t));
       const auto result = open3d::pipelines::registration::RegistrationICP(
           o3d_source, o3d_target, max_distance, init.matrix(), open3d::pipelines::registration::TransformationEstimationPointToPlane(),
           open3d::pipelines::registration::ICPConvergenceCriteria(1e-6, 1e-6, iterations));
@@ -100,7 +101,8 @@ int main(int argc, char** argv) {
     std::printf("%-22s ours %7.1f ms, error %.4f m %.4f deg | Open3D %7.1f ms, error %.4f m %.4f deg | Open3D / ours %.2fx\n", label,
                 median(ours_ms), ours.translation_m, ours.rotation_deg, median(peer_ms), peer.translation_m, peer.rotation_deg,
                 median(peer_ms) / median(ours_ms));
-    std::printf("%-22s ours: normals %.1f ms, then %d iterations\n", "", median(normals_ms), ours_iterations);
+    std::printf("%-22s ours: normals %.1f ms, then %d iterations; Open3D: normals %.1f ms\n", "", median(normals_ms), ours_iterations,
+                median(peer_normals_ms));
   }
   return 0;
 }
