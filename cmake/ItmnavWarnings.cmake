@@ -14,4 +14,13 @@ function(itmnav_target_defaults target)
                                               -fno-sanitize-recover=undefined)
     target_link_options(${target} PRIVATE -fsanitize=address,undefined)
   endif()
+  # The sanitizers' and libFuzzer's reports need file and line, not variables: line tables only
+  # (after the build type's -g, so they win), unless ITMNAV_FULL_DEBUG_INFO.
+  if((ITMNAV_SANITIZE OR ITMNAV_FUZZ) AND NOT ITMNAV_FULL_DEBUG_INFO)
+    if(CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+      target_compile_options(${target} PRIVATE -gline-tables-only)
+    else()
+      target_compile_options(${target} PRIVATE -g1)
+    endif()
+  endif()
 endfunction()
