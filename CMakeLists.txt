@@ -12,7 +12,7 @@ option(ITMNAV_BUILD_BENCH "Build the Google Benchmark suite (peers optional)" OF
 option(ITMNAV_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
 option(ITMNAV_BUILD_PYTHON "Build the Python bindings (pybind11, for /usr/bin/python3); off under the sanitizers" ON)
 option(ITMNAV_FUZZ "Build the libFuzzer harnesses (fuzz/); needs clang" OFF)
-option(ITMNAV_FULL_DEBUG_INFO "Full debug info in the sanitizer and fuzzer builds (default: line tables, all their reports need)" OFF)
+option(ITMNAV_SANITIZER_FAST_BUILD "Sanitizer and fuzzer builds: line tables only and, under the sanitizers, -O1 (OFF: the build type's flags)" ON)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   message(STATUS "No build type given; using RelWithDebInfo")

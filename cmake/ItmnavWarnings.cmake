@@ -14,13 +14,18 @@ function(itmnav_target_defaults target)
                                               -fno-sanitize-recover=undefined)
     target_link_options(${target} PRIVATE -fsanitize=address,undefined)
   endif()
-  # The sanitizers' and libFuzzer's reports need file and line, not variables: line tables only
-  # (after the build type's -g, so they win), unless ITMNAV_FULL_DEBUG_INFO.
-  if((ITMNAV_SANITIZE OR ITMNAV_FUZZ) AND NOT ITMNAV_FULL_DEBUG_INFO)
+  # The sanitizers' and libFuzzer's reports need file and line, not variables: line tables only,
+  # and -O1 under ASan/UBSan (ASan's own advice), after the build type's flags so that they win.
+  # A build of the whole suite under ASan took 23 minutes of CI's 46 with -O2 -g. OFF keeps the
+  # build type's flags.
+  if((ITMNAV_SANITIZE OR ITMNAV_FUZZ) AND ITMNAV_SANITIZER_FAST_BUILD)
     if(CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
       target_compile_options(${target} PRIVATE -gline-tables-only)
     else()
       target_compile_options(${target} PRIVATE -g1)
+    endif()
+    if(ITMNAV_SANITIZE)
+      target_compile_options(${target} PRIVATE -O1)
     endif()
   endif()
 endfunction()
