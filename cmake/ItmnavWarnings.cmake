@@ -24,7 +24,10 @@ function(itmnav_target_defaults target)
     else()
       target_compile_options(${target} PRIVATE -g1)
     endif()
-    if(ITMNAV_SANITIZE)
+    # Not core, spatial and terrain: the decimation's tests check whole scans by brute force
+    # through them, and at -O1 one of those took 382 s under ASan against 121 s (its limit is 600);
+    # their few files gain little compile time.
+    if(ITMNAV_SANITIZE AND NOT target MATCHES "^itmnav_(core|spatial|terrain)$")
       target_compile_options(${target} PRIVATE -O1)
     endif()
   endif()

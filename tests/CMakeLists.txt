@@ -51,6 +51,11 @@ if(ITMNAV_SANITIZE)
 endif()
 add_dependencies(itmnav_tests itmnav)
 itmnav_target_defaults(itmnav_tests)
+# Its oracles measure whole scans by brute force: under the sanitizers' -O1 (cmake/ItmnavWarnings.cmake)
+# one test took 382 s against 121 s at -O2, so this file keeps -O2 there.
+if(ITMNAV_SANITIZE AND ITMNAV_SANITIZER_FAST_BUILD)
+  set_source_files_properties(terrain_filters_decimation_test.cpp PROPERTIES COMPILE_OPTIONS -O2)
+endif()
 gtest_discover_tests(itmnav_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 
 # The module map, enforced (DESIGN.md): includes and target links against the table, and a
